@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(treemesh VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Finite-element meshes from balanced quadtrees and octrees")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TREEMESH_BUILD_TESTS "Build the test suite" ON)
+option(TREEMESH_BUILD_BENCH "Build treemesh-bench (needs CGAL and Google Benchmark)" ON)
+option(TREEMESH_BUILD_APPS "Build the treemesh command-line tool" ON)
+
+include(GNUInstallDirs)
+
+# Dependencies (Debian packages; scripts/install-deps installs them).
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(CLI11 REQUIRED)
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
+add_library(treemesh_tetgen INTERFACE)
+target_include_directories(treemesh_tetgen INTERFACE ${TETGEN_INCLUDE_DIR})
+target_link_libraries(treemesh_tetgen INTERFACE ${TETGEN_LIBRARY})
+target_compile_definitions(treemesh_tetgen INTERFACE TETLIBRARY)
+
+# Warnings for our own targets only.
+add_library(treemesh_warnings INTERFACE)
+target_compile_options(treemesh_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+add_subdirectory(lib)
+if(TREEMESH_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(TREEMESH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(TREEMESH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Package config so that find_package(treemesh) works downstream.
+include(CMakePackageConfigHelpers)
+install(EXPORT treemeshTargets NAMESPACE treemesh::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/treemesh)
+configure_package_config_file(cmake/treemeshConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/treemeshConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/treemesh)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/treemeshConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/treemeshConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/treemeshConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/treemesh)

@@ -1,0 +1,148 @@
+#include "cli_support.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "treemesh/core/error.h"
+#include "treemesh/io/atomic_file.h"
+
+namespace treemesh::cli {
+
+int run_guarded(const std::function<int()>& f) {
+  try {
+    return f();
+  } catch (const ParameterError& e) {
+    std::cerr << "treemesh: error: " << e.what() << "\n";
+    return kUsage;
+  } catch (const InputError& e) {
+    std::cerr << "treemesh: error: invalid input: " << e.what() << "\n";
+    return kInvalidInput;
+  } catch (const IoError& e) {
+    std::cerr << "treemesh: error: " << e.what() << "\n";
+    return kIo;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "treemesh: error: out of memory\n";
+    return kInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "treemesh: internal error: " << e.what() << "\n";
+    return kInternal;
+  }
+}
+
+Progress::Progress(bool quiet) : enabled_(!quiet && ::isatty(2)) {}
+Progress::~Progress() { done(); }
+
+ProgressFn Progress::callback() {
+  if (!enabled_) return {};
+  return [this](const ProgressEvent& e) {
+    const auto now = std::chrono::steady_clock::now();
+    if (e.stage != stage_) {
+      done();
+      stage_ = std::string(e.stage);
+      stage_start_ = now;
+      return;
+    }
+    if (now - stage_start_ < std::chrono::seconds(1) ||
+        now - last_draw_ < std::chrono::milliseconds(100))
+      return;
+    last_draw_ = now;
+    char line[160];
+    if (e.total > 0)
+      std::snprintf(line, sizeof line, "\r[%s] %llu / %llu (%.0f%%)   ", stage_.c_str(),
+                    (unsigned long long)e.done, (unsigned long long)e.total,
+                    100.0 * double(e.done) / double(e.total));
+    else
+      std::snprintf(line, sizeof line, "\r[%s] %llu   ", stage_.c_str(),
+                    (unsigned long long)e.done);
+    std::fputs(line, stderr);
+    std::fflush(stderr);
+    drawn_ = true;
+  };
+}
+
+void Progress::done() {
+  if (drawn_) std::fputs("\r\033[K", stderr);
+  drawn_ = false;
+  stage_.clear();
+}
+
+std::string json_quote(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", c);
+          o += b;
+        } else {
+          o += c;
+        }
+    }
+  }
+  return o + "\"";
+}
+
+Json& Json::add(const std::string& key, double v) {
+  if (!std::isfinite(v)) {
+    fields_.emplace_back(key, "null");
+  } else {
+    std::ostringstream s;
+    s.precision(10);
+    s << v;
+    fields_.emplace_back(key, s.str());
+  }
+  return *this;
+}
+Json& Json::add(const std::string& key, long long v) {
+  fields_.emplace_back(key, std::to_string(v));
+  return *this;
+}
+Json& Json::add(const std::string& key, bool v) {
+  fields_.emplace_back(key, v ? "true" : "false");
+  return *this;
+}
+Json& Json::add(const std::string& key, const std::string& v) {
+  fields_.emplace_back(key, json_quote(v));
+  return *this;
+}
+Json& Json::add(const std::string& key, const Json& v) {
+  fields_.emplace_back(key, v.str());
+  return *this;
+}
+Json& Json::add(const std::string& key, const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_quote(v[i]);
+  fields_.emplace_back(key, s + "]");
+  return *this;
+}
+std::string Json::str() const {
+  std::string s = "{";
+  for (std::size_t i = 0; i < fields_.size(); ++i)
+    s += (i ? ", " : "") + json_quote(fields_[i].first) + ": " + fields_[i].second;
+  return s + "}";
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  io::OutputTransaction tx;
+  const std::string tmp = tx.add(path);
+  {
+    std::ofstream f(tmp);
+    if (!f) throw IoError("cannot write " + path);
+    f << text;
+    f.close();
+    if (!f) throw IoError("cannot write " + path);
+  }
+  tx.commit();
+}
+
+}  // namespace treemesh::cli

@@ -1,0 +1,82 @@
+#pragma once
+// Shared pieces of the treemesh CLI: exit codes, error mapping, progress on stderr, timers, and a
+// minimal JSON writer for --stats. The CLI owns all messages and exit codes (the library throws).
+
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "treemesh/core/progress.h"
+
+namespace treemesh::cli {
+
+/// Exit codes of every subcommand (docs/cli.md).
+enum ExitCode : int {
+  kOk = 0,
+  kInternal = 1,      ///< unexpected failure (a bug)
+  kUsage = 2,         ///< bad command line or out-of-range option
+  kInvalidInput = 3,  ///< the input data is malformed or unusable
+  kIo = 4,            ///< a file cannot be read or written
+  kCheckFailed = 5,   ///< a validator rejected our own result (a bug; please report)
+};
+
+/// Runs f, maps treemesh exceptions to messages on stderr ("treemesh: error: ...") and exit codes.
+int run_guarded(const std::function<int()>& f);
+
+/// Progress line on stderr for stages running longer than about a second; silent when quiet or
+/// when stderr is not a terminal.
+class Progress {
+ public:
+  explicit Progress(bool quiet);
+  ~Progress();
+  /// The callback to hand to the library.
+  ProgressFn callback();
+  /// Clears the line (call when a stage ends).
+  void done();
+
+ private:
+  bool enabled_;
+  bool drawn_ = false;
+  std::string stage_;
+  std::chrono::steady_clock::time_point stage_start_, last_draw_;
+};
+
+/// Wall-clock seconds since construction.
+class Stopwatch {
+ public:
+  Stopwatch() : t0_(std::chrono::steady_clock::now()) {}
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_;
+};
+
+/// A flat-or-nested JSON object built in insertion order.
+class Json {
+ public:
+  Json& add(const std::string& key, double v);
+  Json& add(const std::string& key, long long v);
+  Json& add(const std::string& key, unsigned long long v) { return add(key, (long long)v); }
+  Json& add(const std::string& key, int v) { return add(key, (long long)v); }
+  Json& add(const std::string& key, unsigned v) { return add(key, (long long)v); }
+  Json& add(const std::string& key, unsigned long v) { return add(key, (long long)v); }
+  Json& add(const std::string& key, bool v);
+  Json& add(const std::string& key, const std::string& v);
+  Json& add(const std::string& key, const char* v) { return add(key, std::string(v)); }
+  Json& add(const std::string& key, const Json& v);
+  Json& add(const std::string& key, const std::vector<std::string>& v);
+  std::string str() const;
+
+ private:
+  std::vector<std::pair<std::string, std::string>> fields_;  // key, serialised value
+};
+
+std::string json_quote(const std::string& s);
+
+/// Writes text to `path` all-or-nothing (temporary file, then rename). @throws IoError.
+void write_text_file(const std::string& path, const std::string& text);
+
+}  // namespace treemesh::cli

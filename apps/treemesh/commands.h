@@ -1,0 +1,12 @@
+#pragma once
+// Subcommands of the treemesh CLI. Each registers its options on a CLI11 subcommand and returns
+// the function that runs it (returning an exit code, see cli_support.h).
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace treemesh::cli {
+
+std::function<int()> add_tree_command(CLI::App& app);
+
+}  // namespace treemesh::cli

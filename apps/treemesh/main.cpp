@@ -1,0 +1,28 @@
+// treemesh: the command-line front end. Picks the subcommand, parses options with CLI11, and maps
+// errors to exit codes (0 ok, 2 usage, 3 invalid input, 4 I/O; docs/cli.md).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli_support.h"
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"treemesh: finite-element meshes from balanced quadtrees and octrees"};
+  app.set_version_flag("--version", std::string("treemesh 0.1.0"));
+  app.require_subcommand(1);
+  auto run_tree = treemesh::cli::add_tree_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return treemesh::cli::kUsage;
+  }
+  if (app.got_subcommand("tree")) return treemesh::cli::run_guarded(run_tree);
+  return treemesh::cli::kUsage;
+}

@@ -1,0 +1,26 @@
+# The treemesh library: one module per pipeline step (docs/architecture.md).
+add_library(treemesh SHARED
+  treemesh/tree/orthtree.cpp
+  treemesh/tree/direction.cpp
+  treemesh/tree/neighbour.cpp
+  treemesh/tree/balance.cpp
+  treemesh/tree/validate.cpp
+  treemesh/tree/query.cpp
+  treemesh/io/atomic_file.cpp
+  treemesh/io/point_reader.cpp
+  treemesh/io/vtu_tree_writer.cpp
+)
+add_library(treemesh::treemesh ALIAS treemesh)
+target_compile_features(treemesh PUBLIC cxx_std_20)
+set_target_properties(treemesh PROPERTIES CXX_EXTENSIONS OFF VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(treemesh PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(treemesh PRIVATE ${VTK_LIBRARIES} $<BUILD_INTERFACE:treemesh_warnings>)
+
+install(TARGETS treemesh EXPORT treemeshTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY treemesh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")

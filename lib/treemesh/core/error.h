@@ -1,0 +1,53 @@
+#pragma once
+/// @file error.h
+/// The library's exception hierarchy. The library never prints or exits: it throws one of these,
+/// and the CLI maps each kind to an exit code (docs/conventions.md).
+///
+///   Error                   any treemesh failure
+///   +-- ParameterError      an out-of-range option (capacity 0, unrepresentable depth, ...)
+///   +-- InputError          the input data is unusable (empty, NaN, degenerate, ...)
+///   |   +-- ParseError      a file is malformed; carries file and line
+///   +-- IoError             a file cannot be opened, read or written
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace treemesh {
+
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ParameterError : public Error {
+ public:
+  using Error::Error;
+};
+
+class InputError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A malformed file: the message reads "FILE:LINE: what is wrong".
+class ParseError : public InputError {
+ public:
+  ParseError(std::string file, std::size_t line, const std::string& what)
+      : InputError(file + ":" + std::to_string(line) + ": " + what),
+        file_(std::move(file)),
+        line_(line) {}
+  const std::string& file() const { return file_; }
+  std::size_t line() const { return line_; }
+
+ private:
+  std::string file_;
+  std::size_t line_;
+};
+
+class IoError : public Error {
+ public:
+  using Error::Error;
+};
+
+}  // namespace treemesh

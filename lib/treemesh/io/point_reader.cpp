@@ -1,0 +1,700 @@
+// Point-set readers for .xyz/.txt, .csv, .node (Triangle/TetGen) and .ply (ascii and binary).
+// The whole file is read into memory and parsed with std::string_view and std::from_chars;
+// every defect is reported as a typed exception naming the file and line (error.h).
+
+#include "treemesh/io/point_reader.h"
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <system_error>
+
+#include "treemesh/core/error.h"
+
+namespace treemesh::io {
+
+namespace {
+
+using std::string_view;
+
+// ---------------------------------------------------------------------------------------------
+// Small text helpers
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+string_view trim(string_view s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+/// Removes a '#' comment (to the end of the line).
+string_view strip_comment(string_view s) {
+  const auto hash = s.find('#');
+  return hash == string_view::npos ? s : s.substr(0, hash);
+}
+
+std::string lower(string_view s) {
+  std::string r(s);
+  for (char& c : r) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return r;
+}
+
+/// Splits on blanks (space, tab, CR, VT, FF) into `out` (cleared first).
+void split_ws(string_view s, std::vector<string_view>& out) {
+  out.clear();
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && is_space(s[i])) ++i;
+    const std::size_t b = i;
+    while (i < s.size() && !is_space(s[i])) ++i;
+    if (i > b) out.push_back(s.substr(b, i - b));
+  }
+}
+
+std::string in_quotes(string_view s) { return "'" + std::string(s) + "'"; }
+
+/// Walks a buffer line by line, keeping the 1-based number of the line last returned and the
+/// byte offset just past it (needed to find where binary PLY data begins).
+class LineCursor {
+ public:
+  explicit LineCursor(string_view text, std::size_t pos = 0, std::size_t line = 0)
+      : text_(text), pos_(pos), line_(line) {}
+
+  /// The next line without its terminator ('\n', and a '\r' before it); false at the end.
+  bool next(string_view& out) {
+    if (pos_ >= text_.size()) return false;
+    const auto nl = text_.find('\n', pos_);
+    const std::size_t end = nl == string_view::npos ? text_.size() : nl;
+    out = text_.substr(pos_, end - pos_);
+    if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
+    pos_ = nl == string_view::npos ? text_.size() : nl + 1;
+    ++line_;
+    return true;
+  }
+  std::size_t line() const { return line_; }
+  std::size_t pos() const { return pos_; }
+
+ private:
+  string_view text_;
+  std::size_t pos_;
+  std::size_t line_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Number parsing
+
+/// Parses a whole token as a double (a leading '+' is allowed); nullopt when it is not a number.
+/// Non-finite spellings (nan, inf) parse; callers that need coordinates check finiteness.
+std::optional<double> parse_double(string_view tok) {
+  if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
+  double v = 0;
+  const char* const b = tok.data();
+  const char* const e = b + tok.size();
+  const auto [ptr, ec] = std::from_chars(b, e, v);
+  if (ptr != e || tok.empty()) return std::nullopt;
+  if (ec == std::errc::result_out_of_range) {
+    // from_chars leaves v untouched here; strtod gives +-HUGE_VAL (overflow, rejected later
+    // as non-finite) or the correctly rounded tiny value (underflow).
+    const std::string copy(tok);
+    return std::strtod(copy.c_str(), nullptr);
+  }
+  if (ec != std::errc()) return std::nullopt;
+  return v;
+}
+
+/// Parses a whole token as a signed integer (a leading '+' is allowed).
+std::optional<long long> parse_int(string_view tok) {
+  if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
+  long long v = 0;
+  const char* const e = tok.data() + tok.size();
+  const auto [ptr, ec] = std::from_chars(tok.data(), e, v);
+  if (ec != std::errc() || ptr != e || tok.empty()) return std::nullopt;
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Shared reading state
+
+struct Reader {
+  std::string file;  // the path as given, for messages
+  std::string text;  // the whole file
+
+  [[noreturn]] void fail(std::size_t line, const std::string& what) const {
+    throw ParseError(file, line, what);
+  }
+
+  /// A coordinate token: must be a finite number.
+  double coordinate(string_view tok, std::size_t line, std::size_t column) const {
+    const auto v = parse_double(tok);
+    if (!v)
+      fail(line, "column " + std::to_string(column) + ": " + in_quotes(tok) + " is not a number");
+    if (!std::isfinite(*v))
+      fail(line, "column " + std::to_string(column) + ": non-finite coordinate " + in_quotes(tok));
+    return *v;
+  }
+
+  void no_points() const { throw InputError(file + ": no points in the file"); }
+};
+
+void push_point(PointSet& ps, double x, double y, double z, std::size_t line) {
+  ps.points.push_back({x, y, z});
+  ps.lines.push_back(line);
+}
+
+// ---------------------------------------------------------------------------------------------
+// .xyz / .txt: "x y [z] [ignored...]" per line
+
+PointSet read_xyz(const Reader& r) {
+  PointSet ps;
+  LineCursor cur(r.text);
+  std::vector<string_view> tok;
+  string_view line;
+  std::size_t columns = 0, first_line = 0;
+  while (cur.next(line)) {
+    split_ws(strip_comment(line), tok);
+    if (tok.empty()) continue;
+    if (columns == 0) {
+      if (tok.size() < 2)
+        r.fail(cur.line(), "expected 2 or 3 columns (x y [z]), found " +
+                               std::to_string(tok.size()) + " (" + in_quotes(tok[0]) + ")");
+      columns = tok.size();
+      first_line = cur.line();
+      ps.dim = columns == 2 ? 2 : 3;
+    } else if (tok.size() != columns) {
+      r.fail(cur.line(), "inconsistent columns: found " + std::to_string(tok.size()) +
+                             " columns but line " + std::to_string(first_line) + " has " +
+                             std::to_string(columns));
+    }
+    const double x = r.coordinate(tok[0], cur.line(), 1);
+    const double y = r.coordinate(tok[1], cur.line(), 2);
+    const double z = ps.dim == 3 ? r.coordinate(tok[2], cur.line(), 3) : 0.0;
+    push_point(ps, x, y, z, cur.line());
+  }
+  if (ps.points.empty()) r.no_points();
+  return ps;
+}
+
+// ---------------------------------------------------------------------------------------------
+// .csv: ',' or ';' separated, optional header naming x, y[, z]
+
+void split_sep(string_view s, char sep, std::vector<string_view>& out) {
+  out.clear();
+  std::size_t b = 0;
+  while (true) {
+    const auto e = s.find(sep, b);
+    out.push_back(trim(s.substr(b, e == string_view::npos ? string_view::npos : e - b)));
+    if (e == string_view::npos) break;
+    b = e + 1;
+  }
+}
+
+string_view unquote(string_view s) {
+  if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front())
+    s = trim(s.substr(1, s.size() - 2));
+  return s;
+}
+
+PointSet read_csv(const Reader& r) {
+  PointSet ps;
+  LineCursor cur(r.text);
+  std::vector<string_view> f;
+  string_view line;
+  char sep = 0;
+  std::size_t fields = 0, first_line = 0;
+  bool header = false;
+  std::size_t col[3] = {0, 1, 2};  // field index of x, y, z
+  while (cur.next(line)) {
+    line = trim(strip_comment(line));
+    if (line.empty()) continue;
+    if (sep == 0) {  // the first non-comment line decides the separator and the header
+      sep = line.find(';') != string_view::npos ? ';' : ',';
+      split_sep(line, sep, f);
+      if (f.size() < 2)
+        r.fail(cur.line(), "expected 2 or 3 fields separated by ',' or ';', found 1 (" +
+                               in_quotes(line) + ")");
+      fields = f.size();
+      first_line = cur.line();
+      header = !std::all_of(f.begin(), f.end(),
+                            [](string_view s) { return parse_double(s).has_value(); });
+      if (header) {
+        std::optional<std::size_t> found[3];
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          const std::string name = lower(unquote(f[i]));
+          if (name.size() != 1 || name[0] < 'x' || name[0] > 'z') continue;
+          auto& slot = found[name[0] - 'x'];
+          if (slot)
+            r.fail(cur.line(), "header names column " + in_quotes(name) + " twice");
+          slot = i;
+        }
+        if (!found[0] || !found[1])
+          r.fail(cur.line(), "header " + in_quotes(line) + " does not name x and y columns");
+        col[0] = *found[0];
+        col[1] = *found[1];
+        ps.dim = found[2] ? 3 : 2;
+        if (found[2]) col[2] = *found[2];
+        continue;
+      }
+      if (fields > 3)
+        r.fail(cur.line(), "expected 2 or 3 columns (x,y[,z]) without a header, found " +
+                               std::to_string(fields));
+      ps.dim = static_cast<int>(fields);
+    } else {
+      split_sep(line, sep, f);
+      if (f.size() != fields)
+        r.fail(cur.line(), "inconsistent columns: found " + std::to_string(f.size()) +
+                               " fields but " + (header ? "the header" : "the first line") +
+                               " (line " + std::to_string(first_line) + ") has " +
+                               std::to_string(fields));
+    }
+    double c[3] = {0, 0, 0};
+    for (int a = 0; a < ps.dim; ++a) c[a] = r.coordinate(f[col[a]], cur.line(), col[a] + 1);
+    push_point(ps, c[0], c[1], c[2], cur.line());
+  }
+  if (ps.points.empty()) r.no_points();
+  return ps;
+}
+
+// ---------------------------------------------------------------------------------------------
+// .node: "<#points> <dim> <#attr> <#markers>" then "id x y [z] attrs... [marker]"
+
+PointSet read_node(const Reader& r) {
+  PointSet ps;
+  LineCursor cur(r.text);
+  std::vector<string_view> tok;
+  string_view line;
+
+  // Header: #points and dim are required, #attributes and #markers default to 0.
+  while (cur.next(line)) {
+    split_ws(strip_comment(line), tok);
+    if (!tok.empty()) break;
+  }
+  if (tok.empty()) throw InputError(r.file + ": no points in the file (no .node header line)");
+  const std::size_t header_line = cur.line();
+  if (tok.size() < 2 || tok.size() > 4)
+    r.fail(header_line, "bad .node header: expected '<#points> <dim> <#attributes> <#markers>', "
+                        "found " + std::to_string(tok.size()) + " fields");
+  long long h[4] = {0, 0, 0, 0};
+  static const char* const names[4] = {"#points", "dimension", "#attributes", "#markers"};
+  for (std::size_t i = 0; i < tok.size(); ++i) {
+    const auto v = parse_int(tok[i]);
+    if (!v || *v < 0)
+      r.fail(header_line, "bad .node header: " + std::string(names[i]) + " " + in_quotes(tok[i]) +
+                              " is not a non-negative integer");
+    h[i] = *v;
+  }
+  if (h[1] != 2 && h[1] != 3)
+    r.fail(header_line,
+           "bad .node header: dimension must be 2 or 3, found " + std::to_string(h[1]));
+  if (h[3] > 1)
+    r.fail(header_line, "bad .node header: #markers must be 0 or 1, found " + std::to_string(h[3]));
+  if (h[0] == 0)
+    throw InputError(r.file + ": no points in the file (the .node header announces 0)");
+
+  const auto count = static_cast<std::size_t>(h[0]);
+  ps.dim = static_cast<int>(h[1]);
+  const std::size_t columns = 1 + static_cast<std::size_t>(h[1] + h[2] + h[3]);
+  ps.points.reserve(std::min(count, r.text.size() / 4));
+  ps.lines.reserve(ps.points.capacity());
+  long long first_id = 0;
+  while (cur.next(line)) {
+    split_ws(strip_comment(line), tok);
+    if (tok.empty()) continue;
+    if (ps.points.size() == count)
+      r.fail(cur.line(), "more points than the " + std::to_string(count) +
+                             " announced by the header (line " + std::to_string(header_line) + ")");
+    if (tok.size() != columns)
+      r.fail(cur.line(), "expected " + std::to_string(columns) + " columns (id, " +
+                             std::to_string(h[1]) + " coordinates, " + std::to_string(h[2]) +
+                             " attributes, " + std::to_string(h[3]) + " markers), found " +
+                             std::to_string(tok.size()));
+    const auto id = parse_int(tok[0]);
+    if (!id) r.fail(cur.line(), "column 1: point id " + in_quotes(tok[0]) + " is not an integer");
+    if (ps.points.empty()) {
+      if (*id != 0 && *id != 1)
+        r.fail(cur.line(), "the first point id must be 0 or 1, found " + in_quotes(tok[0]));
+      first_id = *id;
+    } else if (*id != first_id + static_cast<long long>(ps.points.size())) {
+      r.fail(cur.line(), "point id " + in_quotes(tok[0]) + " is out of sequence (expected " +
+                             std::to_string(first_id + static_cast<long long>(ps.points.size())) +
+                             ")");
+    }
+    double c[3] = {0, 0, 0};
+    for (int a = 0; a < ps.dim; ++a) c[a] = r.coordinate(tok[1 + a], cur.line(), 2 + a);
+    for (std::size_t i = 1 + ps.dim; i < columns; ++i)
+      if (!parse_double(tok[i]))
+        r.fail(cur.line(), "column " + std::to_string(i + 1) + ": " + in_quotes(tok[i]) +
+                               " is not a number");
+    push_point(ps, c[0], c[1], c[2], cur.line());
+  }
+  if (ps.points.size() < count)
+    r.fail(cur.line(), "fewer points than the header announces: found " +
+                           std::to_string(ps.points.size()) + " of " + std::to_string(count) +
+                           " at the end of the file");
+  return ps;
+}
+
+// ---------------------------------------------------------------------------------------------
+// .ply
+
+enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+std::optional<PlyType> ply_type(string_view s) {
+  struct Name { const char* name; PlyType type; };
+  static const Name table[] = {
+      {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+      {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+      {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+      {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+      {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+      {"float64", PlyType::Float64}};
+  for (const auto& n : table)
+    if (s == n.name) return n.type;
+  return std::nullopt;
+}
+
+std::size_t ply_size(PlyType t) {
+  switch (t) {
+    case PlyType::Int8: case PlyType::UInt8: return 1;
+    case PlyType::Int16: case PlyType::UInt16: return 2;
+    case PlyType::Int32: case PlyType::UInt32: case PlyType::Float32: return 4;
+    case PlyType::Float64: return 8;
+  }
+  return 0;
+}
+
+bool ply_integral(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float64; }
+
+template <class T>
+T load_as(const unsigned char* p, bool swap) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, p, sizeof(T));
+  if (swap) std::reverse(b, b + sizeof(T));
+  T v;
+  std::memcpy(&v, b, sizeof(T));
+  return v;
+}
+
+/// One binary scalar as a double.
+double ply_load(const unsigned char* p, PlyType t, bool swap) {
+  switch (t) {
+    case PlyType::Int8: return load_as<std::int8_t>(p, swap);
+    case PlyType::UInt8: return load_as<std::uint8_t>(p, swap);
+    case PlyType::Int16: return load_as<std::int16_t>(p, swap);
+    case PlyType::UInt16: return load_as<std::uint16_t>(p, swap);
+    case PlyType::Int32: return load_as<std::int32_t>(p, swap);
+    case PlyType::UInt32: return load_as<std::uint32_t>(p, swap);
+    case PlyType::Float32: return load_as<float>(p, swap);
+    case PlyType::Float64: return load_as<double>(p, swap);
+  }
+  return 0;
+}
+
+struct PlyProperty {
+  std::string name;
+  PlyType type = PlyType::Float32;  // the item type for lists
+  bool list = false;
+  PlyType count_type = PlyType::UInt8;
+  int axis = -1;  // 0, 1, 2 for x, y, z of the vertex element
+};
+
+struct PlyElement {
+  std::string name;
+  std::size_t count = 0;
+  std::size_t line = 0;
+  std::vector<PlyProperty> props;
+};
+
+enum class PlyFormat { Ascii, BinaryLE, BinaryBE };
+
+struct PlyHeader {
+  PlyFormat format = PlyFormat::Ascii;
+  std::vector<PlyElement> elements;
+  std::size_t vertex = 0;        // index of the vertex element
+  std::size_t body_offset = 0;   // first byte after end_header's line
+  std::size_t body_line = 0;     // number of the end_header line
+};
+
+PlyHeader read_ply_header(const Reader& r) {
+  PlyHeader h;
+  LineCursor cur(r.text);
+  string_view line;
+  std::vector<string_view> tok;
+  const auto bad = [&](const std::string& what) { r.fail(cur.line(), "bad PLY header: " + what); };
+
+  if (!cur.next(line) || trim(line) != "ply") bad("the first line must be 'ply'");
+  bool have_format = false, ended = false;
+  std::optional<std::size_t> vertex;
+  while (!ended && cur.next(line)) {
+    split_ws(line, tok);
+    if (tok.empty()) continue;
+    const string_view key = tok[0];
+    if (key == "comment" || key == "obj_info") continue;
+    if (key == "format") {
+      if (tok.size() != 3)
+        bad("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
+      if (tok[1] == "ascii") h.format = PlyFormat::Ascii;
+      else if (tok[1] == "binary_little_endian") h.format = PlyFormat::BinaryLE;
+      else if (tok[1] == "binary_big_endian") h.format = PlyFormat::BinaryBE;
+      else bad("unknown format " + in_quotes(tok[1]));
+      have_format = true;
+    } else if (key == "element") {
+      if (tok.size() != 3) bad("expected 'element <name> <count>'");
+      const auto n = parse_int(tok[2]);
+      if (!n || *n < 0)
+        bad("element count " + in_quotes(tok[2]) + " is not a non-negative integer");
+      PlyElement e;
+      e.name = std::string(tok[1]);
+      e.count = static_cast<std::size_t>(*n);
+      e.line = cur.line();
+      if (e.name == "vertex") {
+        if (vertex) bad("a second vertex element");
+        vertex = h.elements.size();
+      }
+      h.elements.push_back(std::move(e));
+    } else if (key == "property") {
+      if (h.elements.empty()) bad("a property before any element");
+      PlyProperty p;
+      if (tok.size() >= 2 && tok[1] == "list") {
+        if (tok.size() != 5) bad("expected 'property list <count type> <item type> <name>'");
+        const auto ct = ply_type(tok[2]);
+        const auto it = ply_type(tok[3]);
+        if (!ct) bad("unknown property type " + in_quotes(tok[2]));
+        if (!it) bad("unknown property type " + in_quotes(tok[3]));
+        if (!ply_integral(*ct))
+          bad("list count type " + in_quotes(tok[2]) + " is not an integer type");
+        p.list = true;
+        p.count_type = *ct;
+        p.type = *it;
+        p.name = std::string(tok[4]);
+      } else {
+        if (tok.size() != 3) bad("expected 'property <type> <name>'");
+        const auto t = ply_type(tok[1]);
+        if (!t) bad("unknown property type " + in_quotes(tok[1]));
+        p.type = *t;
+        p.name = std::string(tok[2]);
+      }
+      PlyElement& e = h.elements.back();
+      if (vertex && *vertex + 1 == h.elements.size() && p.name.size() == 1 && p.name[0] >= 'x' &&
+          p.name[0] <= 'z') {
+        p.axis = p.name[0] - 'x';
+        for (const auto& q : e.props)
+          if (q.axis == p.axis)
+            bad("the vertex element has two " + in_quotes(p.name) + " properties");
+        if (p.list) bad("vertex property " + in_quotes(p.name) + " is a list, expected a scalar");
+      }
+      e.props.push_back(std::move(p));
+    } else if (key == "end_header") {
+      ended = true;
+    } else {
+      bad("unknown keyword " + in_quotes(key));
+    }
+  }
+  if (!ended) bad("no end_header line");
+  if (!have_format) bad("no format line");
+  if (!vertex) bad("no vertex element");
+  h.vertex = *vertex;
+  const PlyElement& v = h.elements[h.vertex];
+  bool has[3] = {false, false, false};
+  for (const auto& p : v.props)
+    if (p.axis >= 0) has[p.axis] = true;
+  if (!has[0] || !has[1])
+    r.fail(v.line, "bad PLY header: the vertex element has no x and y properties");
+  h.body_offset = cur.pos();
+  h.body_line = cur.line();
+  return h;
+}
+
+int ply_dim(const PlyElement& v) {
+  for (const auto& p : v.props)
+    if (p.axis == 2) return 3;
+  return 2;
+}
+
+std::string of_count(std::size_t i, std::size_t n) {
+  return std::to_string(i) + " of " + std::to_string(n);
+}
+
+PointSet read_ply_ascii(const Reader& r, const PlyHeader& h) {
+  PointSet ps;
+  const PlyElement& v = h.elements[h.vertex];
+  ps.dim = ply_dim(v);
+  LineCursor cur(r.text, h.body_offset, h.body_line);
+  string_view line;
+  std::vector<string_view> tok;
+  // One element instance per line: elements before the vertices are skipped line by line.
+  for (std::size_t e = 0; e < h.vertex; ++e)
+    for (std::size_t i = 0; i < h.elements[e].count; ++i) {
+      do {
+        if (!cur.next(line))
+          r.fail(cur.line(), "fewer points than the header announces: the file ends in element " +
+                                 in_quotes(h.elements[e].name) + " (" +
+                                 of_count(i, h.elements[e].count) + ") before the vertices");
+      } while (trim(line).empty());
+    }
+  ps.points.reserve(std::min(v.count, r.text.size() / 4));
+  ps.lines.reserve(ps.points.capacity());
+  for (std::size_t i = 0; i < v.count; ++i) {
+    do {
+      if (!cur.next(line))
+        r.fail(cur.line(), "fewer points than the header announces: found " +
+                               of_count(i, v.count) + " vertices at the end of the file");
+      split_ws(line, tok);
+    } while (tok.empty());
+    const std::string where = "vertex " + std::to_string(i) + ": ";
+    double c[3] = {0, 0, 0};
+    std::size_t t = 0;
+    for (const auto& p : v.props) {
+      if (t >= tok.size())
+        r.fail(cur.line(), where + "too few values for the properties in the header (found " +
+                               std::to_string(tok.size()) + ")");
+      if (p.list) {
+        const auto n = parse_int(tok[t]);
+        if (!n || *n < 0)
+          r.fail(cur.line(), where + "list length " + in_quotes(tok[t]) + " of property " +
+                                 in_quotes(p.name) + " is not a non-negative integer");
+        t += 1 + static_cast<std::size_t>(*n);
+        continue;
+      }
+      if (p.axis >= 0) c[p.axis] = r.coordinate(tok[t], cur.line(), t + 1);
+      else if (!parse_double(tok[t]))
+        r.fail(cur.line(), "column " + std::to_string(t + 1) + ": " + in_quotes(tok[t]) +
+                               " is not a number");
+      ++t;
+    }
+    if (t != tok.size())
+      r.fail(cur.line(), where + (t > tok.size() ? "too few" : "too many") +
+                             " values for the properties in the header (expected " +
+                             std::to_string(t) + ", found " + std::to_string(tok.size()) + ")");
+    push_point(ps, c[0], c[1], c[2], cur.line());
+  }
+  return ps;
+}
+
+PointSet read_ply_binary(const Reader& r, const PlyHeader& h) {
+  PointSet ps;
+  const PlyElement& v = h.elements[h.vertex];
+  ps.dim = ply_dim(v);
+  const bool little = h.format == PlyFormat::BinaryLE;
+  const bool swap = little != (std::endian::native == std::endian::little);
+  const auto* const data = reinterpret_cast<const unsigned char*>(r.text.data());
+  const std::size_t end = r.text.size();
+  std::size_t pos = h.body_offset;
+
+  // Advances over one instance of element e, storing vertex coordinates in c; false when the
+  // data ends inside it.
+  const auto instance = [&](const PlyElement& e, double* c) {
+    for (const auto& p : e.props) {
+      if (p.list) {
+        const std::size_t cs = ply_size(p.count_type);
+        if (end - pos < cs) return false;
+        const double n = ply_load(data + pos, p.count_type, swap);
+        pos += cs;
+        if (n < 0)
+          r.fail(0, "element " + in_quotes(e.name) + ": negative list length in property " +
+                        in_quotes(p.name));
+        const std::size_t bytes = static_cast<std::size_t>(n) * ply_size(p.type);
+        if (end - pos < bytes) return false;
+        pos += bytes;
+      } else {
+        const std::size_t s = ply_size(p.type);
+        if (end - pos < s) return false;
+        if (p.axis >= 0) c[p.axis] = ply_load(data + pos, p.type, swap);
+        pos += s;
+      }
+    }
+    return true;
+  };
+
+  for (std::size_t e = 0; e < h.vertex; ++e) {
+    const PlyElement& el = h.elements[e];
+    const bool fixed =
+        std::none_of(el.props.begin(), el.props.end(), [](const auto& p) { return p.list; });
+    if (fixed) {  // skip the whole element at once
+      std::size_t stride = 0;
+      for (const auto& p : el.props) stride += ply_size(p.type);
+      if (stride != 0 && (end - pos) / stride < el.count)
+        r.fail(0, "truncated binary data in element " + in_quotes(el.name) + " (" +
+                      std::to_string(el.count) + " items) before the vertices");
+      pos += stride * el.count;
+      continue;
+    }
+    double unused[3];
+    for (std::size_t i = 0; i < el.count; ++i)
+      if (!instance(el, unused))
+        r.fail(0, "truncated binary data in element " + in_quotes(el.name) + " (item " +
+                      of_count(i, el.count) + ") before the vertices");
+  }
+
+  std::size_t min_size = 0;
+  for (const auto& p : v.props) min_size += p.list ? ply_size(p.count_type) : ply_size(p.type);
+  ps.points.reserve(std::min(v.count, (end - pos) / std::max<std::size_t>(min_size, 1)));
+  ps.lines.reserve(ps.points.capacity());
+  for (std::size_t i = 0; i < v.count; ++i) {
+    double c[3] = {0, 0, 0};
+    if (!instance(v, c))
+      r.fail(0, "truncated binary data: vertex " + of_count(i, v.count) +
+                    " is incomplete (fewer points than the header announces)");
+    for (int a = 0; a < ps.dim; ++a)
+      if (!std::isfinite(c[a]))
+        r.fail(0, "vertex " + std::to_string(i) + ": non-finite coordinate " +
+                      std::string(1, static_cast<char>('x' + a)) + " = " + std::to_string(c[a]));
+    push_point(ps, c[0], c[1], c[2], 0);
+  }
+  return ps;
+}
+
+PointSet read_ply(const Reader& r) {
+  const PlyHeader h = read_ply_header(r);
+  if (h.elements[h.vertex].count == 0)
+    throw InputError(r.file + ": no points in the file (the PLY vertex element is empty)");
+  return h.format == PlyFormat::Ascii ? read_ply_ascii(r, h) : read_ply_binary(r, h);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+std::string read_file(const std::string& path) {
+  errno = 0;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) throw IoError("cannot open " + path + ": " + std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) text.append(buf, n);
+  if (std::ferror(f.get())) throw IoError("cannot read " + path + ": " + std::strerror(errno));
+  return text;
+}
+
+}  // namespace
+
+PointSet read_points(const std::string& path) {
+  const std::string ext = lower(std::filesystem::path(path).extension().string());
+  PointSet (*parse)(const Reader&) = nullptr;
+  if (ext == ".xyz" || ext == ".txt") parse = &read_xyz;
+  else if (ext == ".csv") parse = &read_csv;
+  else if (ext == ".node") parse = &read_node;
+  else if (ext == ".ply") parse = &read_ply;
+  else
+    throw ParameterError("cannot read points from " + path + ": unknown extension " +
+                         (ext.empty() ? std::string("(none)") : in_quotes(ext)) +
+                         " (expected .xyz, .txt, .csv, .node or .ply)");
+
+  Reader r{path, read_file(path)};
+  if (std::all_of(r.text.begin(), r.text.end(), [](char c) { return is_space(c) || c == '\n'; }))
+    throw InputError(path + ": the file is empty");
+  return parse(r);
+}
+
+}  // namespace treemesh::io

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable; every tests/<module>/test_*.cpp is a suite.
+file(GLOB TREEMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+add_executable(treemesh_tests ${TREEMESH_TEST_SOURCES})
+target_link_libraries(treemesh_tests PRIVATE treemesh::treemesh GTest::gtest GTest::gtest_main
+                      treemesh_warnings)
+target_include_directories(treemesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(treemesh_tests PRIVATE
+  TREEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TREEMESH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  TREEMESH_CLI="$<TARGET_FILE:treemesh_cli>")
+add_dependencies(treemesh_tests treemesh_cli)
+gtest_discover_tests(treemesh_tests DISCOVERY_TIMEOUT 60)
+
+# A downstream project that uses find_package(treemesh) against an installed copy.
+add_test(NAME consumer_find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
