@@ -33,8 +33,8 @@ class PointReader : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("treemesh_point_reader_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() / ("treemesh_point_reader_" + std::string(info->name()) +
+                                        "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -61,7 +61,8 @@ class PointReader : public ::testing::Test {
       EXPECT_EQ(e.file(), path);
       EXPECT_EQ(e.line(), line) << msg;
       EXPECT_NE(msg.find(path + ":" + std::to_string(line) + ": "), std::string::npos) << msg;
-      for (const char* w : words) EXPECT_NE(msg.find(w), std::string::npos) << "'" << w << "' not in: " << msg;
+      for (const char* w : words)
+        EXPECT_NE(msg.find(w), std::string::npos) << "'" << w << "' not in: " << msg;
     } catch (const std::exception& e) {
       ADD_FAILURE() << "expected ParseError, got: " << e.what();
     }
@@ -70,7 +71,8 @@ class PointReader : public ::testing::Test {
   /// Expects an exception of type E that is not a ParseError; returns its message after
   /// checking that it contains every word.
   template <class E>
-  static std::string expect_error(const std::string& path, std::initializer_list<const char*> words) {
+  static std::string expect_error(const std::string& path,
+                                  std::initializer_list<const char*> words) {
     try {
       read_points(path);
       ADD_FAILURE() << "no exception for " << path;
@@ -79,7 +81,8 @@ class PointReader : public ::testing::Test {
       return e.what();
     } catch (const E& e) {
       const std::string msg = e.what();
-      for (const char* w : words) EXPECT_NE(msg.find(w), std::string::npos) << "'" << w << "' not in: " << msg;
+      for (const char* w : words)
+        EXPECT_NE(msg.find(w), std::string::npos) << "'" << w << "' not in: " << msg;
       return msg;
     } catch (const std::exception& e) {
       ADD_FAILURE() << "wrong exception type: " << e.what();
@@ -156,7 +159,8 @@ TEST_F(PointReader, XyzExtraColumnsIgnoredWhenEveryLineHasThem) {
 }
 
 TEST_F(PointReader, XyzNonNumericToken) {
-  expect_parse_error(write("bad.xyz", "1 2\n3 4\n5 abc\n"), 3, {"column 2", "'abc'", "not a number"});
+  expect_parse_error(write("bad.xyz", "1 2\n3 4\n5 abc\n"), 3,
+                     {"column 2", "'abc'", "not a number"});
 }
 
 TEST_F(PointReader, XyzTrailingGarbageInNumber) {
@@ -173,7 +177,8 @@ TEST_F(PointReader, XyzInconsistentColumns) {
 }
 
 TEST_F(PointReader, XyzMoreColumnsOnOneLine) {
-  expect_parse_error(write("mixed.xyz", "1 2 3\n1 2 3 4\n"), 2, {"inconsistent columns", "found 4"});
+  expect_parse_error(write("mixed.xyz", "1 2 3\n1 2 3 4\n"), 2,
+                     {"inconsistent columns", "found 4"});
 }
 
 TEST_F(PointReader, XyzNaN) {
@@ -181,7 +186,8 @@ TEST_F(PointReader, XyzNaN) {
 }
 
 TEST_F(PointReader, XyzInfinity) {
-  expect_parse_error(write("inf.xyz", "1 2 3\n1 2 -inf\n"), 2, {"column 3", "non-finite", "'-inf'"});
+  expect_parse_error(write("inf.xyz", "1 2 3\n1 2 -inf\n"), 2,
+                     {"column 3", "non-finite", "'-inf'"});
 }
 
 TEST_F(PointReader, XyzOverflowIsNonFinite) {
@@ -289,7 +295,8 @@ TEST_F(PointReader, CsvTooManyColumnsWithoutHeader) {
 }
 
 TEST_F(PointReader, CsvInconsistentColumns) {
-  expect_parse_error(write("c.csv", "1,2,3\n4,5\n"), 2, {"inconsistent columns", "found 2", "line 1"});
+  expect_parse_error(write("c.csv", "1,2,3\n4,5\n"), 2,
+                     {"inconsistent columns", "found 2", "line 1"});
 }
 
 TEST_F(PointReader, CsvDataLineDiffersFromHeader) {
@@ -297,7 +304,8 @@ TEST_F(PointReader, CsvDataLineDiffersFromHeader) {
 }
 
 TEST_F(PointReader, CsvNonNumericField) {
-  expect_parse_error(write("c.csv", "x;y\n1;2\n3;four\n"), 3, {"column 2", "'four'", "not a number"});
+  expect_parse_error(write("c.csv", "x;y\n1;2\n3;four\n"), 3,
+                     {"column 2", "'four'", "not a number"});
 }
 
 TEST_F(PointReader, CsvEmptyField) {
@@ -369,7 +377,8 @@ TEST_F(PointReader, NodeFewerPointsThanAnnounced) {
 }
 
 TEST_F(PointReader, NodeMorePointsThanAnnounced) {
-  expect_parse_error(write("long.node", "1 2 0 0\n1 0 0\n2 1 1\n"), 3, {"more points", "1 announced"});
+  expect_parse_error(write("long.node", "1 2 0 0\n1 0 0\n2 1 1\n"), 3,
+                     {"more points", "1 announced"});
 }
 
 TEST_F(PointReader, NodeZeroPoints) {
@@ -395,7 +404,8 @@ TEST_F(PointReader, NodeHeaderTooManyFields) {
 }
 
 TEST_F(PointReader, NodeMissingMarkerColumn) {
-  expect_parse_error(write("col.node", "2 2 0 1\n1 0 0 1\n2 1 1\n"), 3, {"expected 4 columns", "found 3"});
+  expect_parse_error(write("col.node", "2 2 0 1\n1 0 0 1\n2 1 1\n"), 3,
+                     {"expected 4 columns", "found 3"});
 }
 
 TEST_F(PointReader, NodeMissingZ) {
@@ -403,15 +413,18 @@ TEST_F(PointReader, NodeMissingZ) {
 }
 
 TEST_F(PointReader, NodeNonNumericCoordinate) {
-  expect_parse_error(write("coord.node", "1 2 0 0\n1 0 y\n"), 2, {"column 3", "'y'", "not a number"});
+  expect_parse_error(write("coord.node", "1 2 0 0\n1 0 y\n"), 2,
+                     {"column 3", "'y'", "not a number"});
 }
 
 TEST_F(PointReader, NodeNonNumericAttribute) {
-  expect_parse_error(write("attr.node", "1 2 1 0\n1 0 0 q\n"), 2, {"column 4", "'q'", "not a number"});
+  expect_parse_error(write("attr.node", "1 2 1 0\n1 0 0 q\n"), 2,
+                     {"column 4", "'q'", "not a number"});
 }
 
 TEST_F(PointReader, NodeInfinity) {
-  expect_parse_error(write("inf.node", "1 2 0 0\n1 inf 0\n"), 2, {"column 2", "non-finite", "'inf'"});
+  expect_parse_error(write("inf.node", "1 2 0 0\n1 inf 0\n"), 2,
+                     {"column 2", "non-finite", "'inf'"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -502,7 +515,8 @@ TEST_F(PointReader, PlyZeroVertices) {
 // .ply header errors
 
 TEST_F(PointReader, PlyHeaderMissingMagic) {
-  expect_parse_error(write("magic.ply", "format ascii 1.0\nend_header\n"), 1, {"bad PLY header", "'ply'"});
+  expect_parse_error(write("magic.ply", "format ascii 1.0\nend_header\n"), 1,
+                     {"bad PLY header", "'ply'"});
 }
 
 TEST_F(PointReader, PlyHeaderUnknownFormat) {
@@ -511,8 +525,8 @@ TEST_F(PointReader, PlyHeaderUnknownFormat) {
 }
 
 TEST_F(PointReader, PlyHeaderUnknownType) {
-  expect_parse_error(write("type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\n"
-                                       "end_header\n"),
+  expect_parse_error(write("type.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                       "property float128 x\nend_header\n"),
                      4, {"bad PLY header", "unknown property type", "'float128'"});
 }
 
@@ -528,8 +542,8 @@ TEST_F(PointReader, PlyHeaderPropertyBeforeElement) {
 }
 
 TEST_F(PointReader, PlyHeaderNoEndHeader) {
-  expect_parse_error(write("end.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"), 4,
-                     {"bad PLY header", "end_header"});
+  const std::string text = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n";
+  expect_parse_error(write("end.ply", text), 4, {"bad PLY header", "end_header"});
 }
 
 TEST_F(PointReader, PlyHeaderNoVertexElement) {
@@ -545,8 +559,8 @@ TEST_F(PointReader, PlyHeaderNoY) {
 }
 
 TEST_F(PointReader, PlyHeaderBadCount) {
-  expect_parse_error(write("cnt.ply", "ply\nformat ascii 1.0\nelement vertex lots\nend_header\n"), 3,
-                     {"bad PLY header", "'lots'"});
+  expect_parse_error(write("cnt.ply", "ply\nformat ascii 1.0\nelement vertex lots\nend_header\n"),
+                     3, {"bad PLY header", "'lots'"});
 }
 
 TEST_F(PointReader, PlyHeaderUnknownKeyword) {
@@ -565,8 +579,8 @@ TEST_F(PointReader, PlyHeaderListCoordinate) {
 
 /// A binary PLY: double x, y, z, a uchar, a list in the vertex element; then a face element.
 std::string binary_ply_double(bool big) {
-  std::string h = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
-                  " 1.0\n"
+  const std::string format = big ? "binary_big_endian" : "binary_little_endian";
+  std::string h = "ply\nformat " + format + " 1.0\n"
                   "comment test\n"
                   "element vertex 3\n"
                   "property double x\nproperty double y\nproperty double z\n"
@@ -577,11 +591,13 @@ std::string binary_ply_double(bool big) {
                   "property float area\n"
                   "end_header\n";
   Bytes b(big);
-  b.put(0.5).put(-1.25).put(3.0).put<std::uint8_t>(10).put<std::uint8_t>(2).put<std::int32_t>(7).put<std::int32_t>(8);
+  b.put(0.5).put(-1.25).put(3.0).put<std::uint8_t>(10);
+  b.put<std::uint8_t>(2).put<std::int32_t>(7).put<std::int32_t>(8);
   b.put(1e-3).put(2e10).put(-0.0).put<std::uint8_t>(20).put<std::uint8_t>(0);
   b.put(-7.0).put(8.0).put(9.0).put<std::uint8_t>(30).put<std::uint8_t>(1).put<std::int32_t>(-1);
   b.put<std::uint8_t>(3).put<std::int32_t>(0).put<std::int32_t>(1).put<std::int32_t>(2).put(1.5f);
-  b.put<std::uint8_t>(4).put<std::int32_t>(0).put<std::int32_t>(1).put<std::int32_t>(2).put<std::int32_t>(2).put(2.5f);
+  b.put<std::uint8_t>(4).put<std::int32_t>(0).put<std::int32_t>(1);
+  b.put<std::int32_t>(2).put<std::int32_t>(2).put(2.5f);
   return h + b.str();
 }
 
@@ -605,8 +621,8 @@ TEST_F(PointReader, PlyBinaryBigEndianDouble) {
 
 /// A binary PLY with float coordinates and a list element both before and after the vertices.
 std::string binary_ply_float(bool big, int vertices_written) {
-  std::string h = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
-                  " 1.0\n"
+  const std::string format = big ? "binary_big_endian" : "binary_little_endian";
+  std::string h = "ply\nformat " + format + " 1.0\n"
                   "element edge 2\n"
                   "property list ushort uint pair\n"
                   "element vertex 3\n"
@@ -664,7 +680,9 @@ TEST_F(PointReader, PlyBinaryIntegerTypes2D) {
 }
 
 TEST_F(PointReader, PlyBinaryTruncatedInVertices) {
-  const auto p = write("trunc.ply", binary_ply_float(true, 3).substr(0, binary_ply_float(true, 3).size() - 20));
+  std::string s = binary_ply_float(true, 3);
+  s.resize(s.size() - 20);  // the face and part of vertex 2
+  const auto p = write("trunc.ply", s);
   expect_parse_error(p, 0, {"truncated", "vertex 2 of 3"});
 }
 
@@ -682,9 +700,11 @@ TEST_F(PointReader, PlyBinaryTruncatedBeforeVertices) {
 }
 
 TEST_F(PointReader, PlyBinaryTruncatedFixedElementBeforeVertices) {
-  const std::string h = "ply\nformat binary_little_endian 1.0\nelement camera 2\nproperty double f\n"
+  const std::string h = "ply\nformat binary_little_endian 1.0\n"
+                        "element camera 2\nproperty double f\n"
                         "element vertex 1\nproperty float x\nproperty float y\nend_header\n";
-  expect_parse_error(write("cam.ply", h + Bytes(false).put(1.0).str()), 0, {"truncated", "'camera'"});
+  expect_parse_error(write("cam.ply", h + Bytes(false).put(1.0).str()), 0,
+                     {"truncated", "'camera'"});
 }
 
 TEST_F(PointReader, PlyBinaryNaN) {
@@ -696,7 +716,8 @@ TEST_F(PointReader, PlyBinaryNaN) {
 }
 
 TEST_F(PointReader, PlyBinaryInfinity) {
-  const std::string h = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty double x\n"
+  const std::string h = "ply\nformat binary_little_endian 1.0\n"
+                        "element vertex 1\nproperty double x\n"
                         "property double y\nproperty double z\nend_header\n";
   Bytes b(false);
   b.put(1.0).put(2.0).put(-std::numeric_limits<double>::infinity());
