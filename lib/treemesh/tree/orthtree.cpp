@@ -14,6 +14,7 @@
 #include "treemesh/tree/orthtree.h"
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <limits>
@@ -136,19 +137,26 @@ Orthtree<Dim> Orthtree<Dim>::build(std::span<const Point> points, const Orthtree
   if (points.empty()) throw InputError("empty point set: there is nothing to build a tree of");
   Box<Dim> bbox{points[0], points[0]};
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!is_finite<Dim>(points[i]))
+    bool finite = true;
+    for (int a = 0; a < Dim; ++a) {
+      const double x = points[i][a];
+      finite = finite && std::isfinite(x);
+      bbox.lo[a] = std::min(bbox.lo[a], x);
+      bbox.hi[a] = std::max(bbox.hi[a], x);
+    }
+    if (!finite)
       throw InputError("point " + std::to_string(i) + " (0-based) has a non-finite coordinate " +
                        to_string<Dim>(points[i]));
-    for (int a = 0; a < Dim; ++a) {
-      bbox.lo[a] = std::min(bbox.lo[a], points[i][a]);
-      bbox.hi[a] = std::max(bbox.hi[a], points[i][a]);
-    }
   }
   if (points.size() >= 2 && bbox.lo == bbox.hi)
     throw InputError("all " + std::to_string(points.size()) + " points are identical at " +
                      to_string<Dim>(bbox.lo) + ": their bounding box is a single point");
+  if (points.size() >= kNoPoint) throw InputError("too many points (at most 2^32 - 2)");
   auto [o, s] = root_cube_for(bbox);
-  return build(points, o, s, params);
+  Orthtree t;
+  t.init_root(o, s, params);
+  t.build_points(points);  // every point is finite and inside the cube: checked above
+  return t;
 }
 
 template <int Dim>
@@ -178,8 +186,9 @@ Orthtree<Dim> Orthtree<Dim>::build(std::span<const Point> points, const Point& o
 }
 
 template <int Dim>
-std::uint64_t Orthtree<Dim>::sub_index(double x, double lo, double h, std::uint64_t n) {
-  double t = std::ceil((x - lo) / h) - 1.0;  // on a plane j -> j - 1 (the low side)
+std::uint64_t Orthtree<Dim>::sub_index(double x, double lo, double h, double inv_h,
+                                       std::uint64_t n) {
+  double t = std::ceil((x - lo) * inv_h) - 1.0;  // on a plane j -> j - 1 (the low side)
   std::int64_t i = t < 0 ? 0 : static_cast<std::int64_t>(t);
   if (i >= static_cast<std::int64_t>(n)) i = static_cast<std::int64_t>(n) - 1;
   // The subtraction may round x onto a plane; one exact comparison on each side repairs it.
@@ -203,6 +212,7 @@ struct OrthtreeBuilder {
     std::uint64_t placed = 0, next_report = 0;
     static constexpr int kLevelsPerPass = Dim == 2 ? 4 : 3;
     static constexpr std::size_t kMultiLevelMin = 2048;  // smaller cells: one level per pass
+    using Offsets = std::array<std::uint32_t, (std::size_t(1) << (kLevelsPerPass * Dim)) + 1>;
 
     void make_leaf(NodeId n, int which, std::size_t begin, std::size_t count) {
       auto& nd = t.nodes_[n];
@@ -234,32 +244,161 @@ struct OrthtreeBuilder {
       const std::size_t nb = std::size_t(1) << (levels * Dim);
       const std::uint64_t per_axis = std::uint64_t(1) << levels;
       const double h = t.side(level + levels);
+      const double inv_h = 1.0 / h;  // exact: h is a power of two
       typename Tree::Point lo;
       for (int a = 0; a < Dim; ++a)
         lo[a] = t.origin_[a] + static_cast<double>(t.nodes_[n].coord[a]) * t.side(level);
       static constexpr SpreadTable<Dim> spread;
-      std::vector<std::size_t> offset(nb + 1, 0);
+      Offsets offset;
+      std::fill(offset.begin(), offset.begin() + nb + 1, 0u);
       const Item* src = buf[which].data() + begin;
       std::uint16_t* bk = bucket.data() + begin;
       for (std::size_t i = 0; i < count; ++i) {
         std::uint32_t code = 0;
         for (int a = 0; a < Dim; ++a)
-          code |= spread.t[Tree::sub_index(src[i].p[a], lo[a], h, per_axis)] << a;
+          code |= spread.t[Tree::sub_index(src[i].p[a], lo[a], h, inv_h, per_axis)] << a;
         bk[i] = static_cast<std::uint16_t>(code);
         ++offset[code + 1];
       }
       for (std::size_t b = 0; b < nb; ++b) offset[b + 1] += offset[b];
       Item* dst = buf[1 - which].data() + begin;
       {
-        std::vector<std::size_t> pos(offset.begin(), offset.end() - 1);
+        Offsets pos;
+        std::copy(offset.begin(), offset.begin() + nb, pos.begin());
         for (std::size_t i = 0; i < count; ++i) dst[pos[bk[i]]++] = src[i];
       }
       emit(n, 1 - which, begin, offset, 0, nb, levels);
     }
 
     // Creates the part of the L-level subtree below node m that covers buckets [b0, b1).
-    void emit(NodeId m, int which, std::size_t begin, const std::vector<std::size_t>& offset,
+    void emit(NodeId m, int which, std::size_t begin, const Offsets& offset,
               std::size_t b0, std::size_t b1, int levels_left) {
+      const std::size_t count = offset[b1] - offset[b0];
+      if (levels_left == 0) {
+        build(m, which, begin + offset[b0], count);
+        return;
+      }
+      t.nodes_[m].count = static_cast<std::uint32_t>(count);
+      if (count <= t.params_.capacity || t.nodes_[m].level >= t.params_.max_depth) {
+        make_leaf(m, which, begin + offset[b0], count);
+        return;
+      }
+      const NodeId c = t.alloc_children(m);
+      const std::size_t stride = (b1 - b0) / Tree::kChildren;
+      for (int s = 0; s < Tree::kChildren; ++s)
+        emit(c + s, which, begin, offset, b0 + s * stride, b0 + (s + 1) * stride, levels_left - 1);
+    }
+  };
+
+  /// The fast path: every point is quantised once, exactly, to its cell at level Q (the deepest
+  /// level a 64-bit Morton key holds: 31 in 2D, 21 in 3D); the cell of any level l <= Q is then
+  /// the key's top Dim * l bits (level-Q cells nest in level-l cells, so the tie rule carries
+  /// over). The radix passes move 16-byte (key, id) pairs instead of points. Subtrees that need
+  /// to go below level Q continue in Run (double comparisons against the planes).
+  template <int Dim>
+  struct KeyRun {
+    using Tree = Orthtree<Dim>;
+    using Item = typename Tree::Item;
+    struct Key {
+      std::uint64_t key;
+      PointId id;
+    };
+    static constexpr int kQ = Dim == 2 ? 31 : 21;
+    static constexpr int kLevelsPerPass = Dim == 2 ? 4 : 3;
+    static constexpr std::size_t kMultiLevelMin = 2048;
+    using Offsets = std::array<std::uint32_t, (std::size_t(1) << (kLevelsPerPass * Dim)) + 1>;
+    Tree& t;
+    int q;  // quantisation level: min(kQ, max_depth)
+    std::vector<Key> buf[2];
+    std::uint64_t placed = 0, next_report = 0;
+
+    // Bit b of v goes to bit b * Dim (a byte at a time).
+    static std::uint64_t spread(std::uint64_t v) {
+      static constexpr auto table = [] {
+        std::array<std::uint64_t, 256> tb{};
+        for (std::uint64_t x = 0; x < 256; ++x)
+          for (int b = 0; b < 8; ++b) tb[x] |= ((x >> b) & 1) << (b * Dim);
+        return tb;
+      }();
+      std::uint64_t r = 0;
+      for (int byte = 0; byte * 8 < kQ; ++byte)
+        r |= table[(v >> (8 * byte)) & 0xff] << (8 * byte * Dim);
+      return r;
+    }
+
+    void quantise(std::span<const typename Tree::Point> points) {
+      const std::size_t n = points.size();
+      const double h = t.side(q);
+      const double inv_h = 1.0 / h;
+      const std::uint64_t cells = std::uint64_t(1) << q;
+      buf[0].resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::uint64_t key = 0;
+        for (int a = 0; a < Dim; ++a)
+          key |= spread(Tree::sub_index(points[i][a], t.origin_[a], h, inv_h, cells)) << a;
+        buf[0][i] = Key{key, static_cast<PointId>(i)};
+      }
+    }
+
+    void make_leaf(NodeId n, int which, std::size_t begin, std::size_t count) {
+      auto& nd = t.nodes_[n];
+      nd.count = static_cast<std::uint32_t>(count);
+      const Key* k = buf[which].data() + begin;
+      nd.first_point = count ? k[0].id : kNoPoint;
+      for (std::size_t i = 0; i < count; ++i) {
+        t.leaf_of_[k[i].id] = n;
+        t.next_[k[i].id] = i + 1 < count ? k[i + 1].id : kNoPoint;
+      }
+      placed += count;
+      if (t.params_.progress && placed >= next_report) {
+        t.params_.progress({"tree", placed, t.points_.size()});
+        next_report = placed + (1u << 20);
+      }
+    }
+
+    void build(NodeId n, int which, std::size_t begin, std::size_t count) {
+      const int level = t.nodes_[n].level;
+      t.nodes_[n].count = static_cast<std::uint32_t>(count);
+      if (count <= t.params_.capacity || level >= t.params_.max_depth) {
+        make_leaf(n, which, begin, count);
+        return;
+      }
+      if (level >= q) {  // deeper than the keys reach: continue with coordinates
+        Run<Dim> deep{t, {}, {}, placed, next_report};
+        deep.buf[0].resize(count);
+        deep.buf[1].resize(count);
+        deep.bucket.resize(count);
+        for (std::size_t i = 0; i < count; ++i) {
+          const PointId id = buf[which][begin + i].id;
+          deep.buf[0][i] = Item{t.points_[id], id};
+        }
+        deep.build(n, 0, 0, count);
+        placed = deep.placed;
+        next_report = deep.next_report;
+        return;
+      }
+      const int levels =
+          count >= kMultiLevelMin ? std::min({kLevelsPerPass, t.params_.max_depth - level, q - level})
+                                  : 1;
+      const std::size_t nb = std::size_t(1) << (levels * Dim);
+      const int shift = Dim * (q - level - levels);
+      const std::uint64_t mask = nb - 1;
+      Offsets offset;
+      std::fill(offset.begin(), offset.begin() + nb + 1, 0u);
+      const Key* src = buf[which].data() + begin;
+      for (std::size_t i = 0; i < count; ++i) ++offset[((src[i].key >> shift) & mask) + 1];
+      for (std::size_t b = 0; b < nb; ++b) offset[b + 1] += offset[b];
+      Key* dst = buf[1 - which].data() + begin;
+      {
+        Offsets pos;
+        std::copy(offset.begin(), offset.begin() + nb, pos.begin());
+        for (std::size_t i = 0; i < count; ++i) dst[pos[(src[i].key >> shift) & mask]++] = src[i];
+      }
+      emit(n, 1 - which, begin, offset, 0, nb, levels);
+    }
+
+    void emit(NodeId m, int which, std::size_t begin, const Offsets& offset, std::size_t b0,
+              std::size_t b1, int levels_left) {
       const std::size_t count = offset[b1] - offset[b0];
       if (levels_left == 0) {
         build(m, which, begin + offset[b0], count);
@@ -285,13 +424,11 @@ void Orthtree<Dim>::build_points(std::span<const Point> points) {
   next_.assign(n, kNoPoint);
   leaf_of_.assign(n, kNoNode);
   size_ = n;
-  OrthtreeBuilder::Run<Dim> run{*this, {}, {}, 0, 0};
-  run.buf[0].resize(n);
-  for (std::size_t i = 0; i < n; ++i) run.buf[0][i] = Item{points[i], static_cast<PointId>(i)};
-  if (n > params_.capacity && params_.max_depth > 0) {
-    run.buf[1].resize(n);
-    run.bucket.resize(n);
-  }
+  // Reserve about what uniform data needs (2.5 nodes per bucket of k), capped.
+  nodes_.reserve(std::min<std::size_t>(std::size_t(1) << 31, 1 + n / params_.capacity * 5 / 2));
+  OrthtreeBuilder::KeyRun<Dim> run{*this, std::min(params_.max_depth, OrthtreeBuilder::KeyRun<Dim>::kQ), {}, 0, 0};
+  run.quantise(points);
+  if (n > params_.capacity && params_.max_depth > 0) run.buf[1].resize(n);
   run.build(0, 0, 0, n);
   if (params_.progress) params_.progress({"tree", n, n});
 }

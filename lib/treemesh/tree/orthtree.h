@@ -194,7 +194,7 @@ class Orthtree {
   void merge(NodeId n);
   /// Index along axis a of the sub-cell (of 2^levels per axis) of cell (lo, h = sub side) that
   /// holds x under the tie rule; exact.
-  static std::uint64_t sub_index(double x, double lo, double h, std::uint64_t n);
+  static std::uint64_t sub_index(double x, double lo, double h, double inv_h, std::uint64_t n);
 
   Point origin_{};
   double side_ = 0;
