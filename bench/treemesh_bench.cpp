@@ -14,8 +14,10 @@
 //            peer: "CGAL Orthtree refine": the CGAL::Octree constructor (bounding box, root) plus
 //            refine(32, capacity). CGAL partitions the caller's point vector in place, so each
 //            repeat gets a fresh copy of the points, made before the clock starts.
-//   balance  ours: treemesh::tree::balance(tree, {BalanceKind::face}) on a tree built (untimed)
-//            as in `tree`; "ours_octants_per_s" = leaves after balancing / ours_s.
+//   balance  ours: treemesh::tree::balance(tree, {BalanceKind::face}) (default algorithm: ripple)
+//            on a tree built (untimed) as in `tree`; "ours_octants_per_s" = leaves after
+//            balancing / ours_s; "ours_worklist_s" is the lecture's worklist algorithm on the
+//            same tree (same result).
 //            peer: "CGAL Orthtree grade": grade() (2:1 across faces, the same definition) on a
 //            tree freshly constructed and refined (untimed) for each repeat.
 //   Every time is the best of R repeats (default 3, 1 with --quick), taken with
@@ -395,6 +397,18 @@ int run_balance(const Options& opt) {
       }
     }
 
+    // The lecture's worklist algorithm, for comparison (same result, see balance.h).
+    double worklist_s = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < repeats; ++r) {
+      Octree t = Octree::build(pts, tree_params(c.capacity));
+      treemesh::tree::BalanceParams bp;
+      bp.kind = treemesh::tree::BalanceKind::face;
+      bp.algorithm = treemesh::tree::BalanceAlgorithm::worklist;
+      Stopwatch sw;
+      treemesh::tree::balance(t, bp);
+      worklist_s = std::min(worklist_s, sw.seconds());
+    }
+
     double peer_s = std::numeric_limits<double>::infinity();
     Counts peer, peer_before;
     for (int r = 0; r < repeats; ++r) {
@@ -422,6 +436,8 @@ int run_balance(const Options& opt) {
         .integer("ours_depth", ours.depth)
         .integer("peer_depth", peer.depth)
         .integer("ours_splits", ours_splits)
+        .num("ours_worklist_s", worklist_s)
+        .num("worklist_ratio", peer_s / worklist_s)
         .num("ours_octants_per_s", static_cast<double>(ours.leaves) / ours_s)
         .num("peer_octants_per_s", static_cast<double>(peer.leaves) / peer_s)
         .boolean("trees_match", ours == peer && ours_before == peer_before)

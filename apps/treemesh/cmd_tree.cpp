@@ -51,7 +51,7 @@ int run_tree(const TreeOptions& o, const io::PointSet& ps, double read_s) {
   if (balanced) {
     kind = tree::parse_balance_kind(o.balance);
     Stopwatch sw;
-    bs = tree::balance(t, {kind, progress.callback()});
+    bs = tree::balance(t, {.kind = kind, .progress = progress.callback()});
     balance_s = sw.seconds();
     progress.done();
   }

@@ -62,6 +62,29 @@ TYPED_TEST(BalanceTest, balanced_valid_idempotent_and_within_the_node_bound) {
               kSplitsPerNode<D>);
 }
 
+template <int D>
+std::vector<std::pair<int, typename Orthtree<D>::Coord>> leaf_cells(const Orthtree<D>& t) {
+  std::vector<std::pair<int, typename Orthtree<D>::Coord>> out;
+  t.for_each_leaf([&](NodeId n) { out.emplace_back(t.node(n).level, t.node(n).coord); });
+  return out;
+}
+
+TYPED_TEST(BalanceTest, ripple_and_the_lecture_worklist_give_the_same_tree) {
+  constexpr int D = TypeParam::value;
+  for (const auto& pts : inputs<D>(D == 2 ? 2000 : 1000)) {
+    for (BalanceKind kind : kKinds) {
+      auto a = Orthtree<D>::build(pts, {.capacity = 2});
+      auto b = a;
+      const auto sa = balance(a, {kind, BalanceAlgorithm::ripple});
+      const auto sb = balance(b, {kind, BalanceAlgorithm::worklist});
+      EXPECT_EQ(sa.splits, sb.splits);
+      EXPECT_EQ(leaf_cells(a), leaf_cells(b));
+      EXPECT_TRUE(is_balanced(b, kind)) << is_balanced(b, kind).message;
+      EXPECT_TRUE(is_valid(b)) << is_valid(b).message;
+    }
+  }
+}
+
 TYPED_TEST(BalanceTest, validator_agrees_with_brute_force_over_leaf_pairs) {
   constexpr int D = TypeParam::value;
   std::size_t unbalanced_seen = 0;

@@ -9,6 +9,14 @@
 /// pushes the children, and pushes every neighbour of v that is a leaf larger than v (it now
 /// touches cells two levels smaller).
 ///
+/// A second algorithm gives the same tree faster (`BalanceAlgorithm::ripple`, the default): the
+/// tree is balanced iff every internal node P has all its constrained neighbour cells present as
+/// nodes of P's level (a leaf adjacent to P's children is then at most one level larger than
+/// them). Internal nodes are visited level by level, deepest first; a neighbour region that lies
+/// inside a larger leaf gets that leaf split down to P's level. Every split is forced, so both
+/// algorithms produce the unique coarsest balanced refinement (tested), but ripple looks at the
+/// internal nodes only (1/2^Dim of the tree) and never re-examines a cell.
+///
 /// Bounds (docs/tree.md): the balanced tree of a tree with m nodes results from at most
 /// (3^Dim - 1) m splits (the lecture's charging argument: a split is charged to one of the
 /// 3^Dim - 1 surrounding old cells of the same size; 8 in 2D, 26 in 3D), so it has at most
@@ -22,9 +30,16 @@
 
 namespace treemesh::tree {
 
+enum class BalanceAlgorithm {
+  worklist,  ///< the lecture's BalanceQuadtree
+  ripple,    ///< level by level over internal nodes (same result, faster)
+};
+
 struct BalanceParams {
   /// Which contacts are constrained. Default `face` (the lecture's definition).
   BalanceKind kind = BalanceKind::face;
+  /// Default `ripple`; `worklist` is the lecture's algorithm verbatim.
+  BalanceAlgorithm algorithm = BalanceAlgorithm::ripple;
   /// Optional progress callback (stage "balance"; total unknown).
   ProgressFn progress;
 };
