@@ -43,6 +43,8 @@
 //
 // Adding a subcommand: write `int run_xxx(const Options&)` and add it to kSubcommands.
 
+#include <malloc.h>
+
 #include <CGAL/Octree.h>
 #include <CGAL/Simple_cartesian.h>
 
@@ -472,6 +474,12 @@ void print_usage(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Both peers run in this process with the same allocator. glibc serves blocks above 32 MiB
+  // with mmap and unmaps them on free, so each repeat of ours (big arrays) would pay first-touch
+  // page faults again while CGAL (many small node allocations) reuses its heap. Keep freed
+  // memory in the heap for both, so that the repeats measure the algorithms, not the kernel.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, -1);
   const std::span<char* const> args(argv, static_cast<std::size_t>(argc));
   if (args.size() >= 2 && (std::string_view(args[1]) == "--help" ||
                            std::string_view(args[1]) == "-h")) {

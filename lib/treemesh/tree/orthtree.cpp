@@ -126,7 +126,8 @@ void Orthtree<Dim>::init_root(const Point& origin, double side, const OrthtreePa
   origin_ = origin;
   side_ = side;
   params_ = params;
-  nodes_.assign(1, Node{});
+  nodes_.clear();
+  nodes_.append(1, Node{});
   free_blocks_.clear();
 }
 
@@ -220,8 +221,8 @@ struct OrthtreeBuilder {
       nd.first_point = count ? buf[which][begin].id : kNoPoint;
       for (std::size_t i = 0; i < count; ++i) {
         PointId id = buf[which][begin + i].id;
-        t.leaf_of_[id] = n;
-        t.next_[id] = i + 1 < count ? buf[which][begin + i + 1].id : kNoPoint;
+        t.link_[id].leaf = n;
+        t.link_[id].next = i + 1 < count ? buf[which][begin + i + 1].id : kNoPoint;
       }
       placed += count;
       if (t.params_.progress && placed >= next_report) {
@@ -346,8 +347,7 @@ struct OrthtreeBuilder {
       const Key* k = buf[which].data() + begin;
       nd.first_point = count ? k[0].id : kNoPoint;
       for (std::size_t i = 0; i < count; ++i) {
-        t.leaf_of_[k[i].id] = n;
-        t.next_[k[i].id] = i + 1 < count ? k[i + 1].id : kNoPoint;
+        t.link_[k[i].id] = {i + 1 < count ? k[i + 1].id : kNoPoint, n};
       }
       placed += count;
       if (t.params_.progress && placed >= next_report) {
@@ -421,11 +421,8 @@ template <int Dim>
 void Orthtree<Dim>::build_points(std::span<const Point> points) {
   const std::size_t n = points.size();
   points_.assign(points.begin(), points.end());
-  next_.assign(n, kNoPoint);
-  leaf_of_.assign(n, kNoNode);
+  link_.assign(n, Link{});
   size_ = n;
-  // Reserve about what uniform data needs (2.5 nodes per bucket of k), capped.
-  nodes_.reserve(std::min<std::size_t>(std::size_t(1) << 31, 1 + n / params_.capacity * 5 / 2));
   OrthtreeBuilder::KeyRun<Dim> run{*this, std::min(params_.max_depth, OrthtreeBuilder::KeyRun<Dim>::kQ), {}, 0, 0};
   run.quantise(points);
   if (n > params_.capacity && params_.max_depth > 0) run.buf[1].resize(n);
@@ -507,7 +504,7 @@ NodeId Orthtree<Dim>::alloc_children(NodeId parent) {
   } else {
     if (nodes_.size() + kChildren >= kNoNode) throw Error("orthtree node storage exhausted");
     b = static_cast<NodeId>(nodes_.size());
-    nodes_.resize(nodes_.size() + kChildren);
+    nodes_.append(kChildren, Node{});
   }
   const Node p = nodes_[parent];
   for (int s = 0; s < kChildren; ++s) {
@@ -537,17 +534,17 @@ NodeId Orthtree<Dim>::split(NodeId n) {
   PointId tail[kChildren];
   std::fill(std::begin(tail), std::end(tail), kNoPoint);
   for (PointId i = head; i != kNoPoint;) {
-    const PointId next = next_[i];
+    const PointId next = link_[i].next;
     const int s = child_slot(n, points_[i]);
     Node& ch = nodes_[c + s];
-    next_[i] = kNoPoint;
+    link_[i].next = kNoPoint;
     if (tail[s] == kNoPoint)
       ch.first_point = i;
     else
-      next_[tail[s]] = i;
+      link_[tail[s]].next = i;
     tail[s] = i;
     ++ch.count;
-    leaf_of_[i] = c + s;
+    link_[i].leaf = c + s;
     i = next;
   }
   nodes_[n].first_point = kNoPoint;
@@ -567,15 +564,14 @@ PointId Orthtree<Dim>::insert(const Point& p) {
   const PointId id = static_cast<PointId>(points_.size());
   NodeId leaf = locate(p);
   points_.push_back(p);
-  next_.push_back(nodes_[leaf].first_point);
-  leaf_of_.push_back(leaf);
+  link_.push_back({nodes_[leaf].first_point, leaf});
   nodes_[leaf].first_point = id;
   ++size_;
   for (NodeId m = leaf; m != kNoNode; m = nodes_[m].parent) ++nodes_[m].count;
   // At most one child can overflow after a split: the one that received all k + 1 points.
   while (nodes_[leaf].count > params_.capacity && nodes_[leaf].level < params_.max_depth) {
     split(leaf);
-    leaf = leaf_of_[id];
+    leaf = link_[id].leaf;
   }
   return id;
 }
@@ -587,10 +583,10 @@ void Orthtree<Dim>::merge(NodeId n) {
   for (int s = kChildren - 1; s >= 0; --s) {
     PointId i = nodes_[c + s].first_point;
     while (i != kNoPoint) {
-      const PointId next = next_[i];
-      next_[i] = head;
+      const PointId next = link_[i].next;
+      link_[i].next = head;
       head = i;
-      leaf_of_[i] = n;
+      link_[i].leaf = n;
       i = next;
     }
   }
@@ -603,12 +599,12 @@ void Orthtree<Dim>::remove(PointId i) {
   if (!is_live(i))
     throw InputError("cannot remove point " + std::to_string(i) +
                      ": no such point (never inserted or already removed)");
-  const NodeId leaf = leaf_of_[i];
+  const NodeId leaf = link_[i].leaf;
   PointId* link = &nodes_[leaf].first_point;
-  while (*link != i) link = &next_[*link];
-  *link = next_[i];
-  next_[i] = kNoPoint;
-  leaf_of_[i] = kNoNode;
+  while (*link != i) link = &link_[*link].next;
+  *link = link_[i].next;
+  link_[i].next = kNoPoint;
+  link_[i].leaf = kNoNode;
   --size_;
   for (NodeId m = leaf; m != kNoNode; m = nodes_[m].parent) --nodes_[m].count;
   for (NodeId m = nodes_[leaf].parent; m != kNoNode; m = nodes_[m].parent) {

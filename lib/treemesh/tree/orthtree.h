@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "treemesh/core/progress.h"
+#include "treemesh/core/segmented_vector.h"
 #include "treemesh/core/vec.h"
 
 namespace treemesh::tree {
@@ -159,15 +160,15 @@ class Orthtree {
   /// Number of point ids ever issued (live or removed).
   std::size_t point_id_count() const { return points_.size(); }
   const Point& point(PointId i) const { return points_[i]; }
-  bool is_live(PointId i) const { return i < points_.size() && leaf_of_[i] != kNoNode; }
+  bool is_live(PointId i) const { return i < points_.size() && link_[i].leaf != kNoNode; }
   /// The leaf holding point i (kNoNode when removed).
-  NodeId leaf_of(PointId i) const { return leaf_of_[i]; }
+  NodeId leaf_of(PointId i) const { return link_[i].leaf; }
   /// Next point in the same leaf's list, or kNoPoint.
-  PointId next_point(PointId i) const { return next_[i]; }
+  PointId next_point(PointId i) const { return link_[i].next; }
   /// Calls f(PointId) for each point of leaf n.
   template <class F>
   void for_each_point(NodeId n, F&& f) const {
-    for (PointId i = nodes_[n].first_point; i != kNoPoint; i = next_[i]) f(i);
+    for (PointId i = nodes_[n].first_point; i != kNoPoint; i = link_[i].next) f(i);
   }
 
   // ---- dynamic updates (the lecture: changes stay local) ---------------------------------
@@ -199,11 +200,16 @@ class Orthtree {
   Point origin_{};
   double side_ = 0;
   OrthtreeParams params_{};
-  std::vector<Node> nodes_;
+  SegmentedVector<Node> nodes_;
   std::vector<NodeId> free_blocks_;
   std::vector<Point> points_;
-  std::vector<PointId> next_;
-  std::vector<NodeId> leaf_of_;
+  /// Per point id: the next point of the same leaf, and the leaf (kNoNode once removed). One
+  /// array, so that placing a point touches one cache line.
+  struct Link {
+    PointId next = kNoPoint;
+    NodeId leaf = kNoNode;
+  };
+  std::vector<Link> link_;
   std::size_t size_ = 0;
 
   friend struct OrthtreeBuilder;
