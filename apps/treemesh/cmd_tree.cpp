@@ -67,7 +67,8 @@ int run_tree(const TreeOptions& o, const io::PointSet& ps, double read_s) {
 
   Stopwatch sw_write;
   const std::string points_out = o.no_points ? std::string() : io::points_path_for(o.output);
-  if (valid.ok && bal.ok) io::write_tree_vtu(t, o.output, points_out);
+  if (valid.ok && bal.ok) io::write_tree_vtu(t, o.output, points_out, progress.callback());
+  progress.done();
   const double write_s = sw_write.seconds();
 
   const std::size_t leaves = t.leaf_count();

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "treemesh/core/progress.h"
 #include "treemesh/tree/orthtree.h"
 
 namespace treemesh::io {
@@ -17,8 +18,9 @@ std::string points_path_for(const std::string& tree_path);
 
 /// Writes the leaves to `tree_path` and the points to `points_path` (skipped when empty).
 /// @throws IoError when a file cannot be written.
+/// `progress` (optional) gets stage "write" with leaves done / total.
 template <int Dim>
 void write_tree_vtu(const tree::Orthtree<Dim>& t, const std::string& tree_path,
-                    const std::string& points_path);
+                    const std::string& points_path, const ProgressFn& progress = {});
 
 }  // namespace treemesh::io

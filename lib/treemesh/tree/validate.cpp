@@ -91,57 +91,50 @@ template <int Dim>
 Validation is_balanced(const Orthtree<Dim>& t, BalanceKind kind) {
   using Tree = Orthtree<Dim>;
   if (t.root() == kNoNode) return fail("the tree has no root");
-  const int depth = t.depth();
   const auto dirs = directions<Dim>(kind);
-  // Does a node exist at `level` with integer coordinates `c`? Looked up from the root.
-  auto exists = [&](int level, const typename Tree::Coord& c) {
+  // The node at `level` with integer coordinates `c`, looked up from the root; kNoNode when a
+  // leaf above that level covers the cell.
+  auto find = [&](int level, const typename Tree::Coord& c) {
     NodeId m = t.root();
     for (int j = 0; j < level; ++j) {
-      if (t.is_leaf(m)) return false;
+      if (t.is_leaf(m)) return kNoNode;
       int slot = 0;
       for (int a = 0; a < Dim; ++a) slot |= int((c[a] >> (level - 1 - j)) & 1) << a;
       m = t.child(m, slot);
     }
-    return true;
+    return m;
   };
   Validation result;
   t.for_each_leaf([&](NodeId n) {
     if (!result.ok) return;
-    const int l = t.node(n).level;
-    const int L = l + 2;
-    if (L > depth) return;
-    const std::uint64_t cells = std::uint64_t(1) << L;
+    const auto& nd = t.node(n);
+    const int l = nd.level;
+    const std::uint64_t cells = std::uint64_t(1) << l;
     for (const auto& d : dirs) {
-      // Candidate indices per axis of the level-(l+2) cells adjacent to n in direction d.
-      std::array<std::vector<std::uint64_t>, Dim> idx;
+      typename Tree::Coord r;
       bool outside = false;
+      int mask = 0, want = 0;
       for (int a = 0; a < Dim; ++a) {
-        const std::uint64_t base = 4 * t.node(n).coord[a];
-        if (d[a] > 0) {
-          if (base + 4 < cells) idx[a] = {base + 4}; else outside = true;
-        } else if (d[a] < 0) {
-          if (base > 0) idx[a] = {base - 1}; else outside = true;
-        } else {
-          idx[a] = {base, base + 1, base + 2, base + 3};
-        }
+        if (d[a] != 0) mask |= 1 << a;
+        if (d[a] < 0) want |= 1 << a;
+        if ((d[a] < 0 && nd.coord[a] == 0) || (d[a] > 0 && nd.coord[a] + 1 >= cells))
+          outside = true;
+        r[a] = nd.coord[a] + static_cast<std::uint64_t>(static_cast<std::int64_t>(d[a]));
       }
       if (outside) continue;
-      std::array<std::size_t, Dim> it{};
-      for (;;) {
-        typename Tree::Coord c;
-        for (int a = 0; a < Dim; ++a) c[a] = idx[a][it[a]];
-        if (exists(L, c)) {
-          std::ostringstream s;
-          s << "not " << to_string(kind) << "-balanced: leaf " << describe(t, n)
-            << " touches cells of level >= " << L << " in direction (";
-          for (int a = 0; a < Dim; ++a) s << (a ? "," : "") << int(d[a]);
-          s << ")";
-          result = fail(s.str());
-          return;
-        }
-        int a = 0;
-        while (a < Dim && ++it[a] == idx[a].size()) it[a++] = 0;
-        if (a == Dim) break;
+      // The same-size cell across d; its children on n's side must be leaves, i.e. no cell two
+      // levels smaller than n touches it.
+      const NodeId m = find(l, r);
+      if (m == kNoNode || t.is_leaf(m)) continue;
+      for (int s = 0; s < Tree::kChildren; ++s) {
+        if ((s & mask) != want || t.is_leaf(t.child(m, s))) continue;
+        std::ostringstream msg;
+        msg << "not " << to_string(kind) << "-balanced: leaf " << describe(t, n)
+            << " touches cells of level >= " << l + 2 << " in direction (";
+        for (int a = 0; a < Dim; ++a) msg << (a ? "," : "") << int(d[a]);
+        msg << ")";
+        result = fail(msg.str());
+        return;
       }
     }
   });

@@ -25,9 +25,9 @@ template <int Dim>
 Validation is_valid(const Orthtree<Dim>& t);
 
 /// Checks 2:1 balance of the given kind without the neighbour-finding code: for each leaf A at
-/// level l and each constrained direction, every cell of level l + 2 adjacent to A in that
-/// direction is looked up from the root by its integer coordinates; if such a cell exists as a
-/// node, a leaf at least two levels deeper than A touches A. O(leaves * 4^(Dim-1) * depth).
+/// level l and each constrained direction, the same-size cell across that direction is looked up
+/// from the root by its integer coordinates; if it is an internal node with an internal child on
+/// A's side, cells of level l + 2 touch A. O(leaves * directions * depth).
 template <int Dim>
 Validation is_balanced(const Orthtree<Dim>& t, BalanceKind kind);
 
