@@ -9,6 +9,16 @@ add_library(treemesh SHARED
   treemesh/io/atomic_file.cpp
   treemesh/io/point_reader.cpp
   treemesh/io/vtu_tree_writer.cpp
+  treemesh/io/poly_reader.cpp
+  treemesh/io/mesh_writer.cpp
+  treemesh/mesh/pslg_build.cpp
+  treemesh/mesh/pslg_check.cpp
+  treemesh/mesh/input_domain.cpp
+  treemesh/mesh/feature_refine.cpp
+  treemesh/mesh/quad_templates.cpp
+  treemesh/mesh/mesh2d.cpp
+  treemesh/mesh/quality.cpp
+  treemesh/mesh/conformity.cpp
 )
 add_library(treemesh::treemesh ALIAS treemesh)
 target_compile_features(treemesh PUBLIC cxx_std_20)
@@ -17,7 +27,7 @@ set_target_properties(treemesh PROPERTIES CXX_EXTENSIONS OFF VERSION ${PROJECT_V
 target_include_directories(treemesh PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(treemesh PRIVATE ${VTK_LIBRARIES} $<BUILD_INTERFACE:treemesh_warnings>)
+target_link_libraries(treemesh PRIVATE ${VTK_LIBRARIES} CGAL::CGAL $<BUILD_INTERFACE:treemesh_warnings>)
 
 install(TARGETS treemesh EXPORT treemeshTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
