@@ -8,6 +8,7 @@ add_library(treemesh SHARED
   treemesh/tree/query.cpp
   treemesh/io/atomic_file.cpp
   treemesh/io/point_reader.cpp
+  treemesh/io/text_tokens.cpp
   treemesh/io/vtu_tree_writer.cpp
   treemesh/io/poly_reader.cpp
   treemesh/io/mesh_writer.cpp

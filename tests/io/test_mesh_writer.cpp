@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "support/temp_dir_test.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/mesh_writer.h"
 #include "treemesh/mesh/conformity.h"
@@ -259,43 +260,22 @@ void expect_points(const MeshioMesh& r, const SimplexMesh<Dim>& m) {
 
 // ---- fixture ------------------------------------------------------------------------------------
 
-class MeshFiles {
- public:
-  MeshFiles() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    dir_ = fs::temp_directory_path() / ("treemesh_mesh_io_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~MeshFiles() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  const fs::path& dir() const { return dir_; }
+class MeshFiles : public treemesh::testing::TempDirTest {
+ protected:
   /// The names of the files in the directory (the meshio helper's excepted), sorted.
   std::vector<std::string> files() const {
     std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(dir_)) {
+    for (const auto& e : fs::directory_iterator(dir())) {
       const std::string n = e.path().filename().string();
       if (n.rfind("script.", 0) != 0) out.push_back(n);
     }
     std::sort(out.begin(), out.end());
     return out;
   }
-  std::string write(const std::string& name, const std::string& content) const {
-    std::ofstream(dir_ / name, std::ios::binary) << content;
-    return path(name);
-  }
-
- private:
-  fs::path dir_;
 };
 
 template <class T>
-class MeshIoBothDims : public ::testing::Test, public MeshFiles {};
+class MeshIoBothDims : public MeshFiles {};
 template <int D>
 struct MeshIoDim {
   static constexpr int value = D;
@@ -303,7 +283,7 @@ struct MeshIoDim {
 using MeshIoDims = ::testing::Types<MeshIoDim<2>, MeshIoDim<3>>;
 TYPED_TEST_SUITE(MeshIoBothDims, MeshIoDims);
 
-class MeshIo : public ::testing::Test, public MeshFiles {};
+class MeshIo : public MeshFiles {};
 
 template <class E, class F>
 std::string expect_throw_with(F&& f, std::initializer_list<const char*> words) {

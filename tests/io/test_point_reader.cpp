@@ -2,7 +2,6 @@
 // message checked), plus a pass over the shared point corpus when it is present.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -16,6 +15,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/temp_dir_test.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/point_reader.h"
 
@@ -29,27 +29,8 @@ using treemesh::ParseError;
 using treemesh::io::PointSet;
 using treemesh::io::read_points;
 
-class PointReader : public ::testing::Test {
+class PointReader : public treemesh::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("treemesh_point_reader_" + std::string(info->name()) +
-                                        "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  /// Writes `content` byte for byte to a file in the test's directory; returns its path.
-  std::string write(const std::string& name, const std::string& content) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-  }
-
   /// Expects a ParseError at `line` whose message is "PATH:LINE: ..." and contains every word.
   static void expect_parse_error(const std::string& path, std::size_t line,
                                  std::initializer_list<const char*> words) {
@@ -89,8 +70,6 @@ class PointReader : public ::testing::Test {
     }
     return "";
   }
-
-  fs::path dir_;
 };
 
 void expect_point(const PointSet& ps, std::size_t i, double x, double y, double z) {
@@ -213,13 +192,13 @@ TEST_F(PointReader, CommentsOnlyHasNoPoints) {
 // General errors
 
 TEST_F(PointReader, MissingFile) {
-  const std::string p = (dir_ / "does_not_exist.xyz").string();
+  const std::string p = (dir() / "does_not_exist.xyz").string();
   expect_error<IoError>(p, {p.c_str(), "cannot open", std::strerror(ENOENT)});
 }
 
 TEST_F(PointReader, DirectoryIsAnIoError) {
-  fs::create_directories(dir_ / "dir.xyz");
-  const std::string p = (dir_ / "dir.xyz").string();
+  fs::create_directories(dir() / "dir.xyz");
+  const std::string p = (dir() / "dir.xyz").string();
   expect_error<IoError>(p, {p.c_str()});
 }
 
@@ -234,7 +213,7 @@ TEST_F(PointReader, NoExtension) {
 }
 
 TEST_F(PointReader, UnknownExtensionCheckedBeforeOpening) {
-  const std::string p = (dir_ / "missing.obj").string();
+  const std::string p = (dir() / "missing.obj").string();
   expect_error<ParameterError>(p, {"unknown extension", "'.obj'"});
 }
 

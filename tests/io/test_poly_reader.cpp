@@ -3,21 +3,19 @@
 // companion) and every error path, with the message checked (file, line and the defect).
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <string>
 #include <vector>
 
+#include "support/temp_dir_test.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/poly_reader.h"
 #include "treemesh/mesh/pslg.h"
 
 namespace {
 
-namespace fs = std::filesystem;
 using treemesh::InputError;
 using treemesh::IoError;
 using treemesh::ParseError;
@@ -25,27 +23,8 @@ using treemesh::io::read_poly;
 using treemesh::mesh::Pslg;
 using Lines = std::vector<std::size_t>;
 
-class PolyReader : public ::testing::Test {
+class PolyReader : public treemesh::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("treemesh_poly_reader_" + std::string(info->name()) +
-                                        "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  /// Writes `content` byte for byte to a file in the test's directory; returns its path.
-  std::string write(const std::string& name, const std::string& content) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-  }
-
   /// Expects read_poly(path) to throw a ParseError for `file` (default: path) at `line` whose
   /// message starts "FILE:LINE: " and contains every word; returns the message.
   static std::string expect_parse_error(const std::string& path, std::size_t line,
@@ -85,8 +64,6 @@ class PolyReader : public ::testing::Test {
       ADD_FAILURE() << "wrong exception type: " << e.what();
     }
   }
-
-  fs::path dir_;
 };
 
 /// A unit square (vertices 1..4, one marker column) with one segment section and no holes;
@@ -305,13 +282,13 @@ TEST_F(PolyReader, extra_lines_in_the_node_file_are_an_error) {
 // Files that are missing or empty
 
 TEST_F(PolyReader, a_missing_file_is_an_io_error) {
-  const auto path = (dir_ / "missing.poly").string();
+  const auto path = (dir() / "missing.poly").string();
   expect_error<IoError>(path, {"cannot open " + path});
 }
 
 TEST_F(PolyReader, a_missing_node_companion_is_an_io_error_that_says_why_it_was_wanted) {
   const auto path = write("lonely.poly", "0 2 0 0\n0 0\n0\n");
-  expect_error<IoError>(path, {"cannot open " + (dir_ / "lonely.node").string(),
+  expect_error<IoError>(path, {"cannot open " + (dir() / "lonely.node").string(),
                                path + " announces 0 vertices"});
 }
 

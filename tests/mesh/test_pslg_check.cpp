@@ -4,14 +4,12 @@
 // of Triangle .poly files when it is present.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <map>
@@ -21,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "support/temp_dir_test.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/poly_reader.h"
 #include "treemesh/mesh/pslg.h"
@@ -328,26 +327,7 @@ TEST(PslgCheck, non_finite_seeds_and_region_values) {
 // ---------------------------------------------------------------------------------------------
 // From a file, end to end
 
-class PslgCheckFile : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("treemesh_pslg_check_" + std::string(info->name()) +
-                                        "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& content) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-  }
-  fs::path dir_;
-};
+class PslgCheckFile : public treemesh::testing::TempDirTest {};
 
 TEST_F(PslgCheckFile, a_crossing_in_a_poly_file_is_reported_with_its_lines) {
   const auto path = write("bowtie.poly",

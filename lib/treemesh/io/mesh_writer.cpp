@@ -8,6 +8,7 @@
 // dimension, so the two always agree.
 #include "treemesh/io/mesh_writer.h"
 
+#include <vtkAlgorithm.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -47,6 +48,7 @@
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
 #include "treemesh/io/atomic_file.h"
+#include "treemesh/io/text_tokens.h"
 #include "treemesh/mesh/quality.h"
 
 namespace treemesh::io {
@@ -164,18 +166,17 @@ void check_writable(const SimplexMesh<Dim>& m, const std::string& path) {
     if (!is_finite<Dim>(m.vertices[v]))
       throw InputError(pre + "vertex " + std::to_string(v) + " " + to_string<Dim>(m.vertices[v]) +
                        " is not finite");
-  for (std::size_t c = 0; c < m.cells.size(); ++c)
-    for (auto v : m.cells[c])
-      if (v >= nv)
-        throw InputError(pre + "cell " + std::to_string(c) + " refers to vertex " +
-                         std::to_string(v) + ", but the mesh has " + std::to_string(nv) +
-                         " vertices");
-  for (std::size_t b = 0; b < m.boundary.size(); ++b)
-    for (auto v : m.boundary[b])
-      if (v >= nv)
-        throw InputError(pre + "boundary facet " + std::to_string(b) + " refers to vertex " +
-                         std::to_string(v) + ", but the mesh has " + std::to_string(nv) +
-                         " vertices");
+  // Every vertex that the simplices (cells or boundary facets, called `what`) refer to exists.
+  const auto check_refs = [&](const auto& simplices, const char* what) {
+    for (std::size_t i = 0; i < simplices.size(); ++i)
+      for (auto v : simplices[i])
+        if (v >= nv)
+          throw InputError(pre + what + " " + std::to_string(i) + " refers to vertex " +
+                           std::to_string(v) + ", but the mesh has " + std::to_string(nv) +
+                           " vertices");
+  };
+  check_refs(m.cells, "cell");
+  check_refs(m.boundary, "boundary facet");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -194,16 +195,20 @@ class VtkErrors : public vtkCommand {
     if (event == vtkCommand::ErrorEvent && error.empty()) error = msg;
     if (event == vtkCommand::WarningEvent && warning.empty()) warning = msg;
   }
+  /// Collects the errors and warnings of `a` and of its executive.
+  void watch(vtkAlgorithm* a) {
+    for (vtkObject* o : {static_cast<vtkObject*>(a), static_cast<vtkObject*>(a->GetExecutive())}) {
+      o->AddObserver(vtkCommand::ErrorEvent, this);
+      o->AddObserver(vtkCommand::WarningEvent, this);
+    }
+  }
   std::string error, warning;
 };
 
 void write_grid(vtkUnstructuredGrid* grid, const std::string& tmp, const std::string& target) {
   vtkNew<vtkXMLUnstructuredGridWriter> w;
   vtkNew<VtkErrors> errors;
-  w->AddObserver(vtkCommand::ErrorEvent, errors);
-  w->AddObserver(vtkCommand::WarningEvent, errors);
-  w->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
-  w->GetExecutive()->AddObserver(vtkCommand::WarningEvent, errors);
+  errors->watch(w);
   w->SetFileName(tmp.c_str());
   w->SetInputData(grid);
   w->SetDataModeToAppended();
@@ -522,16 +527,8 @@ struct RawMesh {
 /// with line numbers for ParseError.
 class TokenReader {
  public:
-  TokenReader(std::string path, char comment) : path_(std::move(path)), comment_(comment) {
-    std::FILE* f = std::fopen(path_.c_str(), "rb");
-    if (!f) throw IoError("cannot open " + path_ + ": " + std::strerror(errno));
-    char buf[1 << 16];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) data_.append(buf, n);
-    const bool bad = std::ferror(f);
-    std::fclose(f);
-    if (bad) throw IoError("cannot read " + path_ + ": " + std::strerror(errno));
-  }
+  TokenReader(std::string path, char comment)
+      : path_(std::move(path)), comment_(comment), data_(detail::read_text_file(path_)) {}
 
   const std::string& path() const { return path_; }
   std::size_t line() const { return tok_line_; }
@@ -554,11 +551,9 @@ class TokenReader {
   }
   std::int64_t integer(const char* what) {
     const auto t = token(what);
-    std::int64_t x = 0;
-    auto r = std::from_chars(t.data(), t.data() + t.size(), x);
-    if (r.ec != std::errc() || r.ptr != t.data() + t.size())
-      fail(std::string("expected ") + what + " (an integer), got '" + std::string(t) + "'");
-    return x;
+    const auto x = detail::parse_int(t, detail::PlusSign::Rejected);
+    if (!x) fail(std::string("expected ") + what + " (an integer), got " + detail::in_quotes(t));
+    return *x;
   }
   /// A non-negative integer no larger than `max`.
   std::uint64_t count(const char* what, std::uint64_t max = std::uint64_t(1) << 32) {
@@ -574,14 +569,11 @@ class TokenReader {
     return static_cast<int>(x);
   }
   double real(const char* what) {
-    auto t = token(what);
-    if (!t.empty() && t[0] == '+') t.remove_prefix(1);
-    double x = 0;
-    auto r = std::from_chars(t.data(), t.data() + t.size(), x);
-    if (r.ec != std::errc() || r.ptr != t.data() + t.size())
-      fail(std::string("expected ") + what + " (a number), got '" + std::string(t) + "'");
-    if (!std::isfinite(x)) fail(std::string(what) + " is not finite: '" + std::string(t) + "'");
-    return x;
+    const auto t = token(what);
+    const auto x = detail::parse_double(t, detail::OutOfRange::Reject);
+    if (!x) fail(std::string("expected ") + what + " (a number), got " + detail::in_quotes(t));
+    if (!std::isfinite(*x)) fail(std::string(what) + " is not finite: " + detail::in_quotes(t));
+    return *x;
   }
   /// Skips the rest of the current line (the line of the last token).
   void skip_line() {
@@ -600,7 +592,7 @@ class TokenReader {
   }
 
  private:
-  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+  static bool is_space(char c) { return c == '\n' || detail::is_blank(c); }
   void skip_space() {
     while (pos_ < data_.size()) {
       const char c = data_[pos_];
@@ -1023,10 +1015,7 @@ void read_vtu_into(const std::string& path, RawMesh& raw, bool facets_only) {
   }
   vtkNew<vtkXMLUnstructuredGridReader> r;
   vtkNew<VtkErrors> errors;
-  r->AddObserver(vtkCommand::ErrorEvent, errors);
-  r->AddObserver(vtkCommand::WarningEvent, errors);
-  r->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
-  r->GetExecutive()->AddObserver(vtkCommand::WarningEvent, errors);
+  errors->watch(r);
   r->SetReaderErrorObserver(errors);
   r->SetParserErrorObserver(errors);
   r->SetFileName(path.c_str());

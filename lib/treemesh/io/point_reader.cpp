@@ -7,20 +7,17 @@
 #include <algorithm>
 #include <bit>
 #include <cctype>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
-#include <system_error>
+#include <vector>
 
 #include "treemesh/core/error.h"
+#include "treemesh/io/text_tokens.h"
 
 namespace treemesh::io {
 
@@ -28,100 +25,27 @@ namespace {
 
 using std::string_view;
 
-// ---------------------------------------------------------------------------------------------
-// Small text helpers
+using detail::in_quotes;
+using detail::is_blank;
+using detail::LineCursor;
+using detail::parse_double;
+using detail::parse_int;
+using detail::split_ws;
+using detail::strip_comment;
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+// ---------------------------------------------------------------------------------------------
+// Small text helpers (the shared ones are in text_tokens.h)
 
 string_view trim(string_view s) {
-  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
   return s;
-}
-
-/// Removes a '#' comment (to the end of the line).
-string_view strip_comment(string_view s) {
-  const auto hash = s.find('#');
-  return hash == string_view::npos ? s : s.substr(0, hash);
 }
 
 std::string lower(string_view s) {
   std::string r(s);
   for (char& c : r) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return r;
-}
-
-/// Splits on blanks (space, tab, CR, VT, FF) into `out` (cleared first).
-void split_ws(string_view s, std::vector<string_view>& out) {
-  out.clear();
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && is_space(s[i])) ++i;
-    const std::size_t b = i;
-    while (i < s.size() && !is_space(s[i])) ++i;
-    if (i > b) out.push_back(s.substr(b, i - b));
-  }
-}
-
-std::string in_quotes(string_view s) { return "'" + std::string(s) + "'"; }
-
-/// Walks a buffer line by line, keeping the 1-based number of the line last returned and the
-/// byte offset just past it (needed to find where binary PLY data begins).
-class LineCursor {
- public:
-  explicit LineCursor(string_view text, std::size_t pos = 0, std::size_t line = 0)
-      : text_(text), pos_(pos), line_(line) {}
-
-  /// The next line without its terminator ('\n', and a '\r' before it); false at the end.
-  bool next(string_view& out) {
-    if (pos_ >= text_.size()) return false;
-    const auto nl = text_.find('\n', pos_);
-    const std::size_t end = nl == string_view::npos ? text_.size() : nl;
-    out = text_.substr(pos_, end - pos_);
-    if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
-    pos_ = nl == string_view::npos ? text_.size() : nl + 1;
-    ++line_;
-    return true;
-  }
-  std::size_t line() const { return line_; }
-  std::size_t pos() const { return pos_; }
-
- private:
-  string_view text_;
-  std::size_t pos_;
-  std::size_t line_;
-};
-
-// ---------------------------------------------------------------------------------------------
-// Number parsing
-
-/// Parses a whole token as a double (a leading '+' is allowed); nullopt when it is not a number.
-/// Non-finite spellings (nan, inf) parse; callers that need coordinates check finiteness.
-std::optional<double> parse_double(string_view tok) {
-  if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
-  double v = 0;
-  const char* const b = tok.data();
-  const char* const e = b + tok.size();
-  const auto [ptr, ec] = std::from_chars(b, e, v);
-  if (ptr != e || tok.empty()) return std::nullopt;
-  if (ec == std::errc::result_out_of_range) {
-    // from_chars leaves v untouched here; strtod gives +-HUGE_VAL (overflow, rejected later
-    // as non-finite) or the correctly rounded tiny value (underflow).
-    const std::string copy(tok);
-    return std::strtod(copy.c_str(), nullptr);
-  }
-  if (ec != std::errc()) return std::nullopt;
-  return v;
-}
-
-/// Parses a whole token as a signed integer (a leading '+' is allowed).
-std::optional<long long> parse_int(string_view tok) {
-  if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
-  long long v = 0;
-  const char* const e = tok.data() + tok.size();
-  const auto [ptr, ec] = std::from_chars(tok.data(), e, v);
-  if (ec != std::errc() || ptr != e || tok.empty()) return std::nullopt;
-  return v;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -160,11 +84,8 @@ PointSet read_xyz(const Reader& r) {
   PointSet ps;
   LineCursor cur(r.text);
   std::vector<string_view> tok;
-  string_view line;
   std::size_t columns = 0, first_line = 0;
-  while (cur.next(line)) {
-    split_ws(strip_comment(line), tok);
-    if (tok.empty()) continue;
+  while (cur.next_fields(tok)) {
     if (columns == 0) {
       if (tok.size() < 2)
         r.fail(cur.line(), "expected 2 or 3 columns (x y [z]), found " +
@@ -273,14 +194,10 @@ PointSet read_node(const Reader& r) {
   PointSet ps;
   LineCursor cur(r.text);
   std::vector<string_view> tok;
-  string_view line;
 
   // Header: #points and dim are required, #attributes and #markers default to 0.
-  while (cur.next(line)) {
-    split_ws(strip_comment(line), tok);
-    if (!tok.empty()) break;
-  }
-  if (tok.empty()) throw InputError(r.file + ": no points in the file (no .node header line)");
+  if (!cur.next_fields(tok))
+    throw InputError(r.file + ": no points in the file (no .node header line)");
   const std::size_t header_line = cur.line();
   if (tok.size() < 2 || tok.size() > 4)
     r.fail(header_line, "bad .node header: expected '<#points> <dim> <#attributes> <#markers>', "
@@ -308,9 +225,7 @@ PointSet read_node(const Reader& r) {
   ps.points.reserve(std::min(count, r.text.size() / 4));
   ps.lines.reserve(ps.points.capacity());
   long long first_id = 0;
-  while (cur.next(line)) {
-    split_ws(strip_comment(line), tok);
-    if (tok.empty()) continue;
+  while (cur.next_fields(tok)) {
     if (ps.points.size() == count)
       r.fail(cur.line(), "more points than the " + std::to_string(count) +
                              " announced by the header (line " + std::to_string(header_line) + ")");
@@ -662,20 +577,6 @@ PointSet read_ply(const Reader& r) {
   return h.format == PlyFormat::Ascii ? read_ply_ascii(r, h) : read_ply_binary(r, h);
 }
 
-// ---------------------------------------------------------------------------------------------
-
-std::string read_file(const std::string& path) {
-  errno = 0;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw IoError("cannot open " + path + ": " + std::strerror(errno));
-  std::string text;
-  char buf[1 << 16];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) text.append(buf, n);
-  if (std::ferror(f.get())) throw IoError("cannot read " + path + ": " + std::strerror(errno));
-  return text;
-}
-
 }  // namespace
 
 PointSet read_points(const std::string& path) {
@@ -690,8 +591,8 @@ PointSet read_points(const std::string& path) {
                          (ext.empty() ? std::string("(none)") : in_quotes(ext)) +
                          " (expected .xyz, .txt, .csv, .node or .ply)");
 
-  Reader r{path, read_file(path)};
-  if (std::all_of(r.text.begin(), r.text.end(), [](char c) { return is_space(c) || c == '\n'; }))
+  Reader r{path, detail::read_text_file(path)};
+  if (std::all_of(r.text.begin(), r.text.end(), [](char c) { return is_blank(c) || c == '\n'; }))
     throw InputError(path + ": the file is empty");
   return parse(r);
 }

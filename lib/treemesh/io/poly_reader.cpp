@@ -10,22 +10,18 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
-#include <charconv>
 #include <climits>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
-#include <system_error>
+#include <utility>
 #include <vector>
 
 #include "treemesh/core/error.h"
+#include "treemesh/io/text_tokens.h"
 
 namespace treemesh::io {
 
@@ -34,73 +30,12 @@ namespace {
 using mesh::Pslg;
 using std::string_view;
 
-// ---------------------------------------------------------------------------------------------
-// Text helpers
-
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-string_view strip_comment(string_view s) {
-  const auto hash = s.find('#');
-  return hash == string_view::npos ? s : s.substr(0, hash);
-}
-
-void split_ws(string_view s, std::vector<string_view>& out) {
-  out.clear();
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && is_space(s[i])) ++i;
-    const std::size_t b = i;
-    while (i < s.size() && !is_space(s[i])) ++i;
-    if (i > b) out.push_back(s.substr(b, i - b));
-  }
-}
-
-std::string quoted(string_view s) { return "'" + std::string(s) + "'"; }
+using detail::in_quotes;
+using detail::parse_double;
+using detail::parse_int;
 
 std::string plural(std::size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-
-/// A whole token as a double (a leading '+' allowed); nullopt when it is not a number.
-/// nan/inf spellings parse: callers check finiteness.
-std::optional<double> parse_double(string_view tok) {
-  if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
-  if (tok.empty()) return std::nullopt;
-  double v = 0;
-  const char* const e = tok.data() + tok.size();
-  const auto [ptr, ec] = std::from_chars(tok.data(), e, v);
-  if (ptr != e) return std::nullopt;
-  if (ec == std::errc::result_out_of_range) {
-    // from_chars leaves v untouched: strtod gives +-HUGE_VAL (rejected later as non-finite) on
-    // overflow and the correctly rounded tiny value on underflow.
-    const std::string copy(tok);
-    return std::strtod(copy.c_str(), nullptr);
-  }
-  if (ec != std::errc()) return std::nullopt;
-  return v;
-}
-
-/// A whole token as a signed integer (a leading '+' allowed).
-std::optional<long long> parse_int(string_view tok) {
-  if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
-  if (tok.empty()) return std::nullopt;
-  long long v = 0;
-  const char* const e = tok.data() + tok.size();
-  const auto [ptr, ec] = std::from_chars(tok.data(), e, v);
-  if (ec != std::errc() || ptr != e) return std::nullopt;
-  return v;
-}
-
-std::string read_whole_file(const std::string& path, const std::string& why = "") {
-  errno = 0;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw IoError("cannot open " + path + ": " + std::strerror(errno) + why);
-  std::string text;
-  char buf[1 << 16];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) text.append(buf, n);
-  if (std::ferror(f.get())) throw IoError("cannot read " + path + ": " + std::strerror(errno));
-  return text;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -108,29 +43,20 @@ std::string read_whole_file(const std::string& path, const std::string& why = ""
 
 class Records {
  public:
-  Records(std::string file, std::string text) : file_(std::move(file)), text_(std::move(text)) {}
+  Records(std::string file, std::string text)
+      : file_(std::move(file)), text_(std::move(text)), cur_(text_) {}
+  Records(const Records&) = delete;  // cur_ points into text_
+  Records& operator=(const Records&) = delete;
 
   const std::string& file() const { return file_; }
-  std::size_t line() const { return line_; }
+  std::size_t line() const { return cur_.line(); }
 
   /// The next record's fields into `tok`; false at the end of the file.
-  bool next(std::vector<string_view>& tok) {
-    while (pos_ < text_.size()) {
-      const auto nl = text_.find('\n', pos_);
-      const std::size_t end = nl == std::string::npos ? text_.size() : nl;
-      const string_view line(text_.data() + pos_, end - pos_);
-      pos_ = nl == std::string::npos ? text_.size() : nl + 1;
-      ++line_;
-      split_ws(strip_comment(line), tok);
-      if (!tok.empty()) return true;
-    }
-    tok.clear();
-    return false;
-  }
+  bool next(std::vector<string_view>& tok) { return cur_.next_fields(tok); }
 
   /// Like next(), but the end of the file is an error naming what was expected.
   void expect(std::vector<string_view>& tok, const std::string& expected) {
-    if (!next(tok)) fail(line_, "unexpected end of file: expected " + expected);
+    if (!next(tok)) fail(line(), "unexpected end of file: expected " + expected);
   }
 
   [[noreturn]] void fail(std::size_t line, const std::string& what) const {
@@ -139,16 +65,16 @@ class Records {
 
   /// True when the text is nothing but blanks and comments.
   bool blank() const {
-    Records copy(*this);
+    detail::LineCursor copy = cur_;
     std::vector<string_view> tok;
-    return !copy.next(tok);
+    return !copy.next_fields(tok);
   }
 
   /// A coordinate (or other real) field: a finite number.
   double real(string_view tok, const std::string& what) const {
     const auto v = parse_double(tok);
-    if (!v) fail(line_, what + " " + quoted(tok) + " is not a number");
-    if (!std::isfinite(*v)) fail(line_, what + " " + quoted(tok) + " is not finite");
+    if (!v) fail(line(), what + " " + in_quotes(tok) + " is not a number");
+    if (!std::isfinite(*v)) fail(line(), what + " " + in_quotes(tok) + " is not finite");
     return *v;
   }
 
@@ -156,7 +82,7 @@ class Records {
   int marker(string_view tok, const std::string& what) const {
     const auto v = parse_int(tok);
     if (!v || *v < INT_MIN || *v > INT_MAX)
-      fail(line_, what + " " + quoted(tok) + " is not an integer");
+      fail(line(), what + " " + in_quotes(tok) + " is not an integer");
     return static_cast<int>(*v);
   }
 
@@ -164,16 +90,15 @@ class Records {
   std::size_t count(string_view tok, const std::string& header, const char* field) const {
     const auto v = parse_int(tok);
     if (!v || *v < 0)
-      fail(line_, "bad " + header + ": " + field + " " + quoted(tok) +
-                      " is not a non-negative integer");
+      fail(line(), "bad " + header + ": " + field + " " + in_quotes(tok) +
+                        " is not a non-negative integer");
     return static_cast<std::size_t>(*v);
   }
 
  private:
   std::string file_;
   std::string text_;
-  std::size_t pos_ = 0;
-  std::size_t line_ = 0;
+  detail::LineCursor cur_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -188,16 +113,16 @@ struct Numbering {
              const std::string& announced) {
     const auto id = parse_int(tok);
     if (!id)
-      r.fail(r.line(), std::string(element) + " id " + quoted(tok) + " is not an integer");
+      r.fail(r.line(), std::string(element) + " id " + in_quotes(tok) + " is not an integer");
     if (!base) {
       if (*id != 0 && *id != 1)
         r.fail(r.line(), std::string("the first ") + element + " id must be 0 or 1, found " +
-                             quoted(tok));
+                             in_quotes(tok));
       base = *id;
     }
     const long long expected = *base + static_cast<long long>(k);
     if (*id != expected)
-      r.fail(r.line(), std::string(element) + " id " + quoted(tok) +
+      r.fail(r.line(), std::string(element) + " id " + in_quotes(tok) +
                            " is out of sequence (expected " + std::to_string(expected) + "; " +
                            announced + ")");
   }
@@ -208,6 +133,15 @@ struct Numbering {
   /// "vertex 7", or "the first vertex" while the base is not known yet.
   std::string ordinal(std::size_t k, const char* element) const {
     if (!base) return std::string("the first ") + element;
+    return std::string(element) + " " + std::to_string(number(k));
+  }
+
+  /// Reads the k-th (0-based) record of a section into `tok` (the end of the file is an error
+  /// naming it) and checks its id; returns its name for messages ("vertex 7").
+  std::string record(Records& r, std::vector<string_view>& tok, std::size_t k,
+                     const char* element, const std::string& announced) {
+    r.expect(tok, ordinal(k, element) + " (" + announced + ", " + std::to_string(k) + " read)");
+    check(r, tok[0], k, element, announced);
     return std::string(element) + " " + std::to_string(number(k));
   }
 };
@@ -239,7 +173,7 @@ VertexHeader vertex_header(Records& r, const std::vector<string_view>& tok) {
   if (tok.size() > 1) {
     const std::size_t dim = r.count(tok[1], kHeader, "dimension");
     if (dim != 2)
-      r.fail(r.line(), "bad vertex header: the dimension must be 2, found " + quoted(tok[1]) +
+      r.fail(r.line(), "bad vertex header: the dimension must be 2, found " + in_quotes(tok[1]) +
                            " (a 3D .poly is TetGen's format, not Triangle's)");
   }
   if (tok.size() > 2) h.attributes = r.count(tok[2], kHeader, "#attributes");
@@ -247,7 +181,7 @@ VertexHeader vertex_header(Records& r, const std::vector<string_view>& tok) {
     const std::size_t m = r.count(tok[3], kHeader, "#boundary markers");
     if (m > 1)
       r.fail(r.line(), "bad vertex header: #boundary markers must be 0 or 1, found " +
-                           quoted(tok[3]));
+                           in_quotes(tok[3]));
     h.markers = m == 1;
   }
   return h;
@@ -271,10 +205,7 @@ void read_vertices(Records& r, const VertexHeader& h, Numbering& num, bool keep_
   p.vertex_line.reserve(guess);
   std::vector<string_view> tok;
   for (std::size_t k = 0; k < h.count; ++k) {
-    r.expect(tok, num.ordinal(k, "vertex") + " (" + announced + ", " +
-                      std::to_string(k) + " read)");
-    num.check(r, tok[0], k, "vertex", announced);
-    const std::string name = "vertex " + std::to_string(num.number(k));
+    const std::string name = num.record(r, tok, k, "vertex", announced);
     if (tok.size() != columns)
       r.fail(r.line(), name + ": expected " + std::to_string(columns) + " fields (" +
                            vertex_columns(h) + "), found " + std::to_string(tok.size()));
@@ -295,7 +226,7 @@ void read_vertices(Records& r, const VertexHeader& h, Numbering& num, bool keep_
 void read_node_companion(const std::string& poly_path, Numbering& num, Pslg& p) {
   const std::string node_path = std::filesystem::path(poly_path).replace_extension(".node").string();
   Records r(node_path,
-            read_whole_file(node_path, " (" + poly_path +
+            detail::read_text_file(node_path, " (" + poly_path +
                                            " announces 0 vertices, so they are read from there)"));
   std::vector<string_view> tok;
   if (!r.next(tok)) throw InputError(node_path + ": the file is empty (no vertex header line)");
@@ -334,7 +265,7 @@ void read_segments(Records& r, Numbering& num, const std::string& vertex_origin,
     const std::size_t m = r.count(tok[1], "segment header", "#boundary markers");
     if (m > 1)
       r.fail(r.line(), "bad segment header: #boundary markers must be 0 or 1, found " +
-                           quoted(tok[1]));
+                           in_quotes(tok[1]));
     markers = m == 1;
   }
 
@@ -346,10 +277,7 @@ void read_segments(Records& r, Numbering& num, const std::string& vertex_origin,
   p.segment_markers.reserve(guess);
   p.segment_line.reserve(guess);
   for (std::size_t k = 0; k < count; ++k) {
-    r.expect(tok, num.ordinal(k, "segment") + " (" + announced + ", " +
-                      std::to_string(k) + " read)");
-    num.check(r, tok[0], k, "segment", announced);
-    const std::string name = "segment " + std::to_string(num.number(k));
+    const std::string name = num.record(r, tok, k, "segment", announced);
     if (tok.size() != columns)
       r.fail(r.line(), name + ": expected " + std::to_string(columns) + " fields (id, vertex, " +
                            "vertex" + (markers ? ", boundary marker" : "") + "), found " +
@@ -359,7 +287,7 @@ void read_segments(Records& r, Numbering& num, const std::string& vertex_origin,
       const string_view t = tok[1 + e];
       const auto v = parse_int(t);
       if (!v)
-        r.fail(r.line(), name + ": " + (e == 0 ? "first" : "second") + " endpoint " + quoted(t) +
+        r.fail(r.line(), name + ": " + (e == 0 ? "first" : "second") + " endpoint " + in_quotes(t) +
                              " is not an integer vertex number");
       const long long base = num.base.value_or(0);
       if (*v < base || *v - base >= static_cast<long long>(nv))
@@ -387,10 +315,7 @@ void read_holes(Records& r, Numbering& num, Pslg& p) {
   const std::size_t count = r.count(tok[0], "hole header", "#holes");
   const std::string announced = announces(header_line, count, "hole", "holes");
   for (std::size_t k = 0; k < count; ++k) {
-    r.expect(tok, num.ordinal(k, "hole") + " (" + announced + ", " +
-                      std::to_string(k) + " read)");
-    num.check(r, tok[0], k, "hole", announced);
-    const std::string name = "hole " + std::to_string(num.number(k));
+    const std::string name = num.record(r, tok, k, "hole", announced);
     if (tok.size() != 3)
       r.fail(r.line(), name + ": expected 3 fields (id, x, y), found " +
                            std::to_string(tok.size()));
@@ -411,10 +336,7 @@ void read_regions(Records& r, Numbering& num, Pslg& p) {
   const std::size_t count = r.count(tok[0], "region header", "#regions");
   const std::string announced = announces(header_line, count, "region", "regions");
   for (std::size_t k = 0; k < count; ++k) {
-    r.expect(tok, num.ordinal(k, "region") + " (" + announced + ", " +
-                      std::to_string(k) + " read)");
-    num.check(r, tok[0], k, "region", announced);
-    const std::string name = "region " + std::to_string(num.number(k));
+    const std::string name = num.record(r, tok, k, "region", announced);
     if (tok.size() < 3 || tok.size() > 5)
       r.fail(r.line(), name + ": expected 3 to 5 fields (id, x, y[, attribute[, maximum " +
                            "area]]), found " + std::to_string(tok.size()));
@@ -435,7 +357,7 @@ void read_regions(Records& r, Numbering& num, Pslg& p) {
 }  // namespace
 
 Pslg read_poly(const std::string& path) {
-  Records r(path, read_whole_file(path));
+  Records r(path, detail::read_text_file(path));
   if (r.blank())
     throw InputError(path + ": the file is empty (nothing but blanks and comments)");
 
