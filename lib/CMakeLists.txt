@@ -18,8 +18,11 @@ add_library(treemesh SHARED
   treemesh/mesh/feature_refine.cpp
   treemesh/mesh/quad_templates.cpp
   treemesh/mesh/mesh2d.cpp
+  treemesh/mesh/octilinear.cpp
   treemesh/mesh/quality.cpp
   treemesh/mesh/conformity.cpp
+  treemesh/mesh/respects_input.cpp
+  treemesh/mesh/input_angles.cpp
 )
 add_library(treemesh::treemesh ALIAS treemesh)
 target_compile_features(treemesh PUBLIC cxx_std_20)

@@ -5,6 +5,13 @@ results. Skips (exit 0, with a message) when the corpus is absent.
   scripts/corpus_check.py [--shared DIR] [--build DIR] [--out DIR] STAGE...
   stages: tree   every point set in corpus/points2d and points3d through
                  `treemesh tree --balance face`: exit code 0, is_valid and is_balanced true.
+          mesh2d every .poly in corpus/poly2d and every point set in corpus/points2d through
+                 `treemesh mesh`, at the default size and with --max-size = 1/16 of the
+                 bounding box: exit code 0, is_conforming and respects_input true, the .vtu
+                 accepted by ../shared/tools/check_mesh.py (independent), and the issue's
+                 quality bounds: every angle in [30, 120] degrees away from input angles
+                 below 60 degrees, and in [20.7, 138.6] everywhere unless the input itself
+                 has an angle below 20.7 degrees (reported, not failed).
 """
 import argparse
 import json
@@ -44,7 +51,72 @@ def stage_tree(cli, corpus, out):
     return len(files), failures
 
 
-STAGES = {"tree": stage_tree}
+# Per-file options: box.poly's segments enclose nothing (its outer box has one side), so it is
+# meshed as Triangle's `-pc` would: the convex hull.
+MESH2D_OPTIONS = {"box.poly": ["--convex-hull"]}
+
+
+def bbox_extent(path):
+    """Larger side of the bounding box of a .poly/.node file's vertices (first section)."""
+    rows = [l.split("#")[0].split() for l in path.read_text().splitlines()]
+    rows = [r for r in rows if r]
+    n = int(rows[0][0])
+    xs = [float(r[1]) for r in rows[1:1 + n]]
+    ys = [float(r[2]) for r in rows[1:1 + n]]
+    return max(max(xs) - min(xs), max(ys) - min(ys))
+
+
+def stage_mesh2d(cli, corpus, out):
+    checker = corpus.parent / "tools" / "check_mesh.py"
+    files = sorted((corpus / "poly2d").glob("*.poly")) + sorted((corpus / "points2d").glob("*.node"))
+    failures = cases = 0
+    for f in files:
+        for sized in (False, True):
+            cases += 1
+            tag = f.stem + (".sized" if sized else "")
+            vtu = out / (tag + ".vtu")
+            stats = out / (tag + ".mesh.json")
+            cmd = [str(cli), "mesh", str(f), "-o", str(vtu), "--stats", str(stats), "--quiet"]
+            cmd += MESH2D_OPTIONS.get(f.name, [])
+            if sized:
+                cmd += ["--max-size", repr(bbox_extent(f) / 16)]
+            p, secs = run(cmd)
+            s = json.loads(stats.read_text()) if stats.exists() else {}
+            q = s.get("quality", {})
+            small = s.get("small_input_angles", {})
+            why = []
+            if p.returncode != 0:
+                why.append(f"exit {p.returncode}")
+            if s.get("is_conforming") is not True or s.get("respects_input") is not True:
+                why.append("own validators")
+            if small.get("triangles_near", 0) < q.get("cells", 0):
+                if small.get("min_angle_elsewhere", 0) < 30 - 1e-6 or small.get("max_angle_elsewhere", 180) > 120 + 1e-6:
+                    why.append("angles away from small input angles outside [30, 120]")
+            forced = small.get("count", 0) > 0 and small.get("smallest", 60) < 20.7
+            if not forced and (q.get("min_angle", 0) < 20.7 or q.get("max_angle", 180) > 138.6):
+                why.append("angles outside [20.7, 138.6]")
+            chk = None
+            if vtu.exists():
+                chk = subprocess.run([sys.executable, str(checker), str(vtu), "--json"],
+                                     capture_output=True, text=True, timeout=600)
+                if chk.returncode != 0:
+                    why.append("check_mesh.py failed")
+            ok = not why
+            print(f"  {'ok  ' if ok else 'FAIL'} {f.parent.name}/{f.name}{' --max-size' if sized else ''}:"
+                  f" {q.get('cells', '?')} triangles ({s.get('template_triangles', '?')} template),"
+                  f" angles [{q.get('min_angle', 0):.2f}, {q.get('max_angle', 0):.2f}],"
+                  f" away from {small.get('count', 0)} small input angle(s)"
+                  f" [{small.get('min_angle_elsewhere', 0):.2f}, {small.get('max_angle_elsewhere', 0):.2f}],"
+                  f" {secs:.2f} s" + ("" if ok else "  <- " + ", ".join(why)))
+            if not ok:
+                failures += 1
+                sys.stdout.write(p.stderr)
+                if chk is not None:
+                    sys.stdout.write(chk.stdout[-2000:])
+    return cases, failures
+
+
+STAGES = {"tree": stage_tree, "mesh2d": stage_mesh2d}
 
 
 def main():

@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("treemesh 0.1.0"));
   app.require_subcommand(1);
   auto run_tree = treemesh::cli::add_tree_command(app);
+  auto run_mesh = treemesh::cli::add_mesh_command(app);
+  auto run_quality = treemesh::cli::add_quality_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -24,5 +26,7 @@ int main(int argc, char** argv) {
     return treemesh::cli::kUsage;
   }
   if (app.got_subcommand("tree")) return treemesh::cli::run_guarded(run_tree);
+  if (app.got_subcommand("mesh")) return treemesh::cli::run_guarded(run_mesh);
+  if (app.got_subcommand("quality")) return treemesh::cli::run_guarded(run_quality);
   return treemesh::cli::kUsage;
 }

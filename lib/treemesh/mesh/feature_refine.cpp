@@ -9,6 +9,7 @@
 
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/core/segment_box.h"
 #include "treemesh/tree/balance.h"
 
 namespace treemesh::mesh {
@@ -33,25 +34,10 @@ struct Features {
     return px * px + py * py;
   }
 
-  // Closed box test; segments by Liang-Barsky clipping.
+  // Closed box test (segments: core/segment_box.h).
   bool meets_box(std::uint32_t f, const Box<2>& b) const {
     if (!is_segment(f)) return b.contains(p.vertices[f]);
-    const auto& a = p.vertices[seg(f)[0]];
-    const auto& e = p.vertices[seg(f)[1]];
-    double t0 = 0, t1 = 1;
-    for (int ax = 0; ax < 2; ++ax) {
-      const double d = e[ax] - a[ax];
-      if (d == 0) {
-        if (a[ax] < b.lo[ax] || a[ax] > b.hi[ax]) return false;
-        continue;
-      }
-      double ta = (b.lo[ax] - a[ax]) / d, tb = (b.hi[ax] - a[ax]) / d;
-      if (ta > tb) std::swap(ta, tb);
-      t0 = std::max(t0, ta);
-      t1 = std::min(t1, tb);
-      if (t0 > t1) return false;
-    }
-    return true;
+    return segment_meets_box<2>(p.vertices[seg(f)[0]], p.vertices[seg(f)[1]], b);
   }
 
   bool share_vertex(std::uint32_t f, std::uint32_t g) const {

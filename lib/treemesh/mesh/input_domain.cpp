@@ -4,6 +4,7 @@
 #include "treemesh/mesh/input_domain.h"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 
@@ -23,7 +24,7 @@ struct FaceInfo {
   double max_area = -1;
   bool region_set = false;
 };
-using Vb = CGAL::Triangulation_vertex_base_2<K>;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, K>;
 using Fbb = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
 using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbb>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
@@ -108,6 +109,31 @@ InputDomain::InputDomain(const Pslg& p, bool convex_hull) : impl_(std::make_uniq
     throw InputError((p.source.empty() ? std::string("input") : p.source) +
                      ": the segments enclose no region (the whole convex hull is exterior or "
                      "holes); close the boundary or use --convex-hull");
+}
+
+Pslg close_with_convex_hull(const Pslg& p) {
+  CDT cdt;
+  std::vector<CDT::Vertex_handle> vh;
+  vh.reserve(p.vertices.size());
+  for (const auto& v : p.vertices) {
+    vh.push_back(cdt.insert(K::Point_2(v[0], v[1])));
+    vh.back()->info() = static_cast<std::uint32_t>(vh.size() - 1);
+  }
+  for (const auto& s : p.segments)
+    if (vh[s[0]] != vh[s[1]]) cdt.insert_constraint(vh[s[0]], vh[s[1]]);
+  Pslg out = p;
+  // Hull edges: the finite edges of infinite faces; those that are no segment are added.
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+    if (!cdt.is_infinite(f)) continue;
+    const int inf = f->index(cdt.infinite_vertex());
+    if (f->is_constrained(inf)) continue;
+    const auto a = f->vertex(CDT::ccw(inf)), b = f->vertex(CDT::cw(inf));
+    out.segments.push_back({a->info(), b->info()});
+    out.segment_markers.resize(out.segments.size() - 1, 0);
+    out.segment_markers.push_back(1);
+    if (!out.segment_line.empty()) out.segment_line.push_back(0);
+  }
+  return out;
 }
 
 DomainPoint InputDomain::classify(const Vec<2>& q) const {

@@ -44,4 +44,10 @@ class InputDomain {
   double area_ = 0;
 };
 
+/// Triangle's `-c` as input: `p` plus its convex hull's edges that are not segments yet, as
+/// segments with marker 1 (Triangle's marker for hull edges). Hull edges run between
+/// consecutive hull vertices, collinear ones included, so no vertex lies inside one. The hull
+/// of a valid PSLG (check_pslg) is computed with exact predicates (CGAL). O(V log V + S).
+Pslg close_with_convex_hull(const Pslg& p);
+
 }  // namespace treemesh::mesh

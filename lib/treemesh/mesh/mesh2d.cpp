@@ -25,6 +25,7 @@
 #include "treemesh/core/error.h"
 #include "treemesh/mesh/feature_refine.h"
 #include "treemesh/mesh/input_domain.h"
+#include "treemesh/mesh/octilinear.h"
 #include "treemesh/mesh/quad_templates.h"
 #include "treemesh/tree/neighbour.h"
 
@@ -154,6 +155,8 @@ Vec<2> corner(const Box<2>& b, int i) {
 struct InterfaceEdge {
   Vec<2> a, b;
   tree::NodeId kept_leaf;
+  int side;        ///< side of the kept leaf it lies on (0..3)
+  bool full_side;  ///< the whole side (not a half next to a split neighbour)
 };
 
 /// The outer edges of the kept region: sides (or half sides) of kept leaves facing a leaf that
@@ -167,11 +170,11 @@ std::vector<InterfaceEdge> interface_edges(const tree::Quadtree& t, const std::v
       const Vec<2> a = corner(b, i), e = corner(b, i + 1);
       const auto mu = tree::face_neighbour<2>(t, n, kAxis[i], kSign[i]);
       if (!mu) {
-        out.push_back({a, e, n});
+        out.push_back({a, e, n, i, true});
         continue;
       }
       if (t.is_leaf(*mu)) {
-        if (!kept[*mu]) out.push_back({a, e, n});
+        if (!kept[*mu]) out.push_back({a, e, n, i, true});
         continue;
       }
       // Same-size neighbour, split: its two children along this side (leaves, by balance).
@@ -181,7 +184,8 @@ std::vector<InterfaceEdge> interface_edges(const tree::Quadtree& t, const std::v
         Vec<2> probe{0.5 * (half.first[0] + half.second[0]), 0.5 * (half.first[1] + half.second[1])};
         probe[kAxis[i]] += step;
         const tree::NodeId across = t.locate(probe);
-        if (across == tree::kNoNode || !kept[across]) out.push_back({half.first, half.second, n});
+        if (across == tree::kNoNode || !kept[across])
+          out.push_back({half.first, half.second, n, i, false});
       }
     }
   }
@@ -225,8 +229,10 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
   Mesh2dStats st;
   auto t0 = std::chrono::steady_clock::now();
 
-  const InputDomain domain(pslg, params.convex_hull);
-  const Pslg& input = pslg;
+  // -c: the hull edges become segments, so the refinement sees them as features.
+  const Pslg hulled = params.convex_hull ? close_with_convex_hull(pslg) : Pslg{};
+  const Pslg& input = params.convex_hull ? hulled : pslg;
+  const InputDomain domain(input, false);
 
   // 1. Quadtree refined around the features, face balanced.
   FeatureRefineParams fr;
@@ -243,6 +249,13 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
       }
       return s;
     };
+  }
+  if (params.exact && is_octilinear_integer(input)) {
+    if (params.progress) params.progress({"refine", 0, 0});
+    TriMesh m = mesh_octilinear(input, domain, params.max_size, fr.size_bound, &st);
+    st.exact = true;
+    if (stats_out) *stats_out = st;
+    return m;
   }
   if (params.progress) params.progress({"refine", 0, 0});
   RefinedQuadtree rq = refine_around_features(input, fr);
@@ -283,7 +296,8 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
   };
   CDT cdt;
   std::vector<tree::NodeId> kept_leaves;
-  std::vector<std::pair<VH, VH>> iface;
+  std::vector<std::pair<VH, VH>> iface, iface_halves;
+  std::vector<int> extra_mask(t.node_capacity(), 0);  // template midpoints from split sides
   auto t1 = std::chrono::steady_clock::now();
   for (int round = 1;; ++round) {
     if (params.progress) params.progress({"strip", std::uint64_t(round), 0});
@@ -298,16 +312,6 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
     for (const auto& v : input.vertices) vh.push_back(cdt.insert(K::Point_2(v[0], v[1])));
     for (const auto& s : input.segments)
       if (vh[s[0]] != vh[s[1]]) cdt.insert_constraint(vh[s[0]], vh[s[1]]);
-    if (params.convex_hull) {
-      std::vector<std::pair<VH, VH>> hull;
-      for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) {
-        auto f = e->first;
-        const int i = e->second;
-        if (cdt.is_infinite(f) || cdt.is_infinite(f->neighbor(i)))
-          hull.emplace_back(f->vertex(CDT::cw(i)), f->vertex(CDT::ccw(i)));
-      }
-      for (const auto& [a, b] : hull) cdt.insert_constraint(a, b);
-    }
     const auto edges = interface_edges(t, kept, kept_leaves);
     iface.clear();
     iface.reserve(edges.size());
@@ -357,15 +361,38 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
                            " degrees; lower --min-angle");
       }
     }
-    // Interface edges must survive unsplit, else the kept leaf behind joins the strip.
+    // Interface edges must survive unsplit, or split once at their exact midpoint when they
+    // are a whole side (the kept leaf's template then takes that midpoint: mask bit); else the
+    // kept leaf behind joins the strip.
     std::size_t dropped = 0;
+    std::fill(extra_mask.begin(), extra_mask.end(), 0);
+    iface_halves.clear();
+    std::vector<tree::NodeId> to_drop;
     for (std::size_t k = 0; k < iface.size(); ++k) {
-      if (cdt.is_edge(iface[k].first, iface[k].second)) continue;
-      if (kept[edges[k].kept_leaf]) {
-        kept[edges[k].kept_leaf] = 0;
+      const auto [a, b] = iface[k];
+      if (cdt.is_edge(a, b)) continue;
+      const InterfaceEdge& e = edges[k];
+      if (e.full_side) {
+        const K::Point_2 mid(0.5 * (e.a[0] + e.b[0]), 0.5 * (e.a[1] + e.b[1]));
+        VH m;
+        auto vc = cdt.incident_vertices(a), done = vc;
+        if (vc != nullptr) do {
+            if (!cdt.is_infinite(vc) && vc->point() == mid) m = vc;
+          } while (++vc != done);
+        if (m != VH() && cdt.is_edge(m, b)) {
+          extra_mask[e.kept_leaf] |= 1 << e.side;
+          iface_halves.emplace_back(a, m);
+          iface_halves.emplace_back(m, b);
+          continue;
+        }
+      }
+      to_drop.push_back(e.kept_leaf);
+    }
+    for (tree::NodeId n : to_drop)
+      if (kept[n]) {
+        kept[n] = 0;
         ++dropped;
       }
-    }
     st.dropped_leaves += dropped;
     if (dropped == 0) break;
     if (round >= params.max_rounds)
@@ -383,7 +410,7 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
   std::vector<Triangle2> tris;
   for (tree::NodeId n : kept_leaves) {
     tris.clear();
-    template_triangles(midpoint_mask(t, n), t.cell(n), tris);
+    template_triangles(midpoint_mask(t, n) | extra_mask[n], t.cell(n), tris);
     for (const auto& tr : tris) {
       m.cells.push_back({index.id(tr[0], m.vertices), index.id(tr[1], m.vertices),
                          index.id(tr[2], m.vertices)});
@@ -392,7 +419,8 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
     st.template_triangles += tris.size();
   }
   std::set<std::pair<VH, VH>> iface_set;
-  for (const auto& [a, b] : iface) iface_set.insert(a < b ? std::pair{a, b} : std::pair{b, a});
+  for (const auto* list : {&iface, &iface_halves})
+    for (const auto& [a, b] : *list) iface_set.insert(a < b ? std::pair{a, b} : std::pair{b, a});
   auto vid = [&](VH v) {
     if (v->info().id == 0xffffffffu) v->info().id = index.id({v->point().x(), v->point().y()}, m.vertices);
     return v->info().id;
@@ -441,6 +469,7 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
       m.boundary_marker.push_back(marker);
     }
   }
+  compact_vertices(m);  // input vertices in holes or outside are used by no triangle
   st.assemble_s = seconds_since(t2);
   if (stats_out) *stats_out = st;
   return m;

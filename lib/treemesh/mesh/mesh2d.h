@@ -39,6 +39,10 @@ struct Mesh2dParams {
   double strip_size_factor = 1.5;
   /// Rounds of "drop the cell behind a split interface edge". Default 20.
   int max_rounds = 20;
+  /// When the input (with its hull edges, under convex_hull) is octilinear with integer
+  /// coordinates (octilinear.h), use de Berg's exact templates-only mesher: every angle 45 or 90.
+  /// Default true.
+  bool exact = true;
   /// Optional progress callback (stages "refine", "strip").
   ProgressFn progress;
 };
@@ -51,12 +55,14 @@ struct Mesh2dStats {
   std::size_t dropped_leaves = 0;      ///< kept leaves moved to the strip (split interface edges)
   int rounds = 0;                      ///< strip meshing rounds
   int depth = 0;                       ///< quadtree depth
+  bool exact = false;                  ///< meshed by the exact octilinear mesher
   double refine_s = 0, strip_s = 0, assemble_s = 0;
 };
 
 /// Meshes the domain of a PSLG (Triangle's rules, input_domain.h). Every input vertex is a mesh
 /// vertex, every input segment a union of mesh edges; segment markers go to `boundary` (every
 /// boundary edge, and interior segments once), regional attributes to `cell_region`.
+/// The cells [0, stats.template_triangles) are the template triangles (exactly right isosceles).
 /// Precondition: check_pslg(pslg) passes. @throws InputError (no enclosed region, features too
 /// close), ParameterError (bad parameters).
 TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params = {}, Mesh2dStats* stats = nullptr);

@@ -30,6 +30,37 @@ struct SimplexMesh {
   std::vector<int> boundary_marker;   ///< #B marker (segment marker in 2D, surface tag in 3D)
 };
 
+/// Removes the vertices no cell uses, keeping the order of the others (so vertices that came
+/// first, e.g. the input's, keep their relative order) and renumbering cells and facets.
+/// Facets naming a removed vertex are dropped. O(#V + #C + #B).
+template <int Dim>
+void compact_vertices(SimplexMesh<Dim>& m) {
+  constexpr std::uint32_t kGone = 0xffffffffu;
+  std::vector<std::uint32_t> to(m.vertices.size(), kGone);
+  for (const auto& c : m.cells)
+    for (auto v : c) to[v] = 0;
+  std::uint32_t next = 0;
+  for (std::size_t i = 0; i < to.size(); ++i)
+    if (to[i] == 0) {
+      to[i] = next;
+      m.vertices[next++] = m.vertices[i];
+    }
+  m.vertices.resize(next);
+  for (auto& c : m.cells)
+    for (auto& v : c) v = to[v];
+  std::size_t k = 0;
+  for (std::size_t f = 0; f < m.boundary.size(); ++f) {
+    bool ok = true;
+    for (auto v : m.boundary[f]) ok = ok && to[v] != kGone;
+    if (!ok) continue;
+    for (auto& v : m.boundary[f]) v = to[v];
+    m.boundary[k] = m.boundary[f];
+    m.boundary_marker[k++] = m.boundary_marker[f];
+  }
+  m.boundary.resize(k);
+  m.boundary_marker.resize(k);
+}
+
 using TriMesh = SimplexMesh<2>;
 using TetMesh = SimplexMesh<3>;
 

@@ -1,0 +1,239 @@
+// `treemesh mesh INPUT -o OUT`: PSLG (.poly) or 2D point set -> checks -> quadtree mesher ->
+// validators (conformity, respects input) -> quality -> .vtu / .msh / .node / .mesh, with a
+// summary and optional JSON stats. 3D inputs are the 3D mesher's (not yet available).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli_support.h"
+#include "commands.h"
+#include "quality_summary.h"
+#include "treemesh/core/error.h"
+#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/point_reader.h"
+#include "treemesh/io/poly_reader.h"
+#include "treemesh/mesh/conformity.h"
+#include "treemesh/mesh/input_angles.h"
+#include "treemesh/mesh/input_domain.h"
+#include "treemesh/mesh/mesh2d.h"
+#include "treemesh/mesh/pslg_check.h"
+#include "treemesh/mesh/quality.h"
+#include "treemesh/mesh/respects_input.h"
+
+namespace treemesh::cli {
+
+namespace {
+
+struct MeshOptions {
+  std::string input, output, stats, domain;
+  double max_size = 0;
+  double min_angle = 30;
+  double margin = 0.1;
+  bool convex_hull = false, quiet = false, no_check = false;
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  for (std::size_t i = 0; i < suffix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i])
+      return false;
+  return true;
+}
+
+/// The files write_mesh writes for `path` (mesh_writer.h table).
+std::vector<std::string> output_files(const std::string& path) {
+  if (ends_with(path, ".vtu")) return {path, io::boundary_vtu_path_for(path)};
+  if (ends_with(path, ".node") || ends_with(path, ".ele")) {
+    const std::string base = path.substr(0, path.rfind('.'));
+    return {base + ".node", base + ".ele", base + ".edge"};
+  }
+  return {path};
+}
+
+/// The input as a PSLG: a .poly as it is; a point set inside its enlarged bounding box, or
+/// inside the outline of --domain.
+mesh::Pslg load_input(const MeshOptions& o) {
+  if (ends_with(o.input, ".poly")) {
+    if (!o.domain.empty())
+      throw ParameterError("--domain is for point-set inputs; " + o.input + " is a .poly");
+    return io::read_poly(o.input);
+  }
+  const io::PointSet ps = io::read_points(o.input);
+  if (ps.dim != 2)
+    throw InputError(o.input + ": a 3D point set; treemesh mesh handles 2D inputs for now "
+                     "(the 3D mesher is not built yet)");
+  std::vector<Vec<2>> pts(ps.points.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = {ps.points[i][0], ps.points[i][1]};
+  if (o.domain.empty()) {
+    mesh::Pslg p = mesh::pslg_for_points(pts, o.margin);
+    p.source = o.input;
+    return p;
+  }
+  mesh::Pslg p = io::read_poly(o.domain);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    p.vertices.push_back(pts[i]);
+    p.vertex_markers.push_back(0);
+    if (!p.vertex_attributes.empty())
+      p.vertex_attributes.push_back(std::vector<double>(p.vertex_attributes[0].size(), 0.0));
+    p.vertex_line.push_back(0);
+  }
+  return p;
+}
+
+int run_mesh(const MeshOptions& o) {
+  Progress progress(o.quiet);
+  Stopwatch sw_read;
+  const mesh::Pslg pslg = load_input(o);
+  mesh::check_pslg(pslg);
+  const double read_s = sw_read.seconds();
+
+  mesh::Mesh2dParams params;
+  params.max_size = o.max_size;
+  params.min_angle = o.min_angle;
+  params.convex_hull = o.convex_hull;
+  params.progress = progress.callback();
+  mesh::Mesh2dStats ms;
+  Stopwatch sw_mesh;
+  const mesh::TriMesh m = mesh::mesh_pslg(pslg, params, &ms);
+  const double mesh_s = sw_mesh.seconds();
+  progress.done();
+
+  double check_s = 0;
+  tree::Validation conf, resp;
+  if (!o.no_check) {
+    Stopwatch sw;
+    conf = mesh::is_conforming(m);
+    if (conf.ok) resp = mesh::respects_input(m, pslg);
+    check_s = sw.seconds();
+  }
+  const bool ok = conf.ok && resp.ok;
+
+  // Quality, overall and away from the input's small angles (input_angles.h).
+  Stopwatch sw_q;
+  const mesh::QualityReport q = mesh::quality_report(m);
+  const mesh::InputDomain domain(pslg, o.convex_hull);
+  const auto wedges = mesh::small_input_wedges(pslg, domain, 60.0);
+  const auto near = mesh::near_small_wedges(m, pslg, wedges);
+  const auto cq = mesh::cell_qualities(m);
+  AngleRange away;
+  std::size_t near_count = 0;
+  for (std::size_t c = 0; c < cq.size(); ++c) {
+    if (near[c]) {
+      ++near_count;
+      continue;
+    }
+    away.add(cq[c].min_angle, cq[c].max_angle);
+  }
+  double smallest_wedge = 0;
+  if (!wedges.empty())
+    smallest_wedge = std::min_element(wedges.begin(), wedges.end(), [](auto& a, auto& b) {
+                       return a.angle < b.angle;
+                     })->angle;
+  const double quality_s = sw_q.seconds();
+
+  Stopwatch sw_write;
+  std::vector<std::string> outs;
+  if (ok) {
+    io::write_mesh(m, o.output);
+    outs = output_files(o.output);
+  }
+  const double write_s = sw_write.seconds();
+  const double total_s = read_s + mesh_s + check_s + quality_s + write_s;
+
+  if (!o.quiet) {
+    std::printf("treemesh mesh: %s (2D, %zu vertices, %zu segments, %zu holes, %zu regions)\n",
+                o.input.c_str(), pslg.vertices.size(), pslg.segments.size(), pslg.holes.size(),
+                pslg.regions.size());
+    std::printf("  %-8s %8.3f s  %zu leaves, depth %d, %zu kept (%zu template triangles)\n",
+                "tree", ms.refine_s, ms.leaves, ms.depth, ms.kept_leaves, ms.template_triangles);
+    if (ms.exact)
+      std::printf("  %-8s %8s    octilinear integer input: de Berg templates only (exact)\n",
+                  "exact", "");
+    else
+      std::printf("  %-8s %8.3f s  %zu triangles, %d round(s), %zu leaves dropped\n", "strip",
+                  ms.strip_s, ms.strip_triangles, ms.rounds, ms.dropped_leaves);
+    std::printf("  %-8s %8s    %zu vertices, %zu triangles, %zu boundary edges\n", "mesh", "",
+                m.vertices.size(), m.cells.size(), m.boundary.size());
+    if (!o.no_check)
+      std::printf("  %-8s %8.3f s  is_conforming %s, respects_input %s\n", "checks", check_s,
+                  conf.ok ? "ok" : "FAILED", conf.ok ? (resp.ok ? "ok" : "FAILED") : "-");
+    print_quality(q);
+    if (!wedges.empty())
+      std::printf("  %zu input angle(s) below 60 deg (smallest %.2f); %zu triangles near them;"
+                  " elsewhere min %.2f, max %.2f deg\n",
+                  wedges.size(), smallest_wedge, near_count, away.min, away.max);
+    if (ok) {
+      std::printf("  %-8s %8.3f s ", "output", write_s);
+      for (const auto& f : outs) std::printf(" %s", f.c_str());
+      std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", total_s, o.output.c_str());
+    }
+  }
+  if (!o.stats.empty()) {
+    Json sec;
+    sec.add("read", read_s).add("refine", ms.refine_s).add("strip", ms.strip_s)
+        .add("assemble", ms.assemble_s).add("mesh", mesh_s).add("check", check_s)
+        .add("quality", quality_s).add("write", write_s).add("total", total_s);
+    Json in;
+    in.add("vertices", pslg.vertices.size()).add("segments", pslg.segments.size())
+        .add("holes", pslg.holes.size()).add("regions", pslg.regions.size());
+    Json small;
+    small.add("count", wedges.size()).add("smallest", smallest_wedge)
+        .add("triangles_near", near_count).add("min_angle_elsewhere", away.min)
+        .add("max_angle_elsewhere", away.max);
+    Json j;
+    j.add("command", "mesh").add("input", o.input).add("dim", 2).add("input_pslg", in)
+        .add("max_size", o.max_size).add("min_angle_target", o.min_angle)
+        .add("exact", ms.exact).add("leaves", ms.leaves).add("depth", ms.depth).add("kept_leaves", ms.kept_leaves)
+        .add("template_triangles", ms.template_triangles)
+        .add("strip_triangles", ms.strip_triangles).add("rounds", ms.rounds)
+        .add("dropped_leaves", ms.dropped_leaves).add("vertices", m.vertices.size())
+        .add("triangles", m.cells.size()).add("boundary_edges", m.boundary.size())
+        .add("checked", !o.no_check).add("is_conforming", conf.ok)
+        .add("respects_input", resp.ok).add("quality", quality_json(q))
+        .add("small_input_angles", small);
+    if (!conf.ok) j.add("is_conforming_message", conf.message);
+    if (!resp.ok) j.add("respects_input_message", resp.message);
+    j.add("outputs", outs).add("seconds", sec);
+    write_text_file(o.stats, j.str() + "\n");
+  }
+  if (!ok) {
+    std::cerr << "treemesh: internal check failed (no output written): "
+              << (conf.ok ? resp.message : conf.message) << "\n";
+    return kCheckFailed;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+std::function<int()> add_mesh_command(CLI::App& app) {
+  auto o = std::make_shared<MeshOptions>();
+  CLI::App* c = app.add_subcommand(
+      "mesh", "Mesh a PSLG (.poly) or a 2D point set with the balanced-quadtree mesher");
+  c->add_option("INPUT", o->input, "Triangle .poly, or 2D points: .node .xyz .txt .csv .ply")
+      ->required();
+  c->add_option("-o,--output", o->output,
+                "output mesh: .vtu (+ OUT.boundary.vtu), .msh (Gmsh 4.1), .node (+ .ele .edge), "
+                ".mesh (Medit)")
+      ->required();
+  c->add_option("-s,--max-size", o->max_size,
+                "largest cell side / edge length, model units (0: no bound)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e300));
+  c->add_option("-a,--min-angle", o->min_angle,
+                "angle target of the Delaunay refinement near the input, degrees (0, 35)")
+      ->capture_default_str()->check(CLI::Range(1.0, 34.9));
+  c->add_option("--margin", o->margin,
+                "point sets: grow the bounding box by this fraction of its larger side")
+      ->capture_default_str()->check(CLI::Range(1e-6, 100.0));
+  c->add_option("--domain", o->domain, "point sets: mesh inside this .poly outline instead");
+  c->add_flag("-c,--convex-hull", o->convex_hull,
+              "mesh the convex hull of the input (Triangle's -c), not the enclosed domain");
+  c->add_option("--stats", o->stats, "write the summary as JSON to this file");
+  c->add_flag("-q,--quiet", o->quiet, "no summary and no progress");
+  c->add_flag("--no-check", o->no_check, "skip the validators is_conforming / respects_input");
+  return [o]() { return run_mesh(*o); };
+}
+
+}  // namespace treemesh::cli
