@@ -68,6 +68,8 @@
 #include "treemesh/tree/balance.h"
 #include "treemesh/tree/orthtree.h"
 
+int run_mesh2d_bench(bool quick, int repeats);  // bench_mesh2d.cpp
+
 namespace {
 
 using treemesh::tree::Octree;
@@ -448,6 +450,9 @@ int run_balance(const Options& opt) {
   return 0;
 }
 
+/// `mesh2d`: the 2D mesher against CGAL's Delaunay_mesher_2 (bench_mesh2d.cpp).
+int run_mesh2d(const Options& opt) { return run_mesh2d_bench(opt.quick, opt.repeats()); }
+
 // ---- main ---------------------------------------------------------------------------------
 
 struct Subcommand {
@@ -459,6 +464,7 @@ struct Subcommand {
 constexpr std::array kSubcommands{
     Subcommand{"tree", "build the octree (vs CGAL Orthtree refine)", run_tree},
     Subcommand{"balance", "2:1 face balance (vs CGAL Orthtree grade)", run_balance},
+    Subcommand{"mesh2d", "2D mesher (vs CGAL Delaunay_mesher_2)", run_mesh2d},
 };
 
 void print_usage(std::FILE* out) {
