@@ -188,7 +188,7 @@ TEST_F(PolyReader, comments_blank_lines_crlf_and_number_spellings_are_accepted) 
   EXPECT_EQ(p.hole_line, (Lines{13}));
 }
 
-TEST_F(PolyReader, regions_may_omit_the_area_or_the_attribute_and_non_positive_area_is_none) {
+TEST_F(PolyReader, region_values_follow_triangle_and_non_positive_area_is_none) {
   const auto path = write("regions.poly", square("0\n"
                                                  "5\n"
                                                  "1 0.5 0.5 3 0.01\n"
@@ -201,7 +201,7 @@ TEST_F(PolyReader, regions_may_omit_the_area_or_the_attribute_and_non_positive_a
   EXPECT_EQ(p.regions[0].attribute, 3);
   EXPECT_EQ(p.regions[0].max_area, 0.01);
   EXPECT_EQ(p.regions[1].attribute, 4);
-  EXPECT_LT(p.regions[1].max_area, 0);  // absent: no constraint
+  EXPECT_EQ(p.regions[1].max_area, 4);  // one value: attribute and area, as in Triangle
   EXPECT_EQ(p.regions[2].attribute, 0);
   EXPECT_LT(p.regions[2].max_area, 0);
   EXPECT_EQ(p.regions[3].attribute, 5);

@@ -3,7 +3,7 @@
 // Triangle, all deliberate and listed in poly_reader.h: every data line must have exactly the
 // columns its header announces, ids must run consecutively from the first vertex id, the number
 // of holes is required but the regions section is optional, and a region line may omit its
-// attribute and area (0 and "no constraint") instead of reusing one value for both.
+// attribute (0, no constraint). A region line `id x y v` uses v as attribute and area (Triangle).
 // The whole file is read into memory and parsed with std::string_view and std::from_chars.
 
 #include "treemesh/io/poly_reader.h"
@@ -343,6 +343,8 @@ void read_regions(Records& r, Numbering& num, Pslg& p) {
     Pslg::Region reg;
     reg.point = {r.real(tok[1], name + ": x coordinate"), r.real(tok[2], name + ": y coordinate")};
     if (tok.size() > 3) reg.attribute = r.real(tok[3], name + ": regional attribute");
+    // As Triangle: a fourth value alone is both the attribute and the area constraint.
+    if (tok.size() == 4) reg.max_area = reg.attribute;
     if (tok.size() > 4) reg.max_area = r.real(tok[4], name + ": maximum area");
     // Triangle constrains only with a positive area; Pslg marks "none" with a negative value.
     if (!(reg.max_area > 0)) reg.max_area = -1;

@@ -18,9 +18,9 @@
 ///   must then run consecutively from it, and segment endpoints use it.
 /// - Every data line has exactly the columns its header announces (Triangle fills missing
 ///   attributes and markers with 0 and ignores extra columns; we reject both, naming the counts).
-/// - Regions: an absent attribute is 0; an absent, zero or negative area means no constraint
-///   (stored as -1). (Triangle rejects `id x y` and, given `id x y v`, uses v as both attribute
-///   and area; we do not.)
+/// - Regions: `id x y v` uses v as both the attribute and the area constraint, as Triangle does;
+///   `id x y` (which Triangle rejects) has attribute 0 and no constraint; a zero or negative area
+///   means no constraint (stored as -1).
 ///
 /// The result keeps the file's numbering in `first_index` and each element's 1-based source
 /// line in the `*_line` fields. Vertices read from the companion `.node` file get line 0, since

@@ -97,7 +97,8 @@ RefinedQuadtree refine_around_features(const Pslg& p, const FeatureRefineParams&
     const Box<2> b = t.cell(n);
     const double h = b.hi[0] - b.lo[0];
     const Vec<2> c{0.5 * (b.lo[0] + b.hi[0]), 0.5 * (b.lo[1] + b.hi[1])};
-    bool split = params.size_bound && h > params.size_bound(c);
+    bool split = params.size_bound && h > params.size_bound(c) &&
+                 (!params.inside || !near[n].empty() || params.inside(c));
     if (!split) {
       const double r2 = std::pow(params.disk_factor * h, 2);
       in_disk.clear();

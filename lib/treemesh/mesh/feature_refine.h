@@ -26,6 +26,10 @@ struct FeatureRefineParams {
   double disk_factor = 0.75;
   /// Local bound on the cell side at a point (infinity = none). Default: none.
   std::function<double(const Vec<2>&)> size_bound;
+  /// Optional: is a point in the domain? When given, the size bound splits only cells that meet
+  /// a feature (within one cell size) or whose centre is in the domain: a cell with no feature
+  /// near lies wholly on one side of the boundary, so exterior cells stay coarse.
+  std::function<bool(const Vec<2>&)> inside;
   /// Depth limit. Default 40; exceeding it is an InputError (features too close).
   int max_depth = 40;
 };

@@ -84,14 +84,22 @@ InputDomain::InputDomain(const Pslg& p, bool convex_hull) : impl_(std::make_uniq
       return true;
     });
   }
+  // Region ids: the attributes when all are integers, else 1, 2, ... in file order.
+  bool integer_attributes = true;
+  for (const auto& r : p.regions)
+    integer_attributes = integer_attributes && std::isfinite(r.attribute) &&
+                         std::floor(r.attribute) == r.attribute && std::abs(r.attribute) < 0x1p31;
+  int region_number = 0;
   for (const auto& r : p.regions) {
+    ++region_number;
+    const int id = integer_attributes ? static_cast<int>(r.attribute) : region_number;
     auto f = cdt.locate(K::Point_2(r.point[0], r.point[1]));
     if (f == nullptr || cdt.is_infinite(f)) continue;
     if (r.max_area > 0) has_area_bounds_ = true;
     flood(cdt, f, [&](CDT::Face_handle h) {
       if (cdt.is_infinite(h) || h->info().region_set) return false;
       h->info().region_set = true;
-      h->info().region = static_cast<int>(std::lround(r.attribute));
+      h->info().region = id;
       h->info().max_area = r.max_area;
       return true;
     });

@@ -19,7 +19,8 @@ namespace treemesh::mesh {
 
 struct DomainPoint {
   bool inside = false;    ///< in the domain (not exterior, not in a hole)
-  int region = 0;         ///< regional attribute, rounded to an integer (0 = none)
+  int region = 0;         ///< region id (0 = none): the regional attribute when every region's
+                          ///< attribute is an integer, else the region's 1-based file order
   double max_area = -1;   ///< area bound of the region, negative = none
 };
 

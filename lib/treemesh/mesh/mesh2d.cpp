@@ -257,6 +257,7 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
     if (stats_out) *stats_out = st;
     return m;
   }
+  fr.inside = [&](const Vec<2>& c) { return domain.classify(c).inside; };
   if (params.progress) params.progress({"refine", 0, 0});
   RefinedQuadtree rq = refine_around_features(input, fr);
   const tree::Quadtree& t = rq.tree;

@@ -24,7 +24,7 @@ struct Pslg {
 
   struct Region {
     Vec<2> point;            ///< seed point
-    double attribute = 0;    ///< regional attribute (becomes the triangles' region id, rounded)
+    double attribute = 0;    ///< regional attribute (the region id when all are integers)
     double max_area = -1;    ///< area constraint; negative = none
   };
   std::vector<Region> regions;

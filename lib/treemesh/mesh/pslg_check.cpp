@@ -42,7 +42,15 @@ std::string fmt(double v) {
   return std::string(buf, res.ptr);
 }
 
-std::string fmt(const Vec<2>& x) { return "(" + fmt(x[0]) + ", " + fmt(x[1]) + ")"; }
+std::string fmt(const Vec<2>& x) {
+  // Appended piece by piece: "(" + std::string temporaries trips GCC 12's -Wrestrict.
+  std::string s = "(";
+  s += fmt(x[0]);
+  s += ", ";
+  s += fmt(x[1]);
+  s += ")";
+  return s;
+}
 
 std::size_t line_of(const std::vector<std::size_t>& lines, std::size_t i) {
   return i < lines.size() ? lines[i] : 0;
