@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -130,6 +132,33 @@ std::string Json::str() const {
   for (std::size_t i = 0; i < fields_.size(); ++i)
     s += (i ? ", " : "") + json_quote(fields_[i].first) + ": " + fields_[i].second;
   return s + "}";
+}
+
+CLI::Validator number_in(double lo, double hi) {
+  std::ostringstream d;
+  if (std::isinf(hi))
+    d << "NUMBER >= " << lo;
+  else
+    d << "NUMBER in [" << lo << ", " << hi << "]";
+  const std::string desc = d.str();
+  return CLI::Validator(
+      [lo, hi, desc](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
+          return "value " + s + " is not a " + desc;
+        return {};
+      },
+      desc);
+}
+
+void check_output_directory(const std::string& path) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw IoError("cannot write " + path + ": directory " + dir.string() + " does not exist");
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

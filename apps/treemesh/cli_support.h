@@ -2,6 +2,7 @@
 // Shared pieces of the treemesh CLI: exit codes, error mapping, progress on stderr, timers, and a
 // minimal JSON writer for --stats. The CLI owns all messages and exit codes (the library throws).
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <functional>
 #include <string>
@@ -75,6 +76,15 @@ class Json {
 };
 
 std::string json_quote(const std::string& s);
+
+/// An option check: a number in [lo, hi], NaN rejected (CLI11's Range lets NaN through, since
+/// every comparison with it is false, and prints huge bounds in full). hi = +infinity: any
+/// finite number >= lo.
+CLI::Validator number_in(double lo, double hi);
+
+/// Fails early, before any work, when `path` cannot be an output: @throws IoError "cannot write
+/// PATH: directory DIR does not exist" (the wording of io::OutputTransaction).
+void check_output_directory(const std::string& path);
 
 /// Writes text to `path` all-or-nothing (temporary file, then rename). @throws IoError.
 void write_text_file(const std::string& path, const std::string& text);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -52,6 +53,21 @@ std::vector<std::string> output_files(const std::string& path) {
   return {path};
 }
 
+/// Refuses, before the meshing (which may be long), outputs that write_mesh or the stats would
+/// refuse after it: an unknown mesh extension (ParameterError, write_mesh's wording) and a
+/// missing directory (IoError).
+void check_outputs(const MeshOptions& o) {
+  bool known = false;
+  for (const char* ext : {".vtu", ".msh", ".node", ".ele", ".mesh"})
+    known = known || ends_with(o.output, ext);
+  if (!known)
+    throw ParameterError("cannot write " + o.output + ": unknown mesh extension '" +
+                         std::filesystem::path(o.output).extension().string() +
+                         "' (known: .vtu, .msh, .node, .ele, .mesh)");
+  for (const auto& f : output_files(o.output)) check_output_directory(f);
+  if (!o.stats.empty()) check_output_directory(o.stats);
+}
+
 /// The input as a PSLG: a .poly as it is; a point set inside its enlarged bounding box, or
 /// inside the outline of --domain.
 mesh::Pslg load_input(const MeshOptions& o) {
@@ -83,6 +99,7 @@ mesh::Pslg load_input(const MeshOptions& o) {
 }
 
 int run_mesh(const MeshOptions& o) {
+  check_outputs(o);
   Progress progress(o.quiet);
   Stopwatch sw_read;
   const mesh::Pslg pslg = load_input(o);
@@ -113,9 +130,12 @@ int run_mesh(const MeshOptions& o) {
   // Quality, overall and away from the input's small angles (input_angles.h).
   Stopwatch sw_q;
   const mesh::QualityReport q = mesh::quality_report(m);
-  const mesh::InputDomain domain(pslg, o.convex_hull);
-  const auto wedges = mesh::small_input_wedges(pslg, domain, 60.0);
-  const auto near = mesh::near_small_wedges(m, pslg, wedges);
+  // With -c the hull edges are segments to the mesher (mesh2d.cpp), so their corners count.
+  const mesh::Pslg hulled = o.convex_hull ? mesh::close_with_convex_hull(pslg) : mesh::Pslg{};
+  const mesh::Pslg& features = o.convex_hull ? hulled : pslg;
+  const mesh::InputDomain domain(features, o.convex_hull);
+  const auto wedges = mesh::small_input_wedges(features, domain, 60.0);
+  const auto near = mesh::near_small_wedges(m, features, wedges);
   const auto cq = mesh::cell_qualities(m);
   AngleRange away;
   std::size_t near_count = 0;
@@ -142,6 +162,41 @@ int run_mesh(const MeshOptions& o) {
   const double write_s = sw_write.seconds();
   const double total_s = read_s + mesh_s + check_s + quality_s + write_s;
 
+  // The stats before the summary: when they cannot be written the mesh files go too, and the
+  // summary must not have named them.
+  if (!o.stats.empty()) {
+    Json sec;
+    sec.add("read", read_s).add("refine", ms.refine_s).add("strip", ms.strip_s)
+        .add("assemble", ms.assemble_s).add("mesh", mesh_s).add("check", check_s)
+        .add("quality", quality_s).add("write", write_s).add("total", total_s);
+    Json in;
+    in.add("vertices", pslg.vertices.size()).add("segments", pslg.segments.size())
+        .add("holes", pslg.holes.size()).add("regions", pslg.regions.size());
+    Json small;
+    small.add("count", wedges.size()).add("smallest", smallest_wedge)
+        .add("triangles_near", near_count).add("min_angle_elsewhere", away.min_or_zero())
+        .add("max_angle_elsewhere", away.max);
+    Json j;
+    j.add("command", "mesh").add("input", o.input).add("dim", 2).add("input_pslg", in)
+        .add("max_size", o.max_size).add("min_angle_target", o.min_angle)
+        .add("exact", ms.exact).add("leaves", ms.leaves).add("depth", ms.depth).add("kept_leaves", ms.kept_leaves)
+        .add("template_triangles", ms.template_triangles)
+        .add("strip_triangles", ms.strip_triangles).add("rounds", ms.rounds)
+        .add("dropped_leaves", ms.dropped_leaves).add("vertices", m.vertices.size())
+        .add("triangles", m.cells.size()).add("boundary_edges", m.boundary.size())
+        .add("checked", !o.no_check).add("is_conforming", conf.ok)
+        .add("respects_input", resp.ok).add("quality", quality_json(q))
+        .add("small_input_angles", small);
+    if (!conf.ok) j.add("is_conforming_message", conf.message);
+    if (!resp.ok) j.add("respects_input_message", resp.message);
+    j.add("outputs", outs).add("seconds", sec);
+    try {
+      write_text_file(o.stats, j.str() + "\n");
+    } catch (...) {
+      for (const auto& f : outs) std::remove(f.c_str());  // all or nothing: no mesh without stats
+      throw;
+    }
+  }
   if (!o.quiet) {
     std::printf("treemesh mesh: %s (2D, %zu vertices, %zu segments, %zu holes, %zu regions)\n",
                 o.input.c_str(), pslg.vertices.size(), pslg.segments.size(), pslg.holes.size(),
@@ -160,43 +215,19 @@ int run_mesh(const MeshOptions& o) {
       std::printf("  %-8s %8.3f s  is_conforming %s, respects_input %s\n", "checks", check_s,
                   conf.ok ? "ok" : "FAILED", conf.ok ? (resp.ok ? "ok" : "FAILED") : "-");
     print_quality(q);
-    if (!wedges.empty())
-      std::printf("  %zu input angle(s) below 60 deg (smallest %.2f); %zu triangles near them;"
-                  " elsewhere min %.2f, max %.2f deg\n",
-                  wedges.size(), smallest_wedge, near_count, away.min, away.max);
+    if (!wedges.empty()) {
+      std::printf("  %zu input angle(s) below 60 deg (smallest %.2f); %zu triangles near them;",
+                  wedges.size(), smallest_wedge, near_count);
+      if (away.cells)
+        std::printf(" elsewhere min %.2f, max %.2f deg\n", away.min, away.max);
+      else
+        std::printf(" none elsewhere\n");
+    }
     if (ok) {
       std::printf("  %-8s %8.3f s ", "output", write_s);
       for (const auto& f : outs) std::printf(" %s", f.c_str());
       std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", total_s, o.output.c_str());
     }
-  }
-  if (!o.stats.empty()) {
-    Json sec;
-    sec.add("read", read_s).add("refine", ms.refine_s).add("strip", ms.strip_s)
-        .add("assemble", ms.assemble_s).add("mesh", mesh_s).add("check", check_s)
-        .add("quality", quality_s).add("write", write_s).add("total", total_s);
-    Json in;
-    in.add("vertices", pslg.vertices.size()).add("segments", pslg.segments.size())
-        .add("holes", pslg.holes.size()).add("regions", pslg.regions.size());
-    Json small;
-    small.add("count", wedges.size()).add("smallest", smallest_wedge)
-        .add("triangles_near", near_count).add("min_angle_elsewhere", away.min)
-        .add("max_angle_elsewhere", away.max);
-    Json j;
-    j.add("command", "mesh").add("input", o.input).add("dim", 2).add("input_pslg", in)
-        .add("max_size", o.max_size).add("min_angle_target", o.min_angle)
-        .add("exact", ms.exact).add("leaves", ms.leaves).add("depth", ms.depth).add("kept_leaves", ms.kept_leaves)
-        .add("template_triangles", ms.template_triangles)
-        .add("strip_triangles", ms.strip_triangles).add("rounds", ms.rounds)
-        .add("dropped_leaves", ms.dropped_leaves).add("vertices", m.vertices.size())
-        .add("triangles", m.cells.size()).add("boundary_edges", m.boundary.size())
-        .add("checked", !o.no_check).add("is_conforming", conf.ok)
-        .add("respects_input", resp.ok).add("quality", quality_json(q))
-        .add("small_input_angles", small);
-    if (!conf.ok) j.add("is_conforming_message", conf.message);
-    if (!resp.ok) j.add("respects_input_message", resp.message);
-    j.add("outputs", outs).add("seconds", sec);
-    write_text_file(o.stats, j.str() + "\n");
   }
   if (!ok) {
     std::cerr << "treemesh: internal check failed (no output written): "
@@ -220,13 +251,13 @@ std::function<int()> add_mesh_command(CLI::App& app) {
       ->required();
   c->add_option("-s,--max-size", o->max_size,
                 "largest cell side / edge length, model units (0: no bound)")
-      ->capture_default_str()->check(CLI::Range(0.0, 1e300));
+      ->capture_default_str()->check(number_in(0.0, HUGE_VAL));
   c->add_option("-a,--min-angle", o->min_angle,
                 "angle target of the Delaunay refinement near the input, degrees (0, 35)")
-      ->capture_default_str()->check(CLI::Range(1.0, 34.9));
+      ->capture_default_str()->check(number_in(1.0, 34.9));
   c->add_option("--margin", o->margin,
                 "point sets: grow the bounding box by this fraction of its larger side")
-      ->capture_default_str()->check(CLI::Range(1e-6, 100.0));
+      ->capture_default_str()->check(number_in(1e-6, 100.0));
   c->add_option("--domain", o->domain, "point sets: mesh inside this .poly outline instead");
   c->add_flag("-c,--convex-hull", o->convex_hull,
               "mesh the convex hull of the input (Triangle's -c), not the enclosed domain");
