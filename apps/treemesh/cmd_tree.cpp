@@ -147,6 +147,10 @@ std::function<int()> add_tree_command(CLI::App& app) {
   c->add_flag("--no-points", o->no_points, "do not write the .points.vtu file");
   c->add_flag("--no-check", o->no_check, "skip the validators is_valid / is_balanced");
   return [o]() {
+    // Fail before any work when an output cannot be written (nothing is left half-written).
+    check_output_directory(o->output);
+    if (!o->no_points) check_output_directory(io::points_path_for(o->output));
+    if (!o->stats.empty()) check_output_directory(o->stats);
     Stopwatch sw;
     const io::PointSet ps = io::read_points(o->input);
     const double read_s = sw.seconds();

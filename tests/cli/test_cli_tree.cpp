@@ -112,6 +112,11 @@ TEST_F(CliTree, io_errors_exit_4) {
   EXPECT_EQ(r.code, 4) << r.out;
   EXPECT_NE(r.out.find("does not exist"), std::string::npos) << r.out;
   EXPECT_EQ(files_in_dir(), 1u);
+  // A --stats file that cannot be written: refused before any work, no tree files left behind.
+  r = run("tree " + in + " -o " + path("o.vtu") + " --stats " + path("no/dir/s.json"));
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("does not exist"), std::string::npos) << r.out;
+  EXPECT_EQ(files_in_dir(), 1u);
 }
 
 }  // namespace

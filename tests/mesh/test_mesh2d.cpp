@@ -259,6 +259,31 @@ TEST(Mesh2d, random_star_polygons_with_points) {
   }
 }
 
+TEST(Mesh2d, random_polygons_with_random_holes) {
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> inner(0.05, 0.15);
+  for (int trial = 0; trial < 8; ++trial) {
+    // Outer star radii >= 0.2 around (0.5, 0.5); the hole is a star of radii < 0.15 around it.
+    const std::vector<Vec<2>> outer = random_star(rng, 8 + 2 * trial);
+    std::vector<Vec<2>> hole;
+    const int n = 5 + trial;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * M_PI * i / n, r = inner(rng);
+      hole.push_back({0.5 + r * std::cos(a), 0.5 + r * std::sin(a)});
+    }
+    const Pslg p = pslg_from_polygons({outer, hole}, {{0.5, 0.5}});
+    Mesh2dParams params;
+    params.max_size = trial % 2 ? 0.04 : 0;
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const TriMesh m = mesh_and_check(p, params);
+    for (const auto& c : m.cells) {  // nothing inside the hole's inscribed disk
+      const double gx = (m.vertices[c[0]][0] + m.vertices[c[1]][0] + m.vertices[c[2]][0]) / 3;
+      const double gy = (m.vertices[c[0]][1] + m.vertices[c[1]][1] + m.vertices[c[2]][1]) / 3;
+      EXPECT_GT(std::hypot(gx - 0.5, gy - 0.5), 0.05 * std::cos(M_PI / n) - 1e-12);
+    }
+  }
+}
+
 TEST(Mesh2d, point_sets_mesh_their_enlarged_bounding_box) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> g(0, 1);
