@@ -1,10 +1,12 @@
 // Conformity validators (see conformity.h). Facets are matched by sorting (sorted vertex triple or
 // pair, then the cell), which keeps the reported violation deterministic; the orientation of a
 // facet relative to its sorted key is one parity bit, and two cells use a shared facet in
-// opposite orientations exactly when their bits differ. Hanging vertices are found through a
-// uniform grid over the used vertices queried with each edge's / face's bounding box; all
+// opposite orientations exactly when their bits differ. Hanging vertices are found by
+// intersecting vertex boxes with edge / face bounding boxes (CGAL's box_intersection_d); all
 // geometric decisions are CGAL's exact predicates. Deliberately independent of the meshers.
 #include "treemesh/mesh/conformity.h"
+
+#include <CGAL/box_intersection_d.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -116,76 +118,34 @@ struct FacetRec {
   }
 };
 
-/// Used vertices bucketed on a uniform grid with about one vertex per grid cell (CSR layout).
-template <int Dim>
-class VertexGrid {
- public:
-  VertexGrid(const std::vector<Vec<Dim>>& v, const std::vector<char>& used) {
-    std::size_t count = 0;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      if (!used[i]) continue;
+/// Candidate (vertex, simplex) pairs whose closed bounding boxes meet, from CGAL's
+/// box_intersection_d (streamed segment tree: O(n log^d n + k), whatever the size distribution,
+/// so graded meshes cost no more than uniform ones). Calls f(vertex, simplex index).
+template <int Dim, std::size_t N, class F>
+void near_pairs(const SimplexMesh<Dim>& m, const std::vector<char>& used,
+                const std::vector<std::array<std::uint32_t, N>>& simplices, F&& f) {
+  using IBox = CGAL::Box_intersection_d::Box_with_info_d<double, Dim, std::uint32_t>;
+  std::vector<IBox> points, boxes;
+  for (std::uint32_t v = 0; v < m.vertices.size(); ++v) {
+    if (!used[v]) continue;
+    double lo[Dim];
+    for (int a = 0; a < Dim; ++a) lo[a] = m.vertices[v][a];
+    points.emplace_back(lo, lo, v);
+  }
+  for (std::uint32_t k = 0; k < simplices.size(); ++k) {
+    double lo[Dim], hi[Dim];
+    for (int a = 0; a < Dim; ++a) lo[a] = hi[a] = m.vertices[simplices[k][0]][a];
+    for (std::size_t i = 1; i < N; ++i)
       for (int a = 0; a < Dim; ++a) {
-        lo_[a] = count ? std::min(lo_[a], v[i][a]) : v[i][a];
-        hi_[a] = count ? std::max(hi_[a], v[i][a]) : v[i][a];
+        lo[a] = std::min(lo[a], m.vertices[simplices[k][i]][a]);
+        hi[a] = std::max(hi[a], m.vertices[simplices[k][i]][a]);
       }
-      ++count;
-    }
-    const auto per_axis = std::max<std::size_t>(
-        1, static_cast<std::size_t>(std::pow(static_cast<double>(count), 1.0 / Dim)));
-    for (int a = 0; a < Dim; ++a) {
-      n_[a] = hi_[a] > lo_[a] ? per_axis : 1;
-      h_[a] = (hi_[a] - lo_[a]) / static_cast<double>(n_[a]);
-    }
-    std::size_t cells = 1;
-    for (int a = 0; a < Dim; ++a) cells *= n_[a];
-    start_.assign(cells + 1, 0);
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (used[i]) ++start_[linear(cell_of(v[i])) + 1];
-    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-    ids_.resize(count);
-    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (used[i]) ids_[fill[linear(cell_of(v[i]))]++] = static_cast<std::uint32_t>(i);
+    boxes.emplace_back(lo, hi, k);
   }
+  CGAL::box_intersection_d(points.begin(), points.end(), boxes.begin(), boxes.end(),
+                           [&](const IBox& p, const IBox& b) { f(p.info(), b.info()); });
+}
 
-  /// Calls f(vertex) for every used vertex in the grid cells that meet box [lo, hi] (a superset
-  /// of the vertices in the box); f returns false to stop. Returns false when stopped.
-  template <class F>
-  bool for_each_near(const Vec<Dim>& lo, const Vec<Dim>& hi, F&& f) const {
-    const auto a = cell_of(lo), b = cell_of(hi);
-    std::array<std::size_t, Dim> c = a;
-    while (true) {
-      const std::size_t l = linear(c);
-      for (std::size_t k = start_[l]; k < start_[l + 1]; ++k)
-        if (!f(ids_[k])) return false;
-      int axis = 0;
-      while (axis < Dim && c[axis] == b[axis]) c[axis] = a[axis], ++axis;
-      if (axis == Dim) return true;
-      ++c[axis];
-    }
-  }
-
- private:
-  std::array<std::size_t, Dim> cell_of(const Vec<Dim>& p) const {
-    std::array<std::size_t, Dim> c{};
-    for (int a = 0; a < Dim; ++a) {
-      if (n_[a] == 1) continue;
-      const double t = std::floor((p[a] - lo_[a]) / h_[a]);
-      c[a] = t <= 0 ? 0 : std::min(n_[a] - 1, static_cast<std::size_t>(t));
-    }
-    return c;
-  }
-  std::size_t linear(const std::array<std::size_t, Dim>& c) const {
-    std::size_t l = 0;
-    for (int a = Dim - 1; a >= 0; --a) l = l * n_[a] + c[a];
-    return l;
-  }
-
-  Vec<Dim> lo_{}, hi_{}, h_{};
-  std::array<std::size_t, Dim> n_{};
-  std::vector<std::size_t> start_;
-  std::vector<std::uint32_t> ids_;
-};
 
 template <int Dim, std::size_t N>
 void bbox(const SimplexMesh<Dim>& m, const std::array<std::uint32_t, N>& f,
@@ -323,9 +283,10 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
                     " coincide at " + to_string<Dim>(m.vertices[v]) + " (a crack)");
     }
   }
-  // 7. Hanging vertices inside edges (and faces in 3D).
+  // 7. Hanging vertices inside edges (and faces in 3D). The reported one is the violation of
+  // the smallest edge (then face) in sorted order, so the message does not depend on the order
+  // box_intersection_d reports pairs in.
   if (nc > 0) {
-    const VertexGrid<Dim> grid(m.vertices, used);
     // Unique edges with one cell each, for messages.
     std::vector<std::pair<std::array<std::uint32_t, 2>, std::uint32_t>> edges;
     if constexpr (Dim == 2) {
@@ -344,39 +305,39 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
                               [](const auto& x, const auto& y) { return x.first == y.first; }),
                   edges.end());
     }
-    for (const auto& [e, c] : edges) {
-      Vec<Dim> lo, hi;
-      bbox(m, e, lo, hi);
-      std::uint32_t hanging = 0;
-      bool found = false;
-      grid.for_each_near(lo, hi, [&](std::uint32_t v) {
-        if (v == e[0] || v == e[1]) return true;
-        if (!inside_edge<Dim>(m.vertices[e[0]], m.vertices[e[1]], m.vertices[v])) return true;
-        hanging = v, found = true;
-        return false;
-      });
-      if (found)
-        return fail(d.vertex(hanging) + " lies inside edge " + d.simplex(e) + " of " +
-                    d.cell(c, false) + " (a hanging node / T-junction)");
-    }
+    std::vector<std::array<std::uint32_t, 2>> edge_keys;
+    edge_keys.reserve(edges.size());
+    for (const auto& e : edges) edge_keys.push_back(e.first);
+    constexpr std::uint32_t kNone = 0xffffffffu;
+    std::uint32_t bad_edge = kNone, bad_vertex = 0;
+    near_pairs(m, used, edge_keys, [&](std::uint32_t v, std::uint32_t k) {
+      const auto& e = edge_keys[k];
+      if (v == e[0] || v == e[1] || k > bad_edge) return;
+      if (!inside_edge<Dim>(m.vertices[e[0]], m.vertices[e[1]], m.vertices[v])) return;
+      if (k < bad_edge || v < bad_vertex) bad_edge = k, bad_vertex = v;
+    });
+    if (bad_edge != kNone)
+      return fail(d.vertex(bad_vertex) + " lies inside edge " + d.simplex(edges[bad_edge].first) +
+                  " of " + d.cell(edges[bad_edge].second, false) +
+                  " (a hanging node / T-junction)");
     if constexpr (Dim == 3) {
+      std::vector<std::array<std::uint32_t, 3>> faces;
+      std::vector<std::uint32_t> face_cell;
       for (std::size_t g = 0; g + 1 < group_start.size(); ++g) {
-        const auto& f = facets[group_start[g]].key;
-        Vec<3> lo, hi;
-        bbox(m, f, lo, hi);
-        std::uint32_t hanging = 0;
-        bool found = false;
-        grid.for_each_near(lo, hi, [&](std::uint32_t v) {
-          if (v == f[0] || v == f[1] || v == f[2]) return true;
-          if (!inside_face(m.vertices[f[0]], m.vertices[f[1]], m.vertices[f[2]], m.vertices[v]))
-            return true;
-          hanging = v, found = true;
-          return false;
-        });
-        if (found)
-          return fail(d.vertex(hanging) + " lies inside face " + d.simplex(f) + " of " +
-                      d.cell(facets[group_start[g]].cell, false) + " (a hanging node)");
+        faces.push_back(facets[group_start[g]].key);
+        face_cell.push_back(facets[group_start[g]].cell);
       }
+      std::uint32_t bad_face = kNone;
+      near_pairs(m, used, faces, [&](std::uint32_t v, std::uint32_t k) {
+        const auto& f = faces[k];
+        if (v == f[0] || v == f[1] || v == f[2] || k > bad_face) return;
+        if (!inside_face(m.vertices[f[0]], m.vertices[f[1]], m.vertices[f[2]], m.vertices[v]))
+          return;
+        if (k < bad_face || v < bad_vertex) bad_face = k, bad_vertex = v;
+      });
+      if (bad_face != kNone)
+        return fail(d.vertex(bad_vertex) + " lies inside face " + d.simplex(faces[bad_face]) +
+                    " of " + d.cell(face_cell[bad_face], false) + " (a hanging node)");
     }
   }
   // 8. Closed, consistently oriented boundary surface (3D).

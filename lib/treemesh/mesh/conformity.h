@@ -17,9 +17,9 @@
 ///     share it use it in opposite orientations;
 ///  6. no two used vertices have the same coordinates;
 ///  7. no used vertex lies in the relative interior of an edge (2D and 3D) or of a face (3D) of
-///     the mesh: hanging nodes / T-junctions. A uniform grid over the used vertices (about one
-///     vertex per grid cell) finds the candidates in each edge's or face's bounding box, so the
-///     cost is about linear for graded meshes instead of #facets x #V;
+///     the mesh: hanging nodes / T-junctions. The candidates are the vertices in each edge's or
+///     face's bounding box, found by CGAL's box_intersection_d (O(n log^Dim n + k), graded or
+///     not, instead of #facets x #V);
 ///  8. 3D only: the boundary surface (faces of exactly one tetrahedron) is closed and consistently
 ///     oriented: every edge of it is used by exactly two boundary faces, in opposite directions
 ///     (fails at non-manifold edges, where tetrahedra meet along an edge only);
