@@ -24,6 +24,7 @@ add_library(treemesh SHARED
   treemesh/mesh/respects_input.cpp
   treemesh/mesh/input_angles.cpp
   treemesh/lattice/bcc_lattice.cpp
+  treemesh/stuffing/stuffing.cpp
 )
 add_library(treemesh::treemesh ALIAS treemesh)
 target_compile_features(treemesh PUBLIC cxx_std_20)

@@ -1,0 +1,365 @@
+// Isosurface stuffing on the graded BCC lattice (stuffing.h; ../shared/design/stuffing.md
+// sections 3-6: cut points, any-order warping, the stencils of 5.3 with rules A and B of 5.2,
+// integer orientation of 5.4, quadruple-zero tets discarded as in 6.1).
+#include "treemesh/stuffing/stuffing.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "treemesh/core/error.h"
+#include "treemesh/core/format.h"
+
+namespace treemesh::stuffing {
+
+namespace {
+
+using I3 = std::array<std::int64_t, 3>;
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (std::uint64_t(a) << 32) | b;
+}
+
+struct Edge {
+  std::uint32_t a, b;  // a < b
+  bool is_long;
+  bool cut = false, alive = false;
+  double t_a = 0;      // fraction of the edge from a to the cut point
+  Vec<3> cut_pos{};
+};
+
+class Stuffer {
+ public:
+  Stuffer(const lattice::BccLattice& lat, const Vec<3>& origin, double unit, const Field& field,
+          const StuffingParams& params, StuffingStats& st)
+      : lat_(lat), field_(field), params_(params), st_(st) {
+    const std::size_t n = lat.vertices.size();
+    L_.resize(n);
+    for (std::size_t v = 0; v < n; ++v)
+      for (int a = 0; a < 3; ++a) {
+        const double x = (lat.vertices[v][a] - origin[a]) / unit;
+        L_[v][a] = std::llround(x);
+        if (static_cast<double>(L_[v][a]) != x)
+          throw Error("stuffing: lattice vertex " + to_string<3>(lat.vertices[v]) +
+                      " is not on the finest grid (unit " + std::to_string(unit) + ")");
+      }
+    pos_ = lat.vertices;
+  }
+
+  mesh::TetMesh run() {
+    st_.lattice_vertices = lat_.vertices.size();
+    st_.lattice_tets = lat_.tets.size();
+    signs();
+    edges_and_cuts();
+    warp();
+    return stencils();
+  }
+
+ private:
+  bool is_long(std::uint32_t a, std::uint32_t b) const {
+    for (int k = 0; k < 3; ++k)
+      if ((L_[a][k] - L_[b][k]) % 2 != 0) return false;
+    return true;
+  }
+  bool is_bcc(std::size_t t) const { return lat_.tet_kind[t] == lattice::TetKind::bcc; }
+
+  void signs() {
+    sign_.resize(lat_.vertices.size());
+    for (std::size_t v = 0; v < lat_.vertices.size(); ++v) {
+      const double f = field_.value(lat_.vertices[v]);
+      if (!std::isfinite(f))
+        throw InputError("the inside/outside function is not finite (" + std::to_string(f) +
+                         ") at the lattice vertex " + to_string<3>(lat_.vertices[v]));
+      sign_[v] = f > 0 ? 1 : f < 0 ? -1 : 0;
+      (f > 0 ? st_.inside : f < 0 ? st_.outside : st_.zero)++;
+    }
+  }
+
+  double bisect(const Vec<3>& in, const Vec<3>& out) const {
+    double lo = 0, hi = 1;
+    for (int it = 0; it < 40; ++it) {
+      const double m = 0.5 * (lo + hi);
+      const Vec<3> p{in[0] + m * (out[0] - in[0]), in[1] + m * (out[1] - in[1]),
+                     in[2] + m * (out[2] - in[2])};
+      const double f = field_.value(p);
+      if (f > 0) lo = m;
+      else if (f < 0) hi = m;
+      else return m;
+    }
+    return 0.5 * (lo + hi);
+  }
+
+  void edges_and_cuts() {
+    for (std::size_t t = 0; t < lat_.tets.size(); ++t) {
+      const auto& v = lat_.tets[t];
+      bool plus = false, minus = false;
+      for (auto x : v) plus |= sign_[x] > 0, minus |= sign_[x] < 0;
+      if (!is_bcc(t)) {
+        if (plus && minus)
+          throw InputError("the surface crosses a graded lattice tet near " +
+                           to_string<3>(lat_.vertices[v[0]]) +
+                           ": the octree must be at its finest level around the whole surface");
+        continue;
+      }
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) {
+          const auto [it, fresh] = edge_index_.try_emplace(edge_key(v[i], v[j]), edges_.size());
+          if (!fresh) continue;
+          Edge e;
+          e.a = std::min(v[i], v[j]);
+          e.b = std::max(v[i], v[j]);
+          e.is_long = is_long(e.a, e.b);
+          if (sign_[e.a] * sign_[e.b] < 0) {
+            const std::uint32_t in = sign_[e.a] > 0 ? e.a : e.b, out = in == e.a ? e.b : e.a;
+            double tt = field_.cut ? field_.cut(pos_[in], pos_[out]) : bisect(pos_[in], pos_[out]);
+            if (!std::isfinite(tt)) tt = 0.5;
+            tt = std::clamp(tt, 1e-12, 1 - 1e-12);
+            e.cut = e.alive = true;
+            e.t_a = in == e.a ? tt : 1 - tt;
+            for (int k = 0; k < 3; ++k) e.cut_pos[k] = pos_[in][k] + tt * (pos_[out][k] - pos_[in][k]);
+            ++st_.cut_points;
+          }
+          edges_.push_back(e);
+        }
+    }
+    // Incident edges per vertex (CSR).
+    start_.assign(lat_.vertices.size() + 1, 0);
+    for (const auto& e : edges_) ++start_[e.a + 1], ++start_[e.b + 1];
+    for (std::size_t v = 0; v < lat_.vertices.size(); ++v) start_[v + 1] += start_[v];
+    incident_.resize(2 * edges_.size());
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::uint32_t k = 0; k < edges_.size(); ++k) {
+      incident_[fill[edges_[k].a]++] = k;
+      incident_[fill[edges_[k].b]++] = k;
+    }
+  }
+
+  double fraction_from(std::uint32_t v, const Edge& e) const { return v == e.a ? e.t_a : 1 - e.t_a; }
+  double alpha(const Edge& e) const {
+    return e.is_long ? params_.preset.alpha_long : params_.preset.alpha_short;
+  }
+  double length(const Edge& e) const {
+    const auto& p = lat_.vertices[e.a];
+    const auto& q = lat_.vertices[e.b];
+    return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                     (p[2] - q[2]) * (p[2] - q[2]));
+  }
+
+  void warp() {
+    for (std::uint32_t v = 0; v < lat_.vertices.size(); ++v) {
+      double best_d = INFINITY;
+      std::uint32_t best = 0xffffffffu;
+      for (std::uint32_t k = start_[v]; k < start_[v + 1]; ++k) {
+        const Edge& e = edges_[incident_[k]];
+        if (!e.alive) continue;
+        const double fr = fraction_from(v, e);
+        if (!(fr < alpha(e))) continue;
+        const double d = fr * length(e);
+        if (d < best_d) best_d = d, best = incident_[k];
+      }
+      if (best == 0xffffffffu) continue;
+      pos_[v] = edges_[best].cut_pos;
+      sign_[v] = 0;
+      ++st_.warped;
+      for (std::uint32_t k = start_[v]; k < start_[v + 1]; ++k) edges_[incident_[k]].alive = false;
+    }
+    // Post-condition 4.5.1: no alive cut point violates an endpoint.
+    for (const auto& e : edges_)
+      if (e.alive && (e.t_a < alpha(e) || 1 - e.t_a < alpha(e) || sign_[e.a] * sign_[e.b] >= 0))
+        throw Error("stuffing: a cut point still violates an endpoint after warping (a bug)");
+  }
+
+  // ---- stencils ------------------------------------------------------------------------------
+
+  /// An output vertex: a lattice vertex (edge == kNone) or the cut point of an edge.
+  struct Item {
+    std::uint32_t v = 0;
+    std::uint32_t edge = 0xffffffffu;
+  };
+  Item lattice_item(std::uint32_t v) const { return {v, 0xffffffffu}; }
+  Item cut_item(std::uint32_t x, std::uint32_t y) const {
+    const auto it = edge_index_.find(edge_key(x, y));
+    if (it == edge_index_.end() || !edges_[it->second].alive)
+      throw Error("stuffing: a stencil needs a cut point that does not exist (a bug)");
+    return {0, static_cast<std::uint32_t>(it->second)};
+  }
+  /// Reference coordinates in units of unit/2 (stuffing.md 5.4).
+  I3 ref(const Item& i) const {
+    if (i.edge == 0xffffffffu) return {2 * L_[i.v][0], 2 * L_[i.v][1], 2 * L_[i.v][2]};
+    const Edge& e = edges_[i.edge];
+    return {L_[e.a][0] + L_[e.b][0], L_[e.a][1] + L_[e.b][1], L_[e.a][2] + L_[e.b][2]};
+  }
+  std::uint32_t out_vertex(const Item& i) {
+    if (i.edge == 0xffffffffu) {
+      auto [it, fresh] = lattice_out_.try_emplace(i.v, static_cast<std::uint32_t>(m_.vertices.size()));
+      if (fresh) m_.vertices.push_back(pos_[i.v]);
+      return it->second;
+    }
+    auto [it, fresh] = cut_out_.try_emplace(i.edge, static_cast<std::uint32_t>(m_.vertices.size()));
+    if (fresh) m_.vertices.push_back(edges_[i.edge].cut_pos);
+    return it->second;
+  }
+  void emit(Item a, Item b, Item c, Item d) {
+    const I3 p = ref(a), q = ref(b), r = ref(c), s = ref(d);
+    __extension__ typedef __int128 W;  // products of three 2^22-bit differences
+    const W ux = q[0] - p[0], uy = q[1] - p[1], uz = q[2] - p[2];
+    const W vx = r[0] - p[0], vy = r[1] - p[1], vz = r[2] - p[2];
+    const W wx = s[0] - p[0], wy = s[1] - p[1], wz = s[2] - p[2];
+    const W det = ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx);
+    if (det == 0) throw Error("stuffing: a stencil tet is flat in reference coordinates (a bug)");
+    if (det < 0) std::swap(c, d);
+    m_.cells.push_back({out_vertex(a), out_vertex(b), out_vertex(c), out_vertex(d)});
+    m_.cell_region.push_back(0);
+  }
+
+  /// The quad diagonal of lattice face (a, b, o), a and b inside, o outside: returns (x, y) for
+  /// the diagonal x - c(y, o). Rule A when a-b is short, rule B (parity) when it is long.
+  std::pair<std::uint32_t, std::uint32_t> face_rule(std::uint32_t a, std::uint32_t b,
+                                                    std::uint32_t o) const {
+    if (!is_long(a, b)) {
+      if (is_long(a, o)) return {b, a};
+      return {a, b};
+    }
+    int axis = 0;
+    for (int k = 0; k < 3; ++k)
+      if (L_[a][k] != L_[b][k]) axis = k;
+    const std::uint32_t u = L_[a][axis] > L_[b][axis] ? a : b, l = u == a ? b : a;
+    int m = 0;
+    for (int k = 0; k < 3; ++k)
+      if (k != axis && L_[o][k] < L_[a][k]) ++m;
+    const int red = (L_[a][0] % 2 != 0) ? 1 : 0;
+    return (m + red) % 2 == 0 ? std::pair{u, l} : std::pair{l, u};
+  }
+
+  mesh::TetMesh stencils() {
+    for (std::size_t t = 0; t < lat_.tets.size(); ++t) {
+      const auto& v = lat_.tets[t];
+      std::uint32_t in[4], zero[4], out[4];
+      int ni = 0, nz = 0, no = 0;
+      for (auto x : v) {
+        if (sign_[x] > 0) in[ni++] = x;
+        else if (sign_[x] < 0) out[no++] = x;
+        else zero[nz++] = x;
+      }
+      if (nz == 4) {
+        ++st_.quadruple_zero_discarded;
+        continue;
+      }
+      if (ni == 0) continue;
+      if (!params_.preset.safe && is_bcc(t) && warped_volume(v) <= 0) ++st_.inverted_bcc;
+      if (no == 0) {
+        emit(lattice_item(v[0]), lattice_item(v[1]), lattice_item(v[2]), lattice_item(v[3]));
+        ++st_.kept_whole;
+        continue;
+      }
+      const std::size_t before = m_.cells.size();
+      auto L = [&](std::uint32_t x) { return lattice_item(x); };
+      auto C = [&](std::uint32_t x, std::uint32_t y) { return cut_item(x, y); };
+      if (ni == 1 && no == 3) {
+        emit(L(in[0]), C(in[0], out[0]), C(in[0], out[1]), C(in[0], out[2]));
+      } else if (ni == 1 && nz == 1 && no == 2) {
+        emit(L(in[0]), L(zero[0]), C(in[0], out[0]), C(in[0], out[1]));
+      } else if (ni == 1 && nz == 2 && no == 1) {
+        emit(L(in[0]), L(zero[0]), L(zero[1]), C(in[0], out[0]));
+      } else if (ni == 2 && nz == 1 && no == 1) {
+        const auto [x, y] = face_rule(in[0], in[1], out[0]);
+        const std::uint32_t z = zero[0], o = out[0];
+        emit(L(z), L(x), L(y), C(y, o));
+        emit(L(z), L(x), C(x, o), C(y, o));
+      } else if (ni == 2 && no == 2) {
+        const auto [x, y] = face_rule(in[0], in[1], out[0]);
+        const std::uint32_t o1 = out[0], o2 = out[1];
+        const auto check = face_rule(in[0], in[1], o2);
+        if (check.first != y || check.second != x)
+          throw Error("stuffing: prism face diagonals share an endpoint (a bug)");
+        emit(L(x), L(y), C(x, o2), C(y, o1));
+        emit(L(x), C(x, o1), C(x, o2), C(y, o1));
+        emit(L(y), C(x, o2), C(y, o1), C(y, o2));
+      } else if (ni == 3 && no == 1) {
+        const std::uint32_t o = out[0];
+        int k = 0;
+        while (k < 3 && !is_long(in[k], o)) ++k;
+        if (k == 3) throw Error("stuffing: a truncated tet without a long edge to outside (a bug)");
+        const std::uint32_t iL = in[k], a = in[(k + 1) % 3], b = in[(k + 2) % 3];
+        const auto [x, y] = face_rule(a, b, o);
+        emit(L(iL), L(a), L(b), C(iL, o));
+        emit(L(x), L(y), C(y, o), C(iL, o));
+        emit(L(x), C(x, o), C(y, o), C(iL, o));
+      } else {
+        throw Error("stuffing: unhandled sign pattern (a bug)");
+      }
+      st_.stencil_tets += m_.cells.size() - before;
+    }
+    boundary();
+    return std::move(m_);
+  }
+
+  double warped_volume(const std::array<std::uint32_t, 4>& v) const {
+    const auto &p = pos_[v[0]], &q = pos_[v[1]], &r = pos_[v[2]], &s = pos_[v[3]];
+    const double ux = q[0] - p[0], uy = q[1] - p[1], uz = q[2] - p[2];
+    const double vx = r[0] - p[0], vy = r[1] - p[1], vz = r[2] - p[2];
+    const double wx = s[0] - p[0], wy = s[1] - p[1], wz = s[2] - p[2];
+    // Lattice tets are stored positively oriented; the volume keeps that orientation.
+    return ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx);
+  }
+
+  /// Faces of exactly one output tet, outward (the face numbering of conformity.h).
+  void boundary() {
+    struct Face {
+      std::array<std::uint32_t, 3> key, oriented;
+    };
+    std::unordered_map<std::uint64_t, std::vector<Face>> buckets;
+    std::vector<Face> faces;
+    faces.reserve(4 * m_.cells.size());
+    for (const auto& c : m_.cells) {
+      const std::array<std::array<std::uint32_t, 3>, 4> f{
+          {{c[1], c[2], c[3]}, {c[0], c[3], c[2]}, {c[0], c[1], c[3]}, {c[0], c[2], c[1]}}};
+      for (const auto& o : f) {
+        auto k = o;
+        std::sort(k.begin(), k.end());
+        faces.push_back({k, o});
+      }
+    }
+    std::sort(faces.begin(), faces.end(), [](const Face& x, const Face& y) { return x.key < y.key; });
+    for (std::size_t i = 0; i < faces.size();) {
+      std::size_t j = i + 1;
+      while (j < faces.size() && faces[j].key == faces[i].key) ++j;
+      if (j - i == 1) {
+        m_.boundary.push_back(faces[i].oriented);
+        m_.boundary_marker.push_back(0);
+      }
+      i = j;
+    }
+  }
+
+  const lattice::BccLattice& lat_;
+  const Field& field_;
+  const StuffingParams& params_;
+  StuffingStats& st_;
+  std::vector<I3> L_;
+  std::vector<Vec<3>> pos_;
+  std::vector<int> sign_;
+  std::vector<Edge> edges_;
+  std::unordered_map<std::uint64_t, std::size_t> edge_index_;
+  std::vector<std::uint32_t> start_, incident_;
+  mesh::TetMesh m_;
+  std::unordered_map<std::uint32_t, std::uint32_t> lattice_out_, cut_out_;
+};
+
+}  // namespace
+
+mesh::TetMesh stuff(const lattice::BccLattice& lattice, const Vec<3>& origin, double unit,
+                    const Field& field, const StuffingParams& params, StuffingStats* stats) {
+  if (!field.value) throw ParameterError("stuffing: no inside/outside function given");
+  if (!(unit > 0)) throw ParameterError("stuffing: the lattice unit must be positive");
+  StuffingStats local;
+  StuffingStats& st = stats ? *stats : local;
+  st = {};
+  return Stuffer(lattice, origin, unit, field, params, st).run();
+}
+
+}  // namespace treemesh::stuffing

@@ -1,0 +1,69 @@
+#pragma once
+/// @file stuffing.h
+/// Isosurface stuffing (Labelle and Shewchuk, SIGGRAPH 2007) on the graded BCC lattice, as
+/// specified in ../shared/design/stuffing.md: signs at lattice vertices, cut points on lattice
+/// edges whose ends have strictly opposite signs, warping of violated vertices onto cut points
+/// (any order, ascending vertex id), then one of the paper's stencils per BCC tet, with the
+/// quad diagonal rules A (truncated long edge) and B (the parity rule, in integers).
+///
+///   lattice (bcc_lattice.h) + field f (> 0 inside) -> signs -> cut points -> warp -> stencils
+///
+/// Lattice coordinates: every lattice vertex is L = (p - origin) / unit with integer L, unit =
+/// half the side of the finest leaf (black = all even, red = all odd on the finest grid). The
+/// surface must cross only BCC tets (the finest, uniform part of the lattice): a graded tet with
+/// vertices of both signs is an InputError naming its place. Default preset: alpha_long = 0.24999,
+/// alpha_short = 0.41189 ("minimum dihedral, safe"), guaranteed dihedral range [9.3171, 161.6432]
+/// degrees; quadruple-zero tets (all four vertices on the surface) are discarded.
+
+#include <cstddef>
+#include <functional>
+#include <string>
+
+#include "treemesh/core/vec.h"
+#include "treemesh/lattice/bcc_lattice.h"
+#include "treemesh/mesh/simplex_mesh.h"
+
+namespace treemesh::stuffing {
+
+/// The dihedral rows of the paper's Table 1 (stuffing.md 4.2) that need no ordered warping.
+struct Preset {
+  const char* name;
+  double alpha_long, alpha_short;
+  double min_dihedral, max_dihedral;  ///< guaranteed range, degrees
+  bool safe;                          ///< no BCC tet can invert by warping
+};
+inline constexpr Preset kMinDihedralSafe{"min_dihedral_safe", 0.24999, 0.41189, 9.3171, 161.6432, true};
+inline constexpr Preset kMaxDihedralSafe{"max_dihedral_safe", 0.24999, 0.40173, 9.0551, 160.5331, true};
+inline constexpr Preset kMinDihedralUnsafe{"min_dihedral_unsafe", 0.28511, 0.39882, 10.7843, 164.7373, false};
+inline constexpr Preset kMaxDihedralUnsafe{"max_dihedral_unsafe", 0.26649, 0.36918, 8.9716, 158.7403, false};
+
+/// The implicit description of the domain.
+struct Field {
+  /// f(p): > 0 inside, < 0 outside, 0 on the surface. Must be finite at every lattice vertex.
+  std::function<double(const Vec<3>&)> value;
+  /// Optional: the cut fraction t in (0, 1) from the inside point `in` to the outside point
+  /// `out` (the surface crossing). Default: bisection of `value` to 2^-40 of the edge.
+  std::function<double(const Vec<3>& in, const Vec<3>& out)> cut;
+};
+
+struct StuffingParams {
+  Preset preset = kMinDihedralSafe;
+};
+
+struct StuffingStats {
+  std::size_t lattice_vertices = 0, lattice_tets = 0;
+  std::size_t inside = 0, outside = 0, zero = 0;  ///< vertex signs before warping
+  std::size_t cut_points = 0, warped = 0;
+  std::size_t kept_whole = 0, stencil_tets = 0, quadruple_zero_discarded = 0;
+  std::size_t inverted_bcc = 0;  ///< unsafe presets: BCC tets of non-positive volume after warping
+};
+
+/// Stuffs the lattice of an octree. `unit` = half the finest leaf side, `origin` = the root's
+/// lower corner. Returns the inside mesh (region 0) with its boundary faces (marker 0).
+/// @throws InputError for a non-finite field value (naming the point) or a surface that crosses
+/// a graded tet; Error if an internal post-condition fails (a bug).
+mesh::TetMesh stuff(const lattice::BccLattice& lattice, const Vec<3>& origin, double unit,
+                    const Field& field, const StuffingParams& params = {},
+                    StuffingStats* stats = nullptr);
+
+}  // namespace treemesh::stuffing

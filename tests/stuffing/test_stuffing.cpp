@@ -1,0 +1,234 @@
+// Isosurface stuffing (stuffing/stuffing.h) on uniform and graded BCC lattices: spheres, tori and
+// random blobs must give conforming meshes with a closed, consistently oriented boundary
+// (is_conforming), the expected topology (Euler characteristic of the boundary), a volume close
+// to the shape's, and every dihedral angle inside the preset's proven range. Stress tests with
+// arbitrary cutting functions (random signs, cut fractions at the warp thresholds) check the
+// range where it is hardest to hold.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "treemesh/core/error.h"
+#include "treemesh/lattice/bcc_lattice.h"
+#include "treemesh/mesh/conformity.h"
+#include "treemesh/mesh/quality.h"
+#include "treemesh/stuffing/stuffing.h"
+#include "treemesh/tree/balance.h"
+
+namespace treemesh::stuffing {
+namespace {
+
+using tree::Octree;
+
+/// A uniform octree of depth d over the unit cube.
+Octree uniform_tree(int d) {
+  auto t = Octree::build(std::vector<Vec<3>>{}, {0, 0, 0}, 1.0, {.capacity = 1, .max_depth = d});
+  std::vector<tree::NodeId> stack{t.root()};
+  while (!stack.empty()) {
+    const auto n = stack.back();
+    stack.pop_back();
+    if (t.node(n).level >= d) continue;
+    const auto first = t.split(n);
+    for (int s = 0; s < 8; ++s) stack.push_back(first + s);
+  }
+  return t;
+}
+
+/// An octree at depth d in a band of +-2 finest cells around the zero set of `sdf` (a signed
+/// distance, negative inside), coarser elsewhere, face+edge balanced.
+template <class Sdf>
+Octree band_tree(int d, Sdf sdf) {
+  auto t = Octree::build(std::vector<Vec<3>>{}, {0, 0, 0}, 1.0, {.capacity = 1, .max_depth = d});
+  const double hf = std::ldexp(1.0, -d);
+  std::vector<tree::NodeId> stack{t.root()};
+  while (!stack.empty()) {
+    const auto n = stack.back();
+    stack.pop_back();
+    if (t.node(n).level >= d) continue;
+    const Box<3> b = t.cell(n);
+    const Vec<3> c{0.5 * (b.lo[0] + b.hi[0]), 0.5 * (b.lo[1] + b.hi[1]), 0.5 * (b.lo[2] + b.hi[2])};
+    const double h = b.hi[0] - b.lo[0];
+    if (std::abs(sdf(c)) > 0.5 * std::sqrt(3.0) * h + 3 * hf) continue;
+    const auto first = t.split(n);
+    for (int s = 0; s < 8; ++s) stack.push_back(first + s);
+  }
+  tree::balance(t, {.kind = tree::BalanceKind::face_edge});
+  return t;
+}
+
+struct Result {
+  mesh::TetMesh m;
+  StuffingStats st;
+  double min_dihedral = 180, max_dihedral = 0, volume = 0;
+  long euler = 0;
+};
+
+Result run(const Octree& t, const Field& f, const Preset& preset = kMinDihedralSafe) {
+  const auto lat = lattice::graded_bcc_lattice(t);
+  const double unit = 0.5 * t.side(t.depth());
+  Result r;
+  StuffingParams p;
+  p.preset = preset;
+  r.m = stuff(lat, t.cell(t.root()).lo, unit, f, p, &r.st);
+  for (const auto& c : r.m.cells) {
+    const auto a = mesh::dihedral_angles(r.m.vertices[c[0]], r.m.vertices[c[1]],
+                                         r.m.vertices[c[2]], r.m.vertices[c[3]]);
+    r.min_dihedral = std::min(r.min_dihedral, *std::min_element(a.begin(), a.end()));
+    r.max_dihedral = std::max(r.max_dihedral, *std::max_element(a.begin(), a.end()));
+    const auto q = mesh::cell_quality<3>({r.m.vertices[c[0]], r.m.vertices[c[1]],
+                                          r.m.vertices[c[2]], r.m.vertices[c[3]]});
+    r.volume += q.measure;
+  }
+  // Euler characteristic of the boundary surface: V - E + F.
+  std::set<std::uint32_t> bv;
+  std::set<std::pair<std::uint32_t, std::uint32_t>> be;
+  for (const auto& f3 : r.m.boundary)
+    for (int i = 0; i < 3; ++i) {
+      bv.insert(f3[i]);
+      be.insert(std::minmax(f3[i], f3[(i + 1) % 3]));
+    }
+  r.euler = long(bv.size()) - long(be.size()) + long(r.m.boundary.size());
+  return r;
+}
+
+void expect_valid(const Result& r, const Preset& preset) {
+  const auto conf = mesh::is_conforming(r.m);
+  EXPECT_TRUE(conf.ok) << conf.message;
+  EXPECT_GT(r.m.cells.size(), 0u);
+  EXPECT_GE(r.min_dihedral, preset.min_dihedral - 1e-6);
+  EXPECT_LE(r.max_dihedral, preset.max_dihedral + 1e-6);
+}
+
+TEST(Stuffing, spheres_on_uniform_lattices) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> off(-0.03, 0.03);
+  for (int d : {3, 4, 5}) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec<3> c{0.5 + off(rng), 0.5 + off(rng), 0.5 + off(rng)};
+      const double R = 0.3;
+      Field f;
+      f.value = [&](const Vec<3>& p) {
+        return R - std::sqrt((p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]) +
+                             (p[2] - c[2]) * (p[2] - c[2]));
+      };
+      SCOPED_TRACE("depth " + std::to_string(d) + " sphere " + std::to_string(k));
+      const Result r = run(uniform_tree(d), f);
+      expect_valid(r, kMinDihedralSafe);
+      EXPECT_EQ(r.euler, 2);
+      const double exact = 4.0 / 3.0 * M_PI * R * R * R;
+      EXPECT_NEAR(r.volume, exact, (d == 3 ? 0.15 : 0.05) * exact);
+    }
+  }
+}
+
+TEST(Stuffing, torus_has_euler_characteristic_zero) {
+  Field f;
+  f.value = [](const Vec<3>& p) {
+    const double x = p[0] - 0.5, y = p[1] - 0.5, z = p[2] - 0.5;
+    const double q = std::sqrt(x * x + y * y) - 0.25;
+    return 0.1 - std::sqrt(q * q + z * z);
+  };
+  const Result r = run(uniform_tree(5), f);
+  expect_valid(r, kMinDihedralSafe);
+  EXPECT_EQ(r.euler, 0);
+  const double exact = 2 * M_PI * M_PI * 0.25 * 0.1 * 0.1;
+  EXPECT_NEAR(r.volume, exact, 0.05 * exact);
+}
+
+TEST(Stuffing, graded_lattice_keeps_the_uniform_bound) {
+  const auto sdf = [](const Vec<3>& p) {
+    return std::sqrt((p[0] - 0.47) * (p[0] - 0.47) + (p[1] - 0.52) * (p[1] - 0.52) +
+                     (p[2] - 0.5) * (p[2] - 0.5)) - 0.31;
+  };
+  for (int d : {5, 6}) {
+    SCOPED_TRACE("depth " + std::to_string(d));
+    const Octree t = band_tree(d, sdf);
+    Field f;
+    f.value = [&](const Vec<3>& p) { return -sdf(p); };
+    const Result r = run(t, f);
+    expect_valid(r, kMinDihedralSafe);
+    EXPECT_EQ(r.euler, 2);
+    const double exact = 4.0 / 3.0 * M_PI * 0.31 * 0.31 * 0.31;
+    EXPECT_NEAR(r.volume, exact, 0.03 * exact);
+    // Graded: fewer tets than the uniform lattice of the same depth would give.
+    EXPECT_LT(t.leaf_count(), std::size_t(1) << (3 * d));
+  }
+}
+
+TEST(Stuffing, every_preset_holds_its_range_on_random_cutting_functions) {
+  // The bound holds for any cutting function: random signs per vertex (some exact zeros) and
+  // cut fractions placed at or near the warp thresholds, as the spec's stress suites do.
+  for (const Preset& preset : {kMinDihedralSafe, kMaxDihedralSafe, kMinDihedralUnsafe, kMaxDihedralUnsafe}) {
+    double lo = 180, hi = 0;
+    for (unsigned seed = 1; seed <= 6; ++seed) {
+      std::mt19937_64 rng(seed * 7919 + preset.alpha_short * 1e5);
+      std::map<std::array<double, 3>, double> values;
+      std::uniform_real_distribution<double> u(0, 1);
+      const Octree t = uniform_tree(4);
+      const auto lat = lattice::graded_bcc_lattice(t);
+      const double h = t.side(4);
+      for (const auto& p : lat.vertices) {
+        const double x = u(rng);
+        // The outermost cells (whose half pyramids are not BCC tets) stay outside.
+        double edge = 1;
+        for (int a = 0; a < 3; ++a) edge = std::min({edge, p[a], 1 - p[a]});
+        values[{p[0], p[1], p[2]}] = edge <= 0.5 * h ? -1.0 : x < 0.05 ? 0.0 : (x < 0.55 ? 1.0 : -1.0);
+      }
+      const double al = preset.alpha_long, as = preset.alpha_short;
+      const double choices[] = {al, as, 1 - al, 1 - as, al - 1e-7, as - 1e-7, al + 1e-7, as + 1e-7,
+                                1 - al + 1e-7, 1 - as + 1e-7, 1e-9, 1 - 1e-9, 0.5};
+      Field f;
+      f.value = [&](const Vec<3>& p) { return values.at({p[0], p[1], p[2]}); };
+      f.cut = [&, rng2 = std::mt19937_64(seed)](const Vec<3>&, const Vec<3>&) mutable {
+        const auto k = rng2() % 16;
+        return k < 13 ? choices[k] : std::uniform_real_distribution<double>(0, 1)(rng2);
+      };
+      StuffingParams p;
+      p.preset = preset;
+      StuffingStats st;
+      const mesh::TetMesh m = stuff(lat, {0, 0, 0}, 0.5 * t.side(4), f, p, &st);
+      for (const auto& c : m.cells) {
+        const auto a = mesh::dihedral_angles(m.vertices[c[0]], m.vertices[c[1]], m.vertices[c[2]],
+                                             m.vertices[c[3]]);
+        lo = std::min(lo, *std::min_element(a.begin(), a.end()));
+        hi = std::max(hi, *std::max_element(a.begin(), a.end()));
+        const auto q = mesh::cell_quality<3>({m.vertices[c[0]], m.vertices[c[1]], m.vertices[c[2]],
+                                              m.vertices[c[3]]});
+        ASSERT_EQ(q.orientation, 1) << preset.name;
+      }
+    }
+    SCOPED_TRACE(preset.name);
+    RecordProperty(std::string(preset.name) + "_range", std::to_string(lo) + " " + std::to_string(hi));
+    std::printf("  %s: measured [%.4f, %.4f], proven [%.4f, %.4f]\n", preset.name, lo, hi,
+                preset.min_dihedral, preset.max_dihedral);
+    EXPECT_GE(lo, preset.min_dihedral - 1e-6);
+    EXPECT_LE(hi, preset.max_dihedral + 1e-6);
+  }
+}
+
+TEST(Stuffing, errors) {
+  const Octree t = uniform_tree(2);
+  const auto lat = lattice::graded_bcc_lattice(t);
+  Field nan;
+  nan.value = [](const Vec<3>&) { return std::nan(""); };
+  EXPECT_THROW(stuff(lat, {0, 0, 0}, 0.125, nan), InputError);
+  EXPECT_THROW(stuff(lat, {0, 0, 0}, 0.125, Field{}), ParameterError);
+  // A surface through a graded (coarse) part of the lattice.
+  std::vector<Vec<3>> pts{{0.01, 0.01, 0.01}, {0.011, 0.012, 0.013}, {1, 1, 1}};
+  auto g = Octree::build(pts, {.capacity = 1, .max_depth = 6});
+  tree::balance(g, {.kind = tree::BalanceKind::face_edge});
+  Field plane;
+  plane.value = [](const Vec<3>& p) { return 0.61 - p[0]; };
+  EXPECT_THROW(stuff(lattice::graded_bcc_lattice(g), {0, 0, 0}, 0.5 * g.side(g.depth()), plane),
+               InputError);
+}
+
+}  // namespace
+}  // namespace treemesh::stuffing
