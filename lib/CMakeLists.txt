@@ -25,6 +25,8 @@ add_library(treemesh SHARED
   treemesh/mesh/input_angles.cpp
   treemesh/lattice/bcc_lattice.cpp
   treemesh/stuffing/stuffing.cpp
+  treemesh/mesh/surface_index.cpp
+  treemesh/mesh/mesh3d.cpp
 )
 add_library(treemesh::treemesh ALIAS treemesh)
 target_compile_features(treemesh PUBLIC cxx_std_20)

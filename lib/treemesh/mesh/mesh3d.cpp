@@ -1,0 +1,109 @@
+// The 3D mesher (mesh3d.h): band refinement, balance, graded lattice, stuffing, boundary tags.
+#include "treemesh/mesh/mesh3d.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "treemesh/core/error.h"
+#include "treemesh/lattice/bcc_lattice.h"
+#include "treemesh/mesh/surface_index.h"
+#include "treemesh/tree/balance.h"
+
+namespace treemesh::mesh {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
+  if (s.triangles.empty()) throw InputError("the surface has no triangles: nothing to mesh");
+  if (!(params.max_depth >= 1 && params.max_depth <= 30))
+    throw ParameterError("maximum octree depth must be in [1, 30]");
+  Mesh3dStats st;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (params.progress) params.progress({"index", 0, 0});
+  const SurfaceIndex index(s);
+  const Box<3> bb = index.bbox();
+  double extent = 0;
+  for (int a = 0; a < 3; ++a) extent = std::max(extent, bb.hi[a] - bb.lo[a]);
+  if (!(extent > 0)) throw InputError("the surface is flat or a point: nothing to mesh");
+  const double h_req = params.min_size > 0 ? params.min_size : extent / 32;
+  // Finest side: the largest power of two <= h_req (the tree's split planes must be exact); the
+  // root: hf * 2^depth covering the box with a margin of 3 finest cells on every side.
+  const double hf = std::ldexp(1.0, static_cast<int>(std::floor(std::log2(h_req))));
+  int depth = 0;
+  double side = hf;
+  while (side < extent + 6 * hf) side *= 2, ++depth;
+  if (depth > params.max_depth)
+    throw ParameterError("--min-size " + std::to_string(h_req) + " needs an octree of depth " +
+                         std::to_string(depth) + " for this surface (limit " +
+                         std::to_string(params.max_depth) + ")");
+  Vec<3> origin;
+  for (int a = 0; a < 3; ++a) {
+    const double c = 0.5 * (bb.lo[a] + bb.hi[a]);
+    origin[a] = std::floor((c - 0.5 * side) / hf) * hf;  // on the finest grid
+  }
+  auto t = tree::Octree::build(std::vector<Vec<3>>{}, origin, side,
+                               {.capacity = 1, .max_depth = depth});
+  if (params.progress) params.progress({"tree", 0, 0});
+  std::vector<tree::NodeId> stack{t.root()};
+  while (!stack.empty()) {
+    const auto n = stack.back();
+    stack.pop_back();
+    if (t.node(n).level >= depth) continue;
+    const Box<3> b = t.cell(n);
+    const double h = b.hi[0] - b.lo[0];
+    bool split = params.max_size > 0 && h > params.max_size;
+    if (!split) {
+      Box<3> g = b;
+      for (int a = 0; a < 3; ++a) g.lo[a] -= 2 * hf, g.hi[a] += 2 * hf;
+      split = index.meets(g);
+    }
+    if (!split) continue;
+    const auto first = t.split(n);
+    for (int k = 0; k < 8; ++k) stack.push_back(first + k);
+  }
+  if (params.progress) params.progress({"balance", 0, 0});
+  tree::balance(t, {.kind = tree::BalanceKind::face_edge});
+  st.leaves = t.leaf_count();
+  st.depth = t.depth();
+  st.finest_side = hf;
+  st.refine_s = seconds_since(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  if (params.progress) params.progress({"lattice", 0, 0});
+  const auto lat = lattice::graded_bcc_lattice(t);
+  st.lattice_vertices = lat.vertices.size();
+  st.lattice_tets = lat.tets.size();
+  st.lattice_s = seconds_since(t1);
+
+  const auto t2 = std::chrono::steady_clock::now();
+  if (params.progress) params.progress({"stuffing", 0, 0});
+  stuffing::Field field;
+  field.value = [&](const Vec<3>& p) { return double(index.side(p)); };
+  field.cut = [&](const Vec<3>& in, const Vec<3>& out) { return index.first_crossing(in, out); };
+  TetMesh m = stuffing::stuff(lat, origin, 0.5 * hf, field, params.stuffing, &st.stuffing);
+  st.stuffing_s = seconds_since(t2);
+
+  // Boundary tags: the tag of the input triangle nearest to each boundary face's centroid.
+  const auto t3 = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < m.boundary.size(); ++k) {
+    const auto& f = m.boundary[k];
+    Vec<3> g{0, 0, 0};
+    for (auto v : f)
+      for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
+    const std::size_t tri = index.nearest_triangle(g);
+    m.boundary_marker[k] = tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
+  }
+  st.tags_s = seconds_since(t3);
+  if (m.cells.empty())
+    throw InputError("the surface encloses no lattice tet at cell size " + std::to_string(hf) +
+                     ": lower --min-size");
+  if (stats_out) *stats_out = st;
+  return m;
+}
+
+}  // namespace treemesh::mesh

@@ -1,0 +1,55 @@
+#pragma once
+/// @file mesh3d.h
+/// The 3D mesher: closed triangle surface -> octree refined to its finest level in a band around
+/// the surface, graded away from it as fast as the 2:1 balance allows -> face+edge balance ->
+/// graded BCC lattice -> isosurface stuffing -> tetrahedral mesh (docs/mesh3d.md).
+///
+///   refine: split a cell while its box, grown by 2 finest cell sides, meets the surface (and the
+///           cell is above the finest level), or while its side exceeds max_size
+///   the root cube contains the surface's bounding box with at least 3 finest cells of margin
+///   balance face+edge; lattice (bcc_lattice.h); stuffing (stuffing.h) with the inside test and
+///   the exact segment crossings of surface_index.h
+///
+/// Why warping never touches a graded tet: a cell whose grown box misses the surface is at least
+/// 2 finest sides away from it; its coarser tets lie inside it (and its same-size neighbour), so
+/// no cut edge and no warped vertex belongs to them (algorithms.md section 6).
+
+#include <cstddef>
+#include <functional>
+
+#include "treemesh/core/progress.h"
+#include "treemesh/mesh/simplex_mesh.h"
+#include "treemesh/mesh/surface.h"
+#include "treemesh/stuffing/stuffing.h"
+
+namespace treemesh::mesh {
+
+struct Mesh3dParams {
+  /// Bound on the side of the finest cells (the band around the surface), model units; the
+  /// side used is the largest power of two not above it. <= 0: the larger bounding-box extent
+  /// / 32 (default).
+  double min_size = 0;
+  /// Largest cell side anywhere, model units. <= 0: no bound (default).
+  double max_size = 0;
+  /// Stuffing parameters (preset). Default: min dihedral, safe: [9.3171, 161.6432] degrees.
+  stuffing::StuffingParams stuffing;
+  /// Depth limit of the octree. Default 20; a min_size needing more is a ParameterError.
+  int max_depth = 20;
+  ProgressFn progress;
+};
+
+struct Mesh3dStats {
+  std::size_t leaves = 0, lattice_vertices = 0, lattice_tets = 0;
+  int depth = 0;
+  double finest_side = 0;
+  stuffing::StuffingStats stuffing;
+  double refine_s = 0, lattice_s = 0, stuffing_s = 0, tags_s = 0;
+};
+
+/// Meshes the inside of a closed surface (even-odd rule for nested components). Tets positively
+/// oriented, region 0; boundary triangles outward with the tag of the nearest input triangle.
+/// Precondition: check_closed_surface(s). @throws ParameterError, InputError.
+TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params = {},
+                     Mesh3dStats* stats = nullptr);
+
+}  // namespace treemesh::mesh
