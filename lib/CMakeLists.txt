@@ -11,9 +11,11 @@ add_library(treemesh SHARED
   treemesh/io/text_tokens.cpp
   treemesh/io/vtu_tree_writer.cpp
   treemesh/io/poly_reader.cpp
+  treemesh/io/surface_reader.cpp
   treemesh/io/mesh_writer.cpp
   treemesh/mesh/pslg_build.cpp
   treemesh/mesh/pslg_check.cpp
+  treemesh/mesh/surface_check.cpp
   treemesh/mesh/input_domain.cpp
   treemesh/mesh/feature_refine.cpp
   treemesh/mesh/quad_templates.cpp

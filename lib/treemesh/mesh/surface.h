@@ -17,7 +17,9 @@ namespace treemesh::mesh {
 struct TriangleSurface {
   std::vector<Vec<3>> vertices;
   std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::vector<int> triangle_tag;        ///< #triangles (0 when the file has no groups)
+  /// #triangles: the triangle's group, or without groups its connected component
+  /// (mesh::components in surface_check.h; the rules per format: io/surface_reader.h).
+  std::vector<int> triangle_tag;
   std::vector<std::string> tag_names;   ///< tag -> name, when the file named its groups
   std::string source;                   ///< file name, for messages ("" when built in code)
 };
