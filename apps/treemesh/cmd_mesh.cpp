@@ -1,6 +1,6 @@
 // `treemesh mesh INPUT -o OUT`: PSLG (.poly) or 2D point set -> checks -> quadtree mesher ->
 // validators (conformity, respects input) -> quality -> .vtu / .msh / .node / .mesh, with a
-// summary and optional JSON stats. 3D inputs are the 3D mesher's (not yet available).
+// summary and optional JSON stats. Closed surfaces go to the 3D mesher (cmd_mesh3d.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +10,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "mesh_options.h"
 #include "quality_summary.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/mesh_writer.h"
@@ -27,47 +28,6 @@ namespace treemesh::cli {
 
 namespace {
 
-struct MeshOptions {
-  std::string input, output, stats, domain;
-  double max_size = 0;
-  double min_angle = 30;
-  double margin = 0.1;
-  bool convex_hull = false, quiet = false, no_check = false;
-};
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  if (s.size() < suffix.size()) return false;
-  for (std::size_t i = 0; i < suffix.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i])
-      return false;
-  return true;
-}
-
-/// The files write_mesh writes for `path` (mesh_writer.h table).
-std::vector<std::string> output_files(const std::string& path) {
-  if (ends_with(path, ".vtu")) return {path, io::boundary_vtu_path_for(path)};
-  if (ends_with(path, ".node") || ends_with(path, ".ele")) {
-    const std::string base = path.substr(0, path.rfind('.'));
-    return {base + ".node", base + ".ele", base + ".edge"};
-  }
-  return {path};
-}
-
-/// Refuses, before the meshing (which may be long), outputs that write_mesh or the stats would
-/// refuse after it: an unknown mesh extension (ParameterError, write_mesh's wording) and a
-/// missing directory (IoError).
-void check_outputs(const MeshOptions& o) {
-  bool known = false;
-  for (const char* ext : {".vtu", ".msh", ".node", ".ele", ".mesh"})
-    known = known || ends_with(o.output, ext);
-  if (!known)
-    throw ParameterError("cannot write " + o.output + ": unknown mesh extension '" +
-                         std::filesystem::path(o.output).extension().string() +
-                         "' (known: .vtu, .msh, .node, .ele, .mesh)");
-  for (const auto& f : output_files(o.output)) check_output_directory(f);
-  if (!o.stats.empty()) check_output_directory(o.stats);
-}
-
 /// The input as a PSLG: a .poly as it is; a point set inside its enlarged bounding box, or
 /// inside the outline of --domain.
 mesh::Pslg load_input(const MeshOptions& o) {
@@ -78,8 +38,8 @@ mesh::Pslg load_input(const MeshOptions& o) {
   }
   const io::PointSet ps = io::read_points(o.input);
   if (ps.dim != 2)
-    throw InputError(o.input + ": a 3D point set; treemesh mesh handles 2D inputs for now "
-                     "(the 3D mesher is not built yet)");
+    throw InputError(o.input + ": a 3D point set without faces; the 3D mesher takes closed "
+                     "surfaces (.off .obj .stl .ply with faces); 3D point sets are not meshed yet");
   std::vector<Vec<2>> pts(ps.points.size());
   for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = {ps.points[i][0], ps.points[i][1]};
   if (o.domain.empty()) {
@@ -99,7 +59,8 @@ mesh::Pslg load_input(const MeshOptions& o) {
 }
 
 int run_mesh(const MeshOptions& o) {
-  check_outputs(o);
+  if (is_surface_file(o.input)) return run_mesh3d(o);
+  check_outputs(o, 2);
   Progress progress(o.quiet);
   Stopwatch sw_read;
   const mesh::Pslg pslg = load_input(o);
@@ -157,7 +118,7 @@ int run_mesh(const MeshOptions& o) {
   std::vector<std::string> outs;
   if (ok) {
     io::write_mesh(m, o.output);
-    outs = output_files(o.output);
+    outs = output_files(o.output, 2);
   }
   const double write_s = sw_write.seconds();
   const double total_s = read_s + mesh_s + check_s + quality_s + write_s;
@@ -242,8 +203,11 @@ int run_mesh(const MeshOptions& o) {
 std::function<int()> add_mesh_command(CLI::App& app) {
   auto o = std::make_shared<MeshOptions>();
   CLI::App* c = app.add_subcommand(
-      "mesh", "Mesh a PSLG (.poly) or a 2D point set with the balanced-quadtree mesher");
-  c->add_option("INPUT", o->input, "Triangle .poly, or 2D points: .node .xyz .txt .csv .ply")
+      "mesh", "Mesh a PSLG (.poly) or 2D point set (quadtree), or a closed surface (octree + "
+              "isosurface stuffing)");
+  c->add_option("INPUT", o->input,
+                "Triangle .poly, 2D points (.node .xyz .txt .csv .ply), or a closed surface "
+                "(.off .obj .stl .ply)")
       ->required();
   c->add_option("-o,--output", o->output,
                 "output mesh: .vtu (+ OUT.boundary.vtu), .msh (Gmsh 4.1), .node (+ .ele .edge), "
@@ -259,6 +223,13 @@ std::function<int()> add_mesh_command(CLI::App& app) {
                 "point sets: grow the bounding box by this fraction of its larger side")
       ->capture_default_str()->check(number_in(1e-6, 100.0));
   c->add_option("--domain", o->domain, "point sets: mesh inside this .poly outline instead");
+  c->add_option("--min-size", o->min_size,
+                "3D: finest cell side near the surface, model units (0: bounding box / 32)")
+      ->capture_default_str()->check(number_in(0.0, HUGE_VAL));
+  c->add_option("--preset", o->preset, "3D: stuffing parameters (docs/mesh3d.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"min_dihedral_safe", "max_dihedral_safe", "min_dihedral_unsafe",
+                             "max_dihedral_unsafe"}));
   c->add_flag("-c,--convex-hull", o->convex_hull,
               "mesh the convex hull of the input (Triangle's -c), not the enclosed domain");
   c->add_option("--stats", o->stats, "write the summary as JSON to this file");

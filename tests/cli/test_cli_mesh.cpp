@@ -729,3 +729,69 @@ TEST_F(CliQuality, non_conforming_mesh_is_reported) {
 }
 
 }  // namespace
+
+// --- mesh: 3D closed surfaces (octree + graded BCC lattice + isosurface stuffing).
+
+namespace {
+// A closed octahedron, outward, with two OBJ groups (upper and lower half).
+constexpr const char* kOctahedronObj =
+    "# octahedron\n"
+    "v 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n"
+    "g upper\n"
+    "f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\n"
+    "g lower\n"
+    "f 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n";
+}  // namespace
+
+TEST_F(CliMesh, closed_surface_in_every_format_within_the_proven_range) {
+  const auto in = write("octa.obj", kOctahedronObj);
+  std::size_t tets = 0;
+  for (const char* ext : {".vtu", ".msh", ".node", ".mesh"}) {
+    SCOPED_TRACE(ext);
+    const std::string out = path(std::string("oct") + ext);
+    const auto r = run("mesh " + in + " -o " + out + " --min-size 0.15 --stats " + out + ".json");
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("is_conforming ok"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("[9.3171, 161.6432] deg: held"), std::string::npos) << r.out;
+    const FlatJson j(slurp(out + ".json"));
+    ASSERT_TRUE(j.ok()) << j.error();
+    EXPECT_EQ(j.num("dim"), 3);
+    EXPECT_TRUE(j.flag("is_conforming"));
+    EXPECT_TRUE(j.flag("within_proven_range"));
+    EXPECT_GE(j.num("quality.min_angle"), 9.3171);
+    EXPECT_LE(j.num("quality.max_angle"), 161.6432);
+    EXPECT_EQ(j.num("finest_side"), 0.125);
+    const auto m = treemesh::io::read_mesh<3>(out);
+    EXPECT_EQ(double(m.cells.size()), j.num("tetrahedra"));
+    EXPECT_EQ(double(m.boundary.size()), j.num("boundary_triangles"));
+    if (tets) {
+      EXPECT_EQ(m.cells.size(), tets);
+    }
+    tets = m.cells.size();
+    // The two OBJ groups become two boundary tags.
+    std::set<int> tags(m.boundary_marker.begin(), m.boundary_marker.end());
+    EXPECT_EQ(tags.size(), 2u);
+  }
+  EXPECT_TRUE(fs::exists(path("oct.face")));
+}
+
+TEST_F(CliMesh, bad_surfaces_and_3d_options) {
+  // An open surface: one face of the octahedron missing.
+  std::string open = kOctahedronObj;
+  open = open.substr(0, open.rfind("f 1 4 6"));
+  const auto in = write("open.obj", open);
+  auto r = run("mesh " + in + " -o " + path("o.vtu"));
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("open.obj"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("hole"), std::string::npos) << r.err;
+  const auto good = write("octa.obj", kOctahedronObj);
+  r = run("mesh " + good + " -o " + path("o.vtu") + " --preset bogus");
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = run("mesh " + good + " -o " + path("o.vtu") + " --min-size -1");
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = run("mesh " + good + " -o " + path("o.vtu") + " --convex-hull");
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = run("mesh " + good + " -o " + path("o.vtu") + " --min-size 1e-9");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(files_in_dir(), 2u);  // the inputs only: nothing half-written
+}

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "treemesh/core/error.h"
+#include "treemesh/core/format.h"
 #include "treemesh/lattice/bcc_lattice.h"
 #include "treemesh/mesh/surface_index.h"
 #include "treemesh/tree/balance.h"
@@ -16,21 +18,10 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-}  // namespace
-
-TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
-  if (s.triangles.empty()) throw InputError("the surface has no triangles: nothing to mesh");
-  if (!(params.max_depth >= 1 && params.max_depth <= 30))
-    throw ParameterError("maximum octree depth must be in [1, 30]");
-  Mesh3dStats st;
+/// One run at finest side bound h_req.
+TetMesh mesh_once(const TriangleSurface& s, const SurfaceIndex& index, const Box<3>& bb,
+                  double extent, double h_req, const Mesh3dParams& params, Mesh3dStats& st) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (params.progress) params.progress({"index", 0, 0});
-  const SurfaceIndex index(s);
-  const Box<3> bb = index.bbox();
-  double extent = 0;
-  for (int a = 0; a < 3; ++a) extent = std::max(extent, bb.hi[a] - bb.lo[a]);
-  if (!(extent > 0)) throw InputError("the surface is flat or a point: nothing to mesh");
-  const double h_req = params.min_size > 0 ? params.min_size : extent / 32;
   // Finest side: the largest power of two <= h_req (the tree's split planes must be exact); the
   // root: hf * 2^depth covering the box with a margin of 3 finest cells on every side.
   const double hf = std::ldexp(1.0, static_cast<int>(std::floor(std::log2(h_req))));
@@ -102,6 +93,59 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
   if (m.cells.empty())
     throw InputError("the surface encloses no lattice tet at cell size " + std::to_string(hf) +
                      ": lower --min-size");
+  return m;
+}
+
+/// A boundary edge used by other than two boundary triangles, or nothing.
+std::optional<std::array<std::uint32_t, 2>> non_manifold_edge(const TetMesh& m) {
+  std::vector<std::uint64_t> e;
+  e.reserve(3 * m.boundary.size());
+  for (const auto& f : m.boundary)
+    for (int i = 0; i < 3; ++i) {
+      std::uint64_t a = f[i], b = f[(i + 1) % 3];
+      if (a > b) std::swap(a, b);
+      e.push_back((a << 32) | b);
+    }
+  std::sort(e.begin(), e.end());
+  for (std::size_t i = 0; i < e.size();) {
+    std::size_t j = i;
+    while (j < e.size() && e[j] == e[i]) ++j;
+    if (j - i != 2) return std::array<std::uint32_t, 2>{std::uint32_t(e[i] >> 32), std::uint32_t(e[i])};
+    i = j;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
+  if (s.triangles.empty()) throw InputError("the surface has no triangles: nothing to mesh");
+  if (!(params.max_depth >= 1 && params.max_depth <= 30))
+    throw ParameterError("maximum octree depth must be in [1, 30]");
+  Mesh3dStats st;
+  if (params.progress) params.progress({"index", 0, 0});
+  const SurfaceIndex index(s);
+  const Box<3> bb = index.bbox();
+  double extent = 0;
+  for (int a = 0; a < 3; ++a) extent = std::max(extent, bb.hi[a] - bb.lo[a]);
+  if (!(extent > 0)) throw InputError("the surface is flat or a point: nothing to mesh");
+  // Where two parts of the surface come closer than a cell, stuffing can join them along an edge
+  // only (a non-manifold boundary). With the default size, halve it (at most twice) until the
+  // boundary is manifold; with a given --min-size, say where and stop.
+  double h_req = params.min_size > 0 ? params.min_size : extent / 32;
+  TetMesh m;
+  for (int attempt = 0;; ++attempt) {
+    m = mesh_once(s, index, bb, extent, h_req, params, st);
+    const auto bad = non_manifold_edge(m);
+    if (!bad) break;
+    if (params.min_size > 0 || attempt == 2)
+      throw InputError("the surface is under-resolved at cell size " + std::to_string(st.finest_side) +
+                       ": near " + to_string<3>(m.vertices[(*bad)[0]]) +
+                       " two parts of it closer than a cell make the mesh boundary non-manifold; "
+                       "lower --min-size");
+    h_req = 0.5 * st.finest_side;
+    ++st.refinements;
+  }
   if (stats_out) *stats_out = st;
   return m;
 }

@@ -26,8 +26,9 @@ namespace treemesh::mesh {
 
 struct Mesh3dParams {
   /// Bound on the side of the finest cells (the band around the surface), model units; the
-  /// side used is the largest power of two not above it. <= 0: the larger bounding-box extent
-  /// / 32 (default).
+  /// side used is the largest power of two not above it. <= 0 (default): the larger
+  /// bounding-box extent / 32, halved (at most twice) while the mesh boundary comes out
+  /// non-manifold (parts of the surface closer than a cell).
   double min_size = 0;
   /// Largest cell side anywhere, model units. <= 0: no bound (default).
   double max_size = 0;
@@ -42,6 +43,7 @@ struct Mesh3dStats {
   std::size_t leaves = 0, lattice_vertices = 0, lattice_tets = 0;
   int depth = 0;
   double finest_side = 0;
+  int refinements = 0;  ///< default size halved because the boundary came out non-manifold
   stuffing::StuffingStats stuffing;
   double refine_s = 0, lattice_s = 0, stuffing_s = 0, tags_s = 0;
 };

@@ -1,0 +1,137 @@
+// `treemesh mesh SURFACE -o OUT`: closed triangle surface -> checks -> octree band refinement ->
+// face+edge balance -> graded BCC lattice -> isosurface stuffing -> is_conforming -> quality ->
+// .vtu / .msh / .node / .mesh, with a summary and optional JSON stats (docs/mesh3d.md).
+#include <cstdio>
+#include <iostream>
+
+#include "cli_support.h"
+#include "mesh_options.h"
+#include "quality_summary.h"
+#include "treemesh/core/error.h"
+#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/surface_reader.h"
+#include "treemesh/mesh/conformity.h"
+#include "treemesh/mesh/mesh3d.h"
+#include "treemesh/mesh/quality.h"
+#include "treemesh/mesh/surface_check.h"
+
+namespace treemesh::cli {
+
+namespace {
+stuffing::Preset preset_named(const std::string& name) {
+  for (const auto& p : {stuffing::kMinDihedralSafe, stuffing::kMaxDihedralSafe,
+                        stuffing::kMinDihedralUnsafe, stuffing::kMaxDihedralUnsafe})
+    if (name == p.name) return p;
+  throw ParameterError("unknown --preset '" + name + "'");
+}
+}  // namespace
+
+int run_mesh3d(const MeshOptions& o) {
+  if (!o.domain.empty()) throw ParameterError("--domain is for 2D point sets");
+  if (o.convex_hull) throw ParameterError("--convex-hull is for 2D inputs");
+  check_outputs(o, 3);
+  Progress progress(o.quiet);
+  Stopwatch sw_read;
+  const mesh::TriangleSurface s = io::read_surface(o.input);
+  mesh::check_closed_surface(s);
+  const double read_s = sw_read.seconds();
+
+  mesh::Mesh3dParams params;
+  params.min_size = o.min_size;
+  params.max_size = o.max_size;
+  params.stuffing.preset = preset_named(o.preset);
+  params.progress = progress.callback();
+  mesh::Mesh3dStats ms;
+  Stopwatch sw_mesh;
+  const mesh::TetMesh m = mesh::mesh_surface(s, params, &ms);
+  const double mesh_s = sw_mesh.seconds();
+  progress.done();
+
+  double check_s = 0;
+  tree::Validation conf;
+  if (!o.no_check) {
+    Stopwatch sw;
+    conf = mesh::is_conforming(m);
+    check_s = sw.seconds();
+  }
+  Stopwatch sw_q;
+  const mesh::QualityReport q = mesh::quality_report(m);
+  const double quality_s = sw_q.seconds();
+  const auto& pre = params.stuffing.preset;
+  const bool in_range = q.min_angle >= pre.min_dihedral - 1e-9 && q.max_angle <= pre.max_dihedral + 1e-9;
+
+  Stopwatch sw_write;
+  std::vector<std::string> outs;
+  if (conf.ok) {
+    io::write_mesh(m, o.output);
+    outs = output_files(o.output, 3);
+  }
+  const double write_s = sw_write.seconds();
+  const double total_s = read_s + mesh_s + check_s + quality_s + write_s;
+  const auto& ss = ms.stuffing;
+
+  if (!o.stats.empty()) {
+    Json sec;
+    sec.add("read", read_s).add("refine", ms.refine_s).add("lattice", ms.lattice_s)
+        .add("stuffing", ms.stuffing_s).add("tags", ms.tags_s).add("mesh", mesh_s)
+        .add("check", check_s).add("quality", quality_s).add("write", write_s)
+        .add("total", total_s);
+    Json in;
+    in.add("vertices", s.vertices.size()).add("triangles", s.triangles.size());
+    Json stuff;
+    stuff.add("lattice_vertices", ss.lattice_vertices).add("lattice_tets", ss.lattice_tets)
+        .add("cut_points", ss.cut_points).add("warped", ss.warped)
+        .add("kept_whole", ss.kept_whole).add("stencil_tets", ss.stencil_tets)
+        .add("quadruple_zero_discarded", ss.quadruple_zero_discarded)
+        .add("inverted_bcc", ss.inverted_bcc);
+    Json j;
+    j.add("command", "mesh").add("input", o.input).add("dim", 3).add("input_surface", in)
+        .add("preset", pre.name).add("proven_min_dihedral", pre.min_dihedral)
+        .add("proven_max_dihedral", pre.max_dihedral).add("min_size", o.min_size)
+        .add("max_size", o.max_size).add("finest_side", ms.finest_side)
+        .add("leaves", ms.leaves).add("depth", ms.depth).add("refinements", ms.refinements)
+        .add("stuffing", stuff)
+        .add("vertices", m.vertices.size()).add("tetrahedra", m.cells.size())
+        .add("boundary_triangles", m.boundary.size()).add("checked", !o.no_check)
+        .add("is_conforming", conf.ok).add("within_proven_range", in_range)
+        .add("quality", quality_json(q));
+    if (!conf.ok) j.add("is_conforming_message", conf.message);
+    j.add("outputs", outs).add("seconds", sec);
+    try {
+      write_text_file(o.stats, j.str() + "\n");
+    } catch (...) {
+      for (const auto& f : outs) std::remove(f.c_str());
+      throw;
+    }
+  }
+  if (!o.quiet) {
+    std::printf("treemesh mesh: %s (3D, %zu vertices, %zu triangles)\n", o.input.c_str(),
+                s.vertices.size(), s.triangles.size());
+    std::printf("  %-8s %8.3f s  %zu leaves, depth %d, finest side %g\n", "tree", ms.refine_s,
+                ms.leaves, ms.depth, ms.finest_side);
+    std::printf("  %-8s %8.3f s  %zu vertices, %zu tets (graded BCC)\n", "lattice", ms.lattice_s,
+                ss.lattice_vertices, ss.lattice_tets);
+    std::printf("  %-8s %8.3f s  %zu cut points, %zu warped, %zu whole + %zu stencil tets (%s)\n",
+                "stuffing", ms.stuffing_s, ss.cut_points, ss.warped, ss.kept_whole,
+                ss.stencil_tets, pre.name);
+    std::printf("  %-8s %8s    %zu vertices, %zu tetrahedra, %zu boundary triangles\n", "mesh", "",
+                m.vertices.size(), m.cells.size(), m.boundary.size());
+    if (!o.no_check)
+      std::printf("  %-8s %8.3f s  is_conforming %s\n", "checks", check_s, conf.ok ? "ok" : "FAILED");
+    print_quality(q);
+    std::printf("  proven range of %s: [%.4f, %.4f] deg: %s\n", pre.name, pre.min_dihedral,
+                pre.max_dihedral, in_range ? "held" : "NOT HELD");
+    if (conf.ok) {
+      std::printf("  %-8s %8.3f s ", "output", write_s);
+      for (const auto& f : outs) std::printf(" %s", f.c_str());
+      std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", total_s, o.output.c_str());
+    }
+  }
+  if (!conf.ok) {
+    std::cerr << "treemesh: internal check failed (no output written): " << conf.message << "\n";
+    return kCheckFailed;
+  }
+  return kOk;
+}
+
+}  // namespace treemesh::cli

@@ -1,0 +1,61 @@
+#include "mesh_options.h"
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli_support.h"
+#include "treemesh/core/error.h"
+#include "treemesh/io/mesh_writer.h"
+
+namespace treemesh::cli {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  for (std::size_t i = 0; i < suffix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i])
+      return false;
+  return true;
+}
+
+bool is_surface_file(const std::string& path) {
+  for (const char* ext : {".off", ".obj", ".stl"})
+    if (ends_with(path, ext)) return true;
+  if (!ends_with(path, ".ply")) return false;
+  // A .ply is a surface when its header declares faces ("element face N", N > 0).
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string w0, w1;
+    long long count = 0;
+    words >> w0 >> w1 >> count;
+    if (w0 == "end_header") break;
+    if (w0 == "element" && (w1 == "face" || w1 == "tristrips")) return count > 0;
+  }
+  return false;
+}
+
+std::vector<std::string> output_files(const std::string& path, int dim) {
+  if (ends_with(path, ".vtu")) return {path, io::boundary_vtu_path_for(path)};
+  if (ends_with(path, ".node") || ends_with(path, ".ele")) {
+    const std::string base = path.substr(0, path.rfind('.'));
+    return {base + ".node", base + ".ele", base + (dim == 2 ? ".edge" : ".face")};
+  }
+  return {path};
+}
+
+void check_outputs(const MeshOptions& o, int dim) {
+  bool known = false;
+  for (const char* ext : {".vtu", ".msh", ".node", ".ele", ".mesh"})
+    known = known || ends_with(o.output, ext);
+  if (!known)
+    throw ParameterError("cannot write " + o.output + ": unknown mesh extension '" +
+                         std::filesystem::path(o.output).extension().string() +
+                         "' (known: .vtu, .msh, .node, .ele, .mesh)");
+  for (const auto& f : output_files(o.output, dim)) check_output_directory(f);
+  if (!o.stats.empty()) check_output_directory(o.stats);
+}
+
+}  // namespace treemesh::cli

@@ -1,0 +1,38 @@
+#pragma once
+// Options of `treemesh mesh` (2D: cmd_mesh.cpp, 3D: cmd_mesh3d.cpp) and the helpers both use:
+// which files an output name stands for, and the checks made before any work.
+
+#include <string>
+#include <vector>
+
+namespace treemesh::cli {
+
+struct MeshOptions {
+  std::string input, output, stats, domain;
+  double max_size = 0;
+  double min_angle = 30;      // 2D: strip refinement target
+  double margin = 0.1;        // 2D point sets
+  double min_size = 0;        // 3D: finest (band) cell side bound
+  std::string preset = "min_dihedral_safe";  // 3D: stuffing preset
+  bool convex_hull = false, quiet = false, no_check = false;
+};
+
+/// Case-insensitive suffix test (suffix in lower case).
+bool ends_with(const std::string& s, const std::string& suffix);
+
+/// Is INPUT a closed-surface file for the 3D mesher (.off .obj .stl, or a .ply with faces or
+/// triangle strips)?
+bool is_surface_file(const std::string& path);
+
+/// The files write_mesh writes for `path` in dimension `dim` (mesh_writer.h table).
+std::vector<std::string> output_files(const std::string& path, int dim);
+
+/// Refuses, before the meshing (which may be long), outputs that write_mesh or the stats would
+/// refuse after it: an unknown mesh extension (ParameterError, write_mesh's wording) and a
+/// missing directory (IoError).
+void check_outputs(const MeshOptions& o, int dim);
+
+/// Runs the 3D mesher on a surface file (cmd_mesh3d.cpp); returns the exit code.
+int run_mesh3d(const MeshOptions& o);
+
+}  // namespace treemesh::cli
