@@ -29,6 +29,7 @@ add_library(treemesh SHARED
   treemesh/stuffing/stuffing.cpp
   treemesh/mesh/surface_index.cpp
   treemesh/mesh/mesh3d.cpp
+  treemesh/peers/tetgen_peer.cpp
 )
 add_library(treemesh::treemesh ALIAS treemesh)
 target_compile_features(treemesh PUBLIC cxx_std_20)
@@ -37,7 +38,8 @@ set_target_properties(treemesh PROPERTIES CXX_EXTENSIONS OFF VERSION ${PROJECT_V
 target_include_directories(treemesh PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(treemesh PRIVATE ${VTK_LIBRARIES} CGAL::CGAL $<BUILD_INTERFACE:treemesh_warnings>)
+target_link_libraries(treemesh PRIVATE ${VTK_LIBRARIES} CGAL::CGAL $<BUILD_INTERFACE:treemesh_tetgen>
+                      $<BUILD_INTERFACE:treemesh_warnings>)
 
 install(TARGETS treemesh EXPORT treemeshTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -10,5 +10,6 @@ namespace treemesh::cli {
 std::function<int()> add_tree_command(CLI::App& app);
 std::function<int()> add_mesh_command(CLI::App& app);
 std::function<int()> add_quality_command(CLI::App& app);
+std::function<int()> add_compare_command(CLI::App& app);
 
 }  // namespace treemesh::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   auto run_tree = treemesh::cli::add_tree_command(app);
   auto run_mesh = treemesh::cli::add_mesh_command(app);
   auto run_quality = treemesh::cli::add_quality_command(app);
+  auto run_compare = treemesh::cli::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -28,5 +29,6 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("tree")) return treemesh::cli::run_guarded(run_tree);
   if (app.got_subcommand("mesh")) return treemesh::cli::run_guarded(run_mesh);
   if (app.got_subcommand("quality")) return treemesh::cli::run_guarded(run_quality);
+  if (app.got_subcommand("compare")) return treemesh::cli::run_guarded(run_compare);
   return treemesh::cli::kUsage;
 }

@@ -795,3 +795,21 @@ TEST_F(CliMesh, bad_surfaces_and_3d_options) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(files_in_dir(), 2u);  // the inputs only: nothing half-written
 }
+
+TEST_F(CliMesh, compare_with_tetgen_side_by_side) {
+  const auto in = write("octa.obj", kOctahedronObj);
+  const auto r = run("compare " + in + " --min-size 0.25 -o " + dir().string() + " --json " + path("c.json"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("tetgen -pq1.414"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("speed ratio"), std::string::npos) << r.out;
+  for (const char* f : {"treemesh.vtu", "tetgen.vtu", "tetgen-matched.vtu"}) EXPECT_TRUE(fs::exists(path(f))) << f;
+  const FlatJson j = json("c.json");
+  ASSERT_TRUE(j.ok()) << j.error();
+  EXPECT_GT(j.num("treemesh.tets"), 0);
+  EXPECT_GT(j.num("tetgen -pq1.414.tets"), 0);
+  EXPECT_GE(j.num("treemesh.quality.min_angle"), 9.3171);
+  // TetGen's mesh read back is conforming to our validator too.
+  const auto tg = treemesh::io::read_mesh<3>(path("tetgen.vtu"));
+  EXPECT_EQ(double(tg.cells.size()), j.num("tetgen -pq1.414.tets"));
+  EXPECT_EQ(run("compare " + in + " --tetgen 'pq;rm'").code, 2);
+}

@@ -1,0 +1,133 @@
+// `treemesh compare SURFACE [-o DIR] [--tetgen SWITCHES] [--min-size H] [--json [FILE]]`: meshes
+// the same closed surface with treemesh and with TetGen (linked libtet) in one process, twice
+// for TetGen (its switches as given, then with a volume bound calibrated to about our tet
+// count; the bound cannot lower TetGen's count below what the input surface's own refinement
+// needs), and prints one table side by side.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli_support.h"
+#include "commands.h"
+#include "quality_summary.h"
+#include "treemesh/core/error.h"
+#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/surface_reader.h"
+#include "treemesh/mesh/mesh3d.h"
+#include "treemesh/mesh/quality.h"
+#include "treemesh/mesh/surface_check.h"
+#include "treemesh/peers/tetgen_peer.h"
+
+namespace treemesh::cli {
+
+namespace {
+
+struct CompareOptions {
+  std::string input, out_dir, tetgen = "pq1.414", json;
+  double min_size = 0;
+};
+
+struct Row {
+  std::string name;
+  double seconds = 0;
+  std::size_t vertices = 0, tets = 0;
+  mesh::QualityReport q;
+};
+
+Row row(const std::string& name, const mesh::TetMesh& m, double seconds) {
+  return {name, seconds, m.vertices.size(), m.cells.size(), mesh::quality_report(m)};
+}
+
+double volume(const mesh::TetMesh& m) {
+  double v = 0;
+  for (const auto& q : mesh::cell_qualities(m)) v += q.measure;
+  return v;
+}
+
+int run_compare(const CompareOptions& o) {
+  if (!o.out_dir.empty() && !std::filesystem::is_directory(o.out_dir))
+    throw IoError("cannot write to " + o.out_dir + ": not a directory");
+  const mesh::TriangleSurface s = io::read_surface(o.input);
+  mesh::check_closed_surface(s);
+
+  mesh::Mesh3dParams params;
+  params.min_size = o.min_size;
+  Stopwatch sw;
+  const mesh::TetMesh ours = mesh::mesh_surface(s, params);
+  const double ours_s = sw.seconds();
+
+  peers::TetgenStats ts;
+  const mesh::TetMesh tg = peers::tetgen_mesh(s, o.tetgen, &ts);
+  // A volume bound for about our tet count: TetGen's average tet is some fraction of the bound;
+  // one untimed calibration run scales it.
+  const double target = static_cast<double>(ours.cells.size());
+  double a = 3.0 * volume(ours) / target;
+  auto with_volume = [&](double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "a%.6g", v);
+    return o.tetgen + buf;
+  };
+  const auto trial = peers::tetgen_mesh(s, with_volume(a));
+  a *= static_cast<double>(trial.cells.size()) / target;
+  const std::string matched_sw = with_volume(a);
+  peers::TetgenStats ts2;
+  const mesh::TetMesh tg2 = peers::tetgen_mesh(s, matched_sw, &ts2);
+
+  const std::vector<Row> rows{row("treemesh", ours, ours_s), row("tetgen -" + o.tetgen, tg, ts.seconds),
+                              row("tetgen -" + matched_sw, tg2, ts2.seconds)};
+  if (!o.out_dir.empty()) {
+    const std::filesystem::path d(o.out_dir);
+    io::write_mesh(ours, (d / "treemesh.vtu").string());
+    io::write_mesh(tg, (d / "tetgen.vtu").string());
+    io::write_mesh(tg2, (d / "tetgen-matched.vtu").string());
+  }
+  if (o.json != "-") {
+    std::printf("treemesh compare: %s (%zu triangles)\n", o.input.c_str(), s.triangles.size());
+    std::printf("  %-36s %10s %10s %9s %10s %9s %9s %8s\n", "mesher", "vertices", "tets", "seconds",
+                "tets/s", "min dih", "max dih", "min rr");
+    for (const auto& r : rows)
+      std::printf("  %-36s %10zu %10zu %9.3f %10.0f %9.3f %9.3f %8.4f\n", r.name.c_str(), r.vertices,
+                  r.tets, r.seconds, r.tets / r.seconds, r.q.min_angle, r.q.max_angle,
+                  r.q.min_radius_ratio);
+    std::printf("  speed ratio (our tets/s over TetGen's): %.2f (default switches), %.2f (matched count)\n",
+                (rows[0].tets / rows[0].seconds) / (rows[1].tets / rows[1].seconds),
+                (rows[0].tets / rows[0].seconds) / (rows[2].tets / rows[2].seconds));
+    if (!o.out_dir.empty())
+      std::printf("  wrote %s/{treemesh,tetgen,tetgen-matched}.vtu\n", o.out_dir.c_str());
+  }
+  if (!o.json.empty()) {
+    Json j;
+    j.add("command", "compare").add("input", o.input).add("triangles", s.triangles.size());
+    for (const auto& r : rows) {
+      Json e;
+      e.add("vertices", r.vertices).add("tets", r.tets).add("seconds", r.seconds)
+          .add("tets_per_s", r.tets / r.seconds).add("quality", quality_json(r.q));
+      j.add(r.name, e);
+    }
+    if (o.json == "-")
+      std::printf("%s\n", j.str().c_str());
+    else
+      write_text_file(o.json, j.str() + "\n");
+  }
+  return kOk;
+}
+
+}  // namespace
+
+std::function<int()> add_compare_command(CLI::App& app) {
+  auto o = std::make_shared<CompareOptions>();
+  CLI::App* c = app.add_subcommand(
+      "compare", "Mesh a closed surface with treemesh and with TetGen, side by side");
+  c->add_option("SURFACE", o->input, "closed surface: .off .obj .stl .ply")->required();
+  c->add_option("-o,--output-dir", o->out_dir, "write treemesh.vtu, tetgen.vtu, tetgen-matched.vtu here");
+  c->add_option("--tetgen", o->tetgen, "TetGen switches (without '-'; Q and z are added)")
+      ->capture_default_str();
+  c->add_option("--min-size", o->min_size, "treemesh: finest cell side (0: bounding box / 32)")
+      ->capture_default_str()->check(number_in(0.0, HUGE_VAL));
+  c->add_option("--json", o->json, "write the table as JSON to this file ('-': stdout only)")
+      ->expected(0, 1)->default_str("-");
+  return [o]() { return run_compare(*o); };
+}
+
+}  // namespace treemesh::cli
