@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "treemesh/core/error.h"
+#include "treemesh/io/ply_scalar.h"
 #include "treemesh/io/text_tokens.h"
 
 namespace treemesh::io {
@@ -263,58 +264,11 @@ PointSet read_node(const Reader& r) {
 // ---------------------------------------------------------------------------------------------
 // .ply
 
-enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
-
-std::optional<PlyType> ply_type(string_view s) {
-  struct Name { const char* name; PlyType type; };
-  static const Name table[] = {
-      {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
-      {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},     {"int16", PlyType::Int16},
-      {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
-      {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
-      {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
-      {"float64", PlyType::Float64}};
-  for (const auto& n : table)
-    if (s == n.name) return n.type;
-  return std::nullopt;
-}
-
-std::size_t ply_size(PlyType t) {
-  switch (t) {
-    case PlyType::Int8: case PlyType::UInt8: return 1;
-    case PlyType::Int16: case PlyType::UInt16: return 2;
-    case PlyType::Int32: case PlyType::UInt32: case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
-  }
-  return 0;
-}
-
-bool ply_integral(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float64; }
-
-template <class T>
-T load_as(const unsigned char* p, bool swap) {
-  unsigned char b[sizeof(T)];
-  std::memcpy(b, p, sizeof(T));
-  if (swap) std::reverse(b, b + sizeof(T));
-  T v;
-  std::memcpy(&v, b, sizeof(T));
-  return v;
-}
-
-/// One binary scalar as a double.
-double ply_load(const unsigned char* p, PlyType t, bool swap) {
-  switch (t) {
-    case PlyType::Int8: return load_as<std::int8_t>(p, swap);
-    case PlyType::UInt8: return load_as<std::uint8_t>(p, swap);
-    case PlyType::Int16: return load_as<std::int16_t>(p, swap);
-    case PlyType::UInt16: return load_as<std::uint16_t>(p, swap);
-    case PlyType::Int32: return load_as<std::int32_t>(p, swap);
-    case PlyType::UInt32: return load_as<std::uint32_t>(p, swap);
-    case PlyType::Float32: return load_as<float>(p, swap);
-    case PlyType::Float64: return load_as<double>(p, swap);
-  }
-  return 0;
-}
+using detail::ply_integral;
+using detail::ply_load;
+using detail::ply_size;
+using detail::ply_type;
+using detail::PlyType;
 
 struct PlyProperty {
   std::string name;
@@ -502,7 +456,6 @@ PointSet read_ply_binary(const Reader& r, const PlyHeader& h) {
   const PlyElement& v = h.elements[h.vertex];
   ps.dim = ply_dim(v);
   const bool little = h.format == PlyFormat::BinaryLE;
-  const bool swap = little != (std::endian::native == std::endian::little);
   const auto* const data = reinterpret_cast<const unsigned char*>(r.text.data());
   const std::size_t end = r.text.size();
   std::size_t pos = h.body_offset;
@@ -514,7 +467,7 @@ PointSet read_ply_binary(const Reader& r, const PlyHeader& h) {
       if (p.list) {
         const std::size_t cs = ply_size(p.count_type);
         if (end - pos < cs) return false;
-        const double n = ply_load(data + pos, p.count_type, swap);
+        const double n = ply_load(data + pos, p.count_type, !little);
         pos += cs;
         if (n < 0)
           r.fail(0, "element " + in_quotes(e.name) + ": negative list length in property " +
@@ -525,7 +478,7 @@ PointSet read_ply_binary(const Reader& r, const PlyHeader& h) {
       } else {
         const std::size_t s = ply_size(p.type);
         if (end - pos < s) return false;
-        if (p.axis >= 0) c[p.axis] = ply_load(data + pos, p.type, swap);
+        if (p.axis >= 0) c[p.axis] = ply_load(data + pos, p.type, !little);
         pos += s;
       }
     }

@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "treemesh/core/error.h"
+#include "treemesh/io/ply_scalar.h"
 #include "treemesh/io/text_tokens.h"
 #include "treemesh/mesh/surface_check.h"
 
@@ -694,56 +695,11 @@ Parsed read_stl(const Source& src) {
 // ---------------------------------------------------------------------------------------------
 // PLY
 
-enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
-
-std::optional<PlyType> ply_type(string_view s) {
-  struct Name {
-    const char* name;
-    PlyType type;
-  };
-  static const Name table[] = {
-      {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
-      {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},     {"int16", PlyType::Int16},
-      {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
-      {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
-      {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
-      {"float64", PlyType::Float64}};
-  for (const auto& n : table)
-    if (s == n.name) return n.type;
-  return std::nullopt;
-}
-
-std::size_t ply_size(PlyType t) {
-  switch (t) {
-    case PlyType::Int8: case PlyType::UInt8: return 1;
-    case PlyType::Int16: case PlyType::UInt16: return 2;
-    case PlyType::Int32: case PlyType::UInt32: case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
-  }
-  return 0;
-}
-
-bool ply_integral(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float64; }
-
-/// One binary scalar at p as a double (exact for every PLY type).
-double ply_load(const unsigned char* p, PlyType t, bool big_endian) {
-  unsigned char b[8];
-  const std::size_t n = ply_size(t);
-  for (std::size_t i = 0; i < n; ++i) b[i] = big_endian ? p[n - 1 - i] : p[i];  // -> little
-  std::uint64_t u = 0;
-  for (std::size_t i = n; i-- > 0;) u = (u << 8) | b[i];
-  switch (t) {
-    case PlyType::Int8: return static_cast<std::int8_t>(u);
-    case PlyType::UInt8: return static_cast<std::uint8_t>(u);
-    case PlyType::Int16: return static_cast<std::int16_t>(u);
-    case PlyType::UInt16: return static_cast<std::uint16_t>(u);
-    case PlyType::Int32: return static_cast<std::int32_t>(u);
-    case PlyType::UInt32: return static_cast<std::uint32_t>(u);
-    case PlyType::Float32: return std::bit_cast<float>(static_cast<std::uint32_t>(u));
-    case PlyType::Float64: return std::bit_cast<double>(u);
-  }
-  return 0;
-}
+using detail::ply_integral;
+using detail::ply_load;
+using detail::ply_size;
+using detail::ply_type;
+using detail::PlyType;
 
 /// What a property is for us.
 enum class Role { Skip, Coord, Indices, Tag };
