@@ -3,12 +3,13 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <algorithm>
 #include <cstring>
 #include <string>
-#include <unordered_map>
 
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/lattice/flat_index.h"
 #include "treemesh/tree/neighbour.h"
 
 namespace treemesh::lattice {
@@ -17,17 +18,53 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
-struct Key {
-  std::uint64_t x, y, z;
-  bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct KeyHash {
-  std::size_t operator()(const Key& k) const {
-    std::uint64_t h = k.x * 0x9E3779B97F4A7C15ull;
-    h ^= k.y + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2);
-    h ^= k.z + 0x85EBCA77C2B2AE63ull + (h << 6) + (h >> 2);
-    return static_cast<std::size_t>(h);
+std::uint64_t bits(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, 8);
+  return b;
+}
+std::uint64_t point_hash(const Vec<3>& p) {
+  return mix64(bits(p[0]) ^ mix64(bits(p[1]) ^ mix64(bits(p[2]))));
+}
+
+/// Lattice vertices by position: an open-addressing table of vertex ids (linear probing, load
+/// <= 1/2) over the vertex array itself, so a slot costs 4 bytes.
+class VertexIndex {
+ public:
+  static constexpr std::uint32_t kEmpty = 0xffffffffu;
+  /// The id of p in `vertices`, appending p (and the next id) when it is new; `fresh` says which.
+  std::uint32_t find_or_add(const Vec<3>& p, std::vector<Vec<3>>& vertices, bool& fresh) {
+    if (2 * (vertices.size() + 1) > slots_.size()) grow(vertices);
+    std::size_t i = point_hash(p) & mask_;
+    for (;; i = (i + 1) & mask_) {
+      const std::uint32_t id = slots_[i];
+      if (id == kEmpty) break;
+      const Vec<3>& q = vertices[id];
+      if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) {
+        fresh = false;
+        return id;
+      }
+    }
+    const auto id = static_cast<std::uint32_t>(vertices.size());
+    slots_[i] = id;
+    vertices.push_back(p);
+    fresh = true;
+    return id;
   }
+
+ private:
+  void grow(const std::vector<Vec<3>>& vertices) {
+    std::size_t capacity = std::max<std::size_t>(64, 2 * slots_.size());
+    slots_.assign(capacity, kEmpty);
+    mask_ = capacity - 1;
+    for (std::uint32_t id = 0; id < vertices.size(); ++id) {
+      std::size_t i = point_hash(vertices[id]) & mask_;
+      while (slots_[i] != kEmpty) i = (i + 1) & mask_;
+      slots_[i] = id;
+    }
+  }
+  std::vector<std::uint32_t> slots_;
+  std::size_t mask_ = 0;
 };
 
 Vec<3> mid(const Vec<3>& a, const Vec<3>& b) {
@@ -45,16 +82,25 @@ class Builder {
 
  private:
   std::uint32_t vertex(const Vec<3>& p, VertexKind kind) {
-    Key k;
-    std::memcpy(&k.x, &p[0], 8);
-    std::memcpy(&k.y, &p[1], 8);
-    std::memcpy(&k.z, &p[2], 8);
-    auto [it, fresh] = index_.try_emplace(k, static_cast<std::uint32_t>(out_.vertices.size()));
-    if (fresh) {
-      out_.vertices.push_back(p);
-      out_.vertex_kind.push_back(kind);
+    // The current leaf's points (corners, centre, edge midpoints, face centres, neighbour
+    // centres) lie on its grid of half sides, offsets -1..3: a per-leaf memo in front of the
+    // global table (same ids, in the same order of first use).
+    int slot = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double o = (p[a] - leaf_lo_[a]) * leaf_inv_half_;
+      const int oi = o >= -1 && o <= 3 ? static_cast<int>(o) : -2;
+      if (!(o == oi && oi >= -1)) {
+        slot = -1;
+        break;
+      }
+      slot = 5 * slot + oi + 1;
     }
-    return it->second;
+    if (slot >= 0 && memo_stamp_[slot] == leaf_stamp_) return memo_id_[slot];
+    bool fresh = false;
+    const std::uint32_t id = index_.find_or_add(p, out_.vertices, fresh);
+    if (fresh) out_.vertex_kind.push_back(kind);
+    if (slot >= 0) memo_stamp_[slot] = leaf_stamp_, memo_id_[slot] = id;
+    return id;
   }
 
   void tet(const Vec<3>& a, VertexKind ka, const Vec<3>& b, VertexKind kb, const Vec<3>& c,
@@ -92,22 +138,38 @@ class Builder {
     return true;
   }
 
+  /// The face neighbour of the current leaf across (axis, side), queried once per leaf.
+  const std::optional<tree::NodeId>& face_nb(tree::NodeId o, int axis, int side) {
+    const int k = 2 * axis + (side > 0 ? 1 : 0);
+    if (!face_known_[k]) face_[k] = tree::face_neighbour<3>(t_, o, axis, side), face_known_[k] = true;
+    return face_[k];
+  }
+
   /// Does the edge of o along `axis` with the other two axes at bits (bu, bv) carry a midpoint?
-  bool edge_midpoint(tree::NodeId o, const Box<3>& b, int axis, int u, int bu, int v, int bv) const {
-    int bits_lo = (bu << u) | (bv << v);
+  /// Computed once per edge of the current leaf.
+  bool edge_midpoint(tree::NodeId o, const Box<3>& b, int axis, int u, int bu, int v, int bv) {
+    const int bits_lo = (bu << u) | (bv << v);
+    const int id = 4 * axis + (bits_lo >> (axis == 0 ? 1 : 0) & 1) + 2 * (bits_lo >> (axis == 2 ? 1 : 2) & 1);
+    if (mid_[id] >= 0) return mid_[id] != 0;
     const Vec<3> m = mid(corner(b, bits_lo), corner(b, bits_lo | (1 << axis)));
     const int su = bu ? 1 : -1, sv = bv ? 1 : -1;
     tree::Direction<3> d{0, 0, 0};
     d[u] = static_cast<std::int8_t>(su);
     d[v] = static_cast<std::int8_t>(sv);
-    bool any = finer(o, tree::face_neighbour<3>(t_, o, u, su), m);
-    any = finer(o, tree::face_neighbour<3>(t_, o, v, sv), m) || any;
+    bool any = finer(o, face_nb(o, u, su), m);
+    any = finer(o, face_nb(o, v, sv), m) || any;
     any = finer(o, tree::neighbour<3>(t_, o, d), m) || any;
+    mid_[id] = any ? 1 : 0;
     return any;
   }
 
   void emit_leaf(tree::NodeId o) {
+    for (auto& k : face_known_) k = false;
+    for (auto& k : mid_) k = -1;
     const Box<3> b = t_.cell(o);
+    ++leaf_stamp_;
+    leaf_lo_ = b.lo;
+    leaf_inv_half_ = 2.0 / (b.hi[0] - b.lo[0]);
     const Vec<3> c = centre(b);
     const int level = t_.node(o).level;
     for (int a = 0; a < 3; ++a)
@@ -129,7 +191,7 @@ class Builder {
           const int other_bit = along_u ? uv[k][1] : uv[k][0];
           has_mid[k] = edge_midpoint(o, b, ax, a, s > 0 ? 1 : 0, other, other_bit);
         }
-        const auto nb = tree::face_neighbour<3>(t_, o, a, s);
+        const auto nb = face_nb(o, a, s);
         if (nb && t_.node(*nb).level == level && !t_.is_leaf(*nb)) {
           finer(o, nb, d);  // balance check
           // Finer across s: quadrisected tets around the face centre (every edge has m).
@@ -209,7 +271,18 @@ class Builder {
 
   const tree::Octree& t_;
   BccLattice out_;
-  std::unordered_map<Key, std::uint32_t, KeyHash> index_;
+  VertexIndex index_;
+  // Per-leaf memo of the neighbour queries: face neighbours (2 axis + side) and edge midpoints
+  // (4 axis + the bits of the next two axes in ascending order; -1 unknown).
+  std::optional<tree::NodeId> face_[6];
+  bool face_known_[6] = {};
+  int mid_[12] = {};
+  // Per-leaf memo of vertex ids by offset from the leaf's low corner in half sides (-1..3).
+  Vec<3> leaf_lo_{};
+  double leaf_inv_half_ = 0;
+  std::uint32_t leaf_stamp_ = 0;
+  std::uint32_t memo_stamp_[125] = {};
+  std::uint32_t memo_id_[125] = {};
 };
 
 }  // namespace

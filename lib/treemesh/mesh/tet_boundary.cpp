@@ -2,36 +2,78 @@
 #include "treemesh/mesh/tet_boundary.h"
 
 #include <algorithm>
+#include <vector>
+
+#include "treemesh/core/error.h"
 
 namespace treemesh::mesh {
 
-void compute_tet_boundary(TetMesh& m) {
-  struct Face {
-    std::array<std::uint32_t, 3> key, oriented;
+void for_each_tet_face(const TetMesh& m,
+                       const std::function<void(const std::uint32_t* uses, std::size_t n)>& f) {
+  const std::size_t nc = m.cells.size();
+  if (nc >= (std::size_t{1} << 30)) throw Error("for_each_tet_face: too many tets");
+  const std::size_t nv = m.vertices.size();
+  auto smallest = [](const TetMesh::Cell& c, int k) {
+    std::uint32_t s = 0xffffffffu;
+    for (int i = 0; i < 4; ++i)
+      if (i != k) s = std::min(s, c[i]);
+    return s;
   };
-  std::vector<Face> faces;
-  faces.reserve(4 * m.cells.size());
-  for (const auto& c : m.cells) {
-    const std::array<std::array<std::uint32_t, 3>, 4> f{
-        {{c[1], c[2], c[3]}, {c[0], c[3], c[2]}, {c[0], c[1], c[3]}, {c[0], c[2], c[1]}}};
-    for (const auto& o : f) {
-      std::array<std::uint32_t, 3> k = o;
-      std::sort(k.begin(), k.end());
-      faces.push_back({k, o});
+  // Counting sort of the face uses by their smallest vertex.
+  std::vector<std::uint32_t> start(nv + 2, 0);
+  for (const auto& c : m.cells)
+    for (int k = 0; k < 4; ++k) ++start[smallest(c, k) + 2];
+  for (std::size_t v = 2; v < start.size(); ++v) start[v] += start[v - 1];
+  std::vector<std::uint32_t> uses(4 * nc);
+  for (std::uint32_t t = 0; t < nc; ++t)
+    for (int k = 0; k < 4; ++k) uses[start[smallest(m.cells[t], k) + 1]++] = 4 * t + k;
+  // Now bucket v is uses[start[v], start[v + 1]); sort it by the other two vertices.
+  struct Use {
+    std::uint64_t key;
+    std::uint32_t use;
+  };
+  std::vector<Use> bucket;
+  std::vector<std::uint32_t> group;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::uint32_t b = start[v], e = start[v + 1];
+    if (b == e) continue;
+    bucket.clear();
+    for (std::uint32_t i = b; i < e; ++i) {
+      const auto& c = m.cells[uses[i] >> 2];
+      const int k = int(uses[i] & 3);
+      std::uint32_t x = 0xffffffffu, y = 0;  // the two larger vertices, x < y
+      bool skipped_min = false;
+      for (int j = 0; j < 4; ++j) {
+        if (j == k) continue;
+        if (c[j] == v && !skipped_min) {
+          skipped_min = true;
+          continue;
+        }
+        x = std::min(x, c[j]);
+        y = std::max(y, c[j]);
+      }
+      bucket.push_back({std::uint64_t(x) << 32 | y, uses[i]});
+    }
+    std::sort(bucket.begin(), bucket.end(), [](const Use& p, const Use& q) {
+      return p.key != q.key ? p.key < q.key : p.use < q.use;
+    });
+    for (std::size_t i = 0; i < bucket.size();) {
+      std::size_t j = i;
+      group.clear();
+      while (j < bucket.size() && bucket[j].key == bucket[i].key) group.push_back(bucket[j++].use);
+      f(group.data(), group.size());
+      i = j;
     }
   }
-  std::sort(faces.begin(), faces.end(), [](const Face& x, const Face& y) { return x.key < y.key; });
-  m.boundary.clear();
-  m.boundary_marker.clear();
-  for (std::size_t i = 0; i < faces.size();) {
-    std::size_t j = i + 1;
-    while (j < faces.size() && faces[j].key == faces[i].key) ++j;
-    if (j - i == 1) {
-      m.boundary.push_back(faces[i].oriented);
-      m.boundary_marker.push_back(0);
-    }
-    i = j;
-  }
+}
+
+void compute_tet_boundary(TetMesh& m) {
+  std::vector<std::array<std::uint32_t, 3>> boundary;
+  for_each_tet_face(m, [&](const std::uint32_t* uses, std::size_t n) {
+    if (n == 1) boundary.push_back(tet_face(m.cells[uses[0] >> 2], int(uses[0] & 3)));
+  });
+  m.boundary = std::move(boundary);
+  m.boundary_marker.assign(m.boundary.size(), 0);
 }
 
 }  // namespace treemesh::mesh

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "treemesh/mesh/tet_boundary.h"
+
 namespace treemesh::mesh {
 
 namespace {
@@ -15,26 +17,16 @@ std::uint32_t root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
 
 std::size_t label_tet_regions(TetMesh& m) {
   const std::size_t n = m.cells.size();
-  struct Face {
-    std::array<std::uint32_t, 3> key;
-    std::uint32_t tet;
-  };
-  std::vector<Face> faces;
-  faces.reserve(4 * n);
-  for (std::uint32_t t = 0; t < n; ++t)
-    for (int skip = 0; skip < 4; ++skip) {
-      std::array<std::uint32_t, 3> k{};
-      for (int i = 0, j = 0; i < 4; ++i)
-        if (i != skip) k[j++] = m.cells[t][i];
-      std::sort(k.begin(), k.end());
-      faces.push_back({k, t});
-    }
-  std::sort(faces.begin(), faces.end(), [](const Face& a, const Face& b) { return a.key < b.key; });
   std::vector<std::uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
-  for (std::size_t i = 1; i < faces.size(); ++i)
-    if (faces[i].key == faces[i - 1].key)
-      parent[root(parent, faces[i].tet)] = root(parent, faces[i - 1].tet);
+  // Tets sharing a face are joined; the root of a component is its smallest tet.
+  for_each_tet_face(m, [&](const std::uint32_t* uses, std::size_t k) {
+    for (std::size_t i = 1; i < k; ++i) {
+      const std::uint32_t a = root(parent, uses[0] >> 2), b = root(parent, uses[i] >> 2);
+      if (a < b) parent[b] = a;
+      else parent[a] = b;
+    }
+  });
   // Volumes per component, then ids by decreasing volume (ties: first tet).
   std::vector<double> vol(n, 0.0);
   for (std::uint32_t t = 0; t < n; ++t) {

@@ -9,11 +9,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/lattice/flat_index.h"
 
 namespace treemesh::stuffing {
 
@@ -23,13 +23,16 @@ using I3 = std::array<std::int64_t, 3>;
 
 using mesh::edge_key;
 
-struct Edge {
+/// A cut lattice edge (endpoints of strictly opposite signs before warping).
+struct Cut {
   std::uint32_t a, b;  // a < b
   bool is_long;
-  bool cut = false, alive = false;
+  bool alive = true;
   double t_a = 0;      // fraction of the edge from a to the cut point
   Vec<3> cut_pos{};
 };
+
+constexpr std::uint32_t kNone = 0xffffffffu;
 
 class Stuffer {
  public:
@@ -46,14 +49,13 @@ class Stuffer {
           throw Error("stuffing: lattice vertex " + to_string<3>(lat.vertices[v]) +
                       " is not on the finest grid (unit " + std::to_string(unit) + ")");
       }
-    pos_ = lat.vertices;
   }
 
   mesh::TetMesh run() {
     st_.lattice_vertices = lat_.vertices.size();
     st_.lattice_tets = lat_.tets.size();
     signs();
-    edges_and_cuts();
+    cuts();
     warp();
     return stencils();
   }
@@ -65,6 +67,10 @@ class Stuffer {
     return true;
   }
   bool is_bcc(std::size_t t) const { return lat_.tet_kind[t] == lattice::TetKind::bcc; }
+  /// The current position of lattice vertex v (its cut point once warped).
+  const Vec<3>& pos(std::uint32_t v) const {
+    return warp_cut_[v] == kNone ? lat_.vertices[v] : cuts_[warp_cut_[v]].cut_pos;
+  }
 
   void signs() {
     sign_.resize(lat_.vertices.size());
@@ -92,82 +98,90 @@ class Stuffer {
     return 0.5 * (lo + hi);
   }
 
-  void edges_and_cuts() {
+  /// Cut points on the edges of BCC tets whose ends have strictly opposite signs, numbered in
+  /// order of first appearance (tets ascending, edges (i, j) lexicographic); tets of one sign
+  /// (all but the band) cost a sign test only.
+  void cuts() {
     for (std::size_t t = 0; t < lat_.tets.size(); ++t) {
       const auto& v = lat_.tets[t];
       bool plus = false, minus = false;
       for (auto x : v) plus |= sign_[x] > 0, minus |= sign_[x] < 0;
-      if (!is_bcc(t)) {
-        if (plus && minus)
-          throw InputError("the surface crosses a graded lattice tet near " +
-                           to_string<3>(lat_.vertices[v[0]]) +
-                           ": the octree must be at its finest level around the whole surface");
-        continue;
-      }
+      if (!(plus && minus)) continue;
+      if (!is_bcc(t))
+        throw InputError("the surface crosses a graded lattice tet near " +
+                         to_string<3>(lat_.vertices[v[0]]) +
+                         ": the octree must be at its finest level around the whole surface");
       for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j) {
-          const auto [it, fresh] = edge_index_.try_emplace(edge_key(v[i], v[j]), edges_.size());
-          if (!fresh) continue;
-          Edge e;
+          if (sign_[v[i]] * sign_[v[j]] >= 0) continue;
+          const auto id = static_cast<std::uint32_t>(cuts_.size());
+          if (cut_index_.insert(edge_key(v[i], v[j]), id) != id) continue;
+          Cut e;
           e.a = std::min(v[i], v[j]);
           e.b = std::max(v[i], v[j]);
           e.is_long = is_long(e.a, e.b);
-          if (sign_[e.a] * sign_[e.b] < 0) {
-            const std::uint32_t in = sign_[e.a] > 0 ? e.a : e.b, out = in == e.a ? e.b : e.a;
-            double tt = field_.cut ? field_.cut(pos_[in], pos_[out]) : bisect(pos_[in], pos_[out]);
-            if (!std::isfinite(tt)) tt = 0.5;
-            tt = std::clamp(tt, 1e-12, 1 - 1e-12);
-            e.cut = e.alive = true;
-            e.t_a = in == e.a ? tt : 1 - tt;
-            for (int k = 0; k < 3; ++k) e.cut_pos[k] = pos_[in][k] + tt * (pos_[out][k] - pos_[in][k]);
-            ++st_.cut_points;
-          }
-          edges_.push_back(e);
+          const std::uint32_t in = sign_[e.a] > 0 ? e.a : e.b, out = in == e.a ? e.b : e.a;
+          const Vec<3>& pin = lat_.vertices[in];
+          const Vec<3>& pout = lat_.vertices[out];
+          double tt = field_.cut ? field_.cut(pin, pout) : bisect(pin, pout);
+          if (!std::isfinite(tt)) tt = 0.5;
+          tt = std::clamp(tt, 1e-12, 1 - 1e-12);
+          e.t_a = in == e.a ? tt : 1 - tt;
+          for (int k = 0; k < 3; ++k) e.cut_pos[k] = pin[k] + tt * (pout[k] - pin[k]);
+          cuts_.push_back(e);
         }
     }
-    // Incident edges per vertex (CSR).
-    start_.assign(lat_.vertices.size() + 1, 0);
-    for (const auto& e : edges_) ++start_[e.a + 1], ++start_[e.b + 1];
-    for (std::size_t v = 0; v < lat_.vertices.size(); ++v) start_[v + 1] += start_[v];
-    incident_.resize(2 * edges_.size());
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::uint32_t k = 0; k < edges_.size(); ++k) {
-      incident_[fill[edges_[k].a]++] = k;
-      incident_[fill[edges_[k].b]++] = k;
-    }
+    st_.cut_points = cuts_.size();
   }
 
-  double fraction_from(std::uint32_t v, const Edge& e) const { return v == e.a ? e.t_a : 1 - e.t_a; }
-  double alpha(const Edge& e) const {
+  double fraction_from(std::uint32_t v, const Cut& e) const { return v == e.a ? e.t_a : 1 - e.t_a; }
+  double alpha(const Cut& e) const {
     return e.is_long ? params_.preset.alpha_long : params_.preset.alpha_short;
   }
-  double length(const Edge& e) const {
+  double length(const Cut& e) const {
     const auto& p = lat_.vertices[e.a];
     const auto& q = lat_.vertices[e.b];
     return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
                      (p[2] - q[2]) * (p[2] - q[2]));
   }
 
+  /// Any-order warping in ascending vertex id (stuffing.md 4.3): only endpoints of cut edges
+  /// can be violated, so the pass runs over the (vertex, cut) incidences sorted by vertex, each
+  /// vertex's cuts in ascending cut id (the tie-break among equally near violators).
   void warp() {
-    for (std::uint32_t v = 0; v < lat_.vertices.size(); ++v) {
+    warp_cut_.assign(lat_.vertices.size(), kNone);
+    std::vector<std::uint64_t> inc;
+    inc.reserve(2 * cuts_.size());
+    for (std::uint32_t k = 0; k < cuts_.size(); ++k) {
+      inc.push_back(std::uint64_t(cuts_[k].a) << 32 | k);
+      inc.push_back(std::uint64_t(cuts_[k].b) << 32 | k);
+    }
+    std::sort(inc.begin(), inc.end());
+    for (std::size_t i = 0; i < inc.size();) {
+      const auto v = std::uint32_t(inc[i] >> 32);
+      std::size_t j = i;
+      while (j < inc.size() && std::uint32_t(inc[j] >> 32) == v) ++j;
       double best_d = INFINITY;
-      std::uint32_t best = 0xffffffffu;
-      for (std::uint32_t k = start_[v]; k < start_[v + 1]; ++k) {
-        const Edge& e = edges_[incident_[k]];
+      std::uint32_t best = kNone;
+      for (std::size_t k = i; k < j; ++k) {
+        const auto c = std::uint32_t(inc[k]);
+        const Cut& e = cuts_[c];
         if (!e.alive) continue;
         const double fr = fraction_from(v, e);
         if (!(fr < alpha(e))) continue;
         const double d = fr * length(e);
-        if (d < best_d) best_d = d, best = incident_[k];
+        if (d < best_d) best_d = d, best = c;
       }
-      if (best == 0xffffffffu) continue;
-      pos_[v] = edges_[best].cut_pos;
-      sign_[v] = 0;
-      ++st_.warped;
-      for (std::uint32_t k = start_[v]; k < start_[v + 1]; ++k) edges_[incident_[k]].alive = false;
+      if (best != kNone) {
+        warp_cut_[v] = best;
+        sign_[v] = 0;
+        ++st_.warped;
+        for (std::size_t k = i; k < j; ++k) cuts_[std::uint32_t(inc[k])].alive = false;
+      }
+      i = j;
     }
     // Post-condition 4.5.1: no alive cut point violates an endpoint.
-    for (const auto& e : edges_)
+    for (const auto& e : cuts_)
       if (e.alive && (e.t_a < alpha(e) || 1 - e.t_a < alpha(e) || sign_[e.a] * sign_[e.b] >= 0))
         throw Error("stuffing: a cut point still violates an endpoint after warping (a bug)");
   }
@@ -181,26 +195,24 @@ class Stuffer {
   };
   Item lattice_item(std::uint32_t v) const { return {v, 0xffffffffu}; }
   Item cut_item(std::uint32_t x, std::uint32_t y) const {
-    const auto it = edge_index_.find(edge_key(x, y));
-    if (it == edge_index_.end() || !edges_[it->second].alive)
+    const std::uint32_t c = cut_index_.find(edge_key(x, y));
+    if (c == kNone || !cuts_[c].alive)
       throw Error("stuffing: a stencil needs a cut point that does not exist (a bug)");
-    return {0, static_cast<std::uint32_t>(it->second)};
+    return {0, c};
   }
   /// Reference coordinates in units of unit/2 (stuffing.md 5.4).
   I3 ref(const Item& i) const {
     if (i.edge == 0xffffffffu) return {2 * L_[i.v][0], 2 * L_[i.v][1], 2 * L_[i.v][2]};
-    const Edge& e = edges_[i.edge];
+    const Cut& e = cuts_[i.edge];
     return {L_[e.a][0] + L_[e.b][0], L_[e.a][1] + L_[e.b][1], L_[e.a][2] + L_[e.b][2]};
   }
   std::uint32_t out_vertex(const Item& i) {
-    if (i.edge == 0xffffffffu) {
-      auto [it, fresh] = lattice_out_.try_emplace(i.v, static_cast<std::uint32_t>(m_.vertices.size()));
-      if (fresh) m_.vertices.push_back(pos_[i.v]);
-      return it->second;
+    std::uint32_t& id = i.edge == kNone ? lattice_out_[i.v] : cut_out_[i.edge];
+    if (id == kNone) {
+      id = static_cast<std::uint32_t>(m_.vertices.size());
+      m_.vertices.push_back(i.edge == kNone ? pos(i.v) : cuts_[i.edge].cut_pos);
     }
-    auto [it, fresh] = cut_out_.try_emplace(i.edge, static_cast<std::uint32_t>(m_.vertices.size()));
-    if (fresh) m_.vertices.push_back(edges_[i.edge].cut_pos);
-    return it->second;
+    return id;
   }
   void emit(Item a, Item b, Item c, Item d) {
     const I3 p = ref(a), q = ref(b), r = ref(c), s = ref(d);
@@ -235,6 +247,8 @@ class Stuffer {
   }
 
   mesh::TetMesh stencils() {
+    lattice_out_.assign(lat_.vertices.size(), kNone);
+    cut_out_.assign(cuts_.size(), kNone);
     for (std::size_t t = 0; t < lat_.tets.size(); ++t) {
       const auto& v = lat_.tets[t];
       std::uint32_t in[4], zero[4], out[4];
@@ -299,7 +313,7 @@ class Stuffer {
 
   double warped_volume(const std::array<std::uint32_t, 4>& v) const {
     // Lattice tets are stored positively oriented; the volume keeps that orientation.
-    return mesh::volume6(pos_[v[0]], pos_[v[1]], pos_[v[2]], pos_[v[3]]);
+    return mesh::volume6(pos(v[0]), pos(v[1]), pos(v[2]), pos(v[3]));
   }
 
   const lattice::BccLattice& lat_;
@@ -307,13 +321,12 @@ class Stuffer {
   const StuffingParams& params_;
   StuffingStats& st_;
   std::vector<I3> L_;
-  std::vector<Vec<3>> pos_;
-  std::vector<int> sign_;
-  std::vector<Edge> edges_;
-  std::unordered_map<std::uint64_t, std::size_t> edge_index_;
-  std::vector<std::uint32_t> start_, incident_;
+  std::vector<std::int8_t> sign_;
+  std::vector<Cut> cuts_;
+  lattice::FlatMap64 cut_index_;        ///< edge_key -> cut id
+  std::vector<std::uint32_t> warp_cut_;  ///< per lattice vertex: the cut it warped to, or kNone
   mesh::TetMesh m_;
-  std::unordered_map<std::uint32_t, std::uint32_t> lattice_out_, cut_out_;
+  std::vector<std::uint32_t> lattice_out_, cut_out_;  ///< output vertex ids, kNone unused
 };
 
 }  // namespace
