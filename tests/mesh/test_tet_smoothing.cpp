@@ -175,7 +175,7 @@ TetMesh mesh_of(const TriangleSurface& s, double min_size, double max_size = 0) 
 TEST(TetSmoothing, sphere_min_dihedral_rises) {
   const auto s = radial_surface(64, 48, [](double, double) { return 1.0; });
   const auto r = smooth_and_check(mesh_of(s, 0.2), s, "sphere");
-  EXPECT_GT(r.after.min_angle, r.before.min_angle + 1.0);  // measurable: at least a degree
+  EXPECT_GT(r.after.min_angle, r.before.min_angle + 5.0);  // measured: 19.0 -> 33.6
   EXPECT_GT(r.st.boundary_moved, 0u);
   EXPECT_EQ(r.st.fixed_vertices, 0u);
 }
@@ -229,7 +229,7 @@ TEST(TetSmoothing, pushed_interior_vertices_come_back) {
       }
   }
   const auto r = smooth_and_check(m, s, "pushed");
-  EXPECT_GT(r.after.min_angle, r.before.min_angle + 3.0);
+  EXPECT_GT(r.after.min_angle, r.before.min_angle + 10.0);  // measured: 5.1 -> 32.8
   EXPECT_GT(r.after.mean_min_angle, r.before.mean_min_angle);
 }
 

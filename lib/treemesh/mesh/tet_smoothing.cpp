@@ -161,14 +161,21 @@ class Smoother {
     for (int k = 0; k < 4; ++k) p[k] = c[k] == v ? x : m_.vertices[c[k]];
     return p;
   }
+  /// A vertex's current position, the surface normal there (boundary vertices) and the
+  /// smallest dihedral angle of its tets.
+  struct State {
+    P x, normal;
+    double f;
+  };
   bool improve(std::uint32_t v);
-  bool ascent_step(std::uint32_t v, P& x, double& f0, double edge) const;
-  bool try_move(std::uint32_t v, const P& target, P& x, double& f0) const;
+  bool ascent_step(std::uint32_t v, State& s, double edge) const;
+  bool try_move(std::uint32_t v, const P& target, State& s) const;
 
   TetMesh& m_;
   const Projector* proj_;
   const TetSmoothParams& params_;
   double cap_ = kInf;        // largest angle allowed
+  double cos_cap_ = -2;      // its cosine
   double cos_turn_ = -1;     // smallest cosine between a boundary normal and its start
   Incidence star_, bstar_;   // tets per vertex; boundary faces per vertex
   std::vector<TetMesh::Facet> bfaces_;
@@ -178,14 +185,15 @@ class Smoother {
 };
 
 bool Smoother::evaluate(std::uint32_t v, const P& x, double& lo, double& hi, bool capped) const {
-  lo = kInf;
-  hi = -kInf;
+  double cmax = -2, cmin = 2;  // cosines of the smallest and the largest angle
   for (std::size_t i = star_.begin(v); i < star_.end(v); ++i) {
-    double a, b;
-    if (!tet_extremes(corners(star_.items[i], v, x), a, b) || (capped && b > cap_)) return false;
-    lo = std::min(lo, a);
-    hi = std::max(hi, b);
+    std::array<double, 6> c;
+    if (!dihedral_cosines(corners(star_.items[i], v, x), c)) return false;
+    for (double ck : c) cmax = std::max(cmax, ck), cmin = std::min(cmin, ck);
   }
+  if (capped && cmin < cos_cap_) return false;
+  lo = angle_of(cmax);
+  hi = angle_of(cmin);
   if (kind_[v] != Kind::kSurface) return true;
   for (std::size_t i = bstar_.begin(v); i < bstar_.end(v); ++i) {
     const auto f = bstar_.items[i];
@@ -198,20 +206,20 @@ bool Smoother::evaluate(std::uint32_t v, const P& x, double& lo, double& hi, boo
   return true;
 }
 
-bool Smoother::try_move(std::uint32_t v, const P& target, P& x, double& f0) const {
-  const P y = kind_[v] == Kind::kSurface ? proj_->project(target) : target;
+bool Smoother::try_move(std::uint32_t v, const P& target, State& s) const {
+  P normal = s.normal;
+  const P y = kind_[v] == Kind::kSurface ? proj_->project(target, &normal) : target;
   double lo, hi;
-  if (!evaluate(v, y, lo, hi) || !(lo > f0 + kGain)) return false;
-  x = y;
-  f0 = lo;
+  if (!evaluate(v, y, lo, hi) || !(lo > s.f + kGain)) return false;
+  s = {y, normal, lo};
   return true;
 }
 
-bool Smoother::ascent_step(std::uint32_t v, P& x, double& f0, double edge) const {
+bool Smoother::ascent_step(std::uint32_t v, State& s, double edge) const {
   constexpr double kWindow = 15;   // degrees: tets this close to the min / cap get gradients
   constexpr double kActive = 0.05; // degrees: angles this close to the min are active
-  P normal{0, 0, 0};
-  if (kind_[v] == Kind::kSurface) proj_->project(x, &normal);
+  const P& x = s.x;
+  const double f0 = s.f;
   const double h = 1e-7 * edge;
   struct Angle {
     double a;
@@ -236,10 +244,12 @@ bool Smoother::ascent_step(std::uint32_t v, P& x, double& f0, double edge) const
       y[d] += h;
       std::array<double, 6> c1;
       if (!dihedral_cosines(corners(t, v, y), c1)) return false;
-      for (int k = 0; k < 6; ++k) g[k][d] = (angle_of(c1[k]) - a0[k]) / h;
+      for (int k = 0; k < 6; ++k) g[k][d] = (c1[k] - c0[k]) / h;
     }
     for (int k = 0; k < 6; ++k) {
-      const P gt = g[k] - dot3(g[k], normal) * normal;
+      // d(angle) = -d(cos) / sin(angle), in degrees; the angles are far from 0 and 180.
+      g[k] = (-kRad / std::sqrt(std::max(1e-300, 1 - c0[k] * c0[k]))) * g[k];
+      const P gt = g[k] - dot3(g[k], s.normal) * s.normal;
       angles.push_back({a0[k], gt});
     }
   }
@@ -258,15 +268,17 @@ bool Smoother::ascent_step(std::uint32_t v, P& x, double& f0, double edge) const
     if (std::isfinite(cap_) && s > 0) alpha = std::min(alpha, (cap_ - an.a) / s);
   }
   for (int k = 0; k < 10; ++k, alpha *= 0.5)
-    if (try_move(v, x + alpha * d, x, f0)) return true;
+    if (try_move(v, x + alpha * d, s)) return true;
   return false;
 }
 
 bool Smoother::improve(std::uint32_t v) {
-  P x = m_.vertices[v];
-  double f0, hi;
-  if (!evaluate(v, x, f0, hi, false)) return false;
-  const double start = f0;
+  const P x = m_.vertices[v];
+  State s{x, {0, 0, 0}, 0};
+  double hi;
+  if (!evaluate(v, x, s.f, hi, false)) return false;
+  if (kind_[v] == Kind::kSurface) proj_->project(x, &s.normal);
+  const double start = s.f;
   // Centroid of the neighbours (boundary vertices: of the boundary neighbours).
   P c{0, 0, 0};
   double n = 0, edge = kInf;
@@ -281,14 +293,14 @@ bool Smoother::improve(std::uint32_t v) {
       for (auto w : bfaces_[bstar_.items[i]])
         if (w != v) c = c + m_.vertices[w], n += 1;
   edge = std::sqrt(edge);
-  if (n > 0) try_move(v, (1 / n) * c, x, f0);
-  for (int s = 0; s < params_.steps; ++s)
-    if (!ascent_step(v, x, f0, edge)) break;
-  if (!(f0 > start)) return false;
-  m_.vertices[v] = x;
+  if (n > 0) try_move(v, (1 / n) * c, s);
+  for (int k = 0; k < params_.steps; ++k)
+    if (!ascent_step(v, s, edge)) break;
+  if (!(s.f > start)) return false;
+  m_.vertices[v] = s.x;
   for (std::size_t i = star_.begin(v); i < star_.end(v); ++i) {
     const auto t = star_.items[i];
-    tet_extremes(corners(t, v, x), tlo_[t], thi_[t]);
+    tet_extremes(corners(t, v, s.x), tlo_[t], thi_[t]);
   }
   return true;
 }
@@ -314,7 +326,10 @@ void Smoother::run(TetSmoothStats& st) {
   }
   if (nc == 0) st.min_dihedral_before = st.max_dihedral_before = 0;
   // A margin far above the round-off of the two angle formulas (here acos, atan2 in quality.h).
-  if (params_.keep_max_dihedral) cap_ = st.max_dihedral_before - 1e-7;
+  if (params_.keep_max_dihedral) {
+    cap_ = st.max_dihedral_before - 1e-7;
+    cos_cap_ = std::cos(cap_ / kRad);
+  }
   cos_turn_ = std::cos(params_.max_normal_turn / kRad);
   star_.build(nv, m_.cells);
 

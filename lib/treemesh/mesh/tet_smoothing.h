@@ -38,8 +38,9 @@
 namespace treemesh::mesh {
 
 struct TetSmoothParams {
-  /// Passes over the vertices (a pass that moves nothing ends the smoothing). >= 0.
-  int passes = 3;
+  /// Passes over the vertices (a pass that moves nothing ends the smoothing). >= 0. Each pass
+  /// visits only the vertices still below `target_angle`, so later passes are cheap.
+  int passes = 8;
   /// Vertices whose smallest incident dihedral angle is at least this (degrees) are not visited.
   /// 180 visits every vertex; lower is faster. In (0, 180].
   double target_angle = 35;
