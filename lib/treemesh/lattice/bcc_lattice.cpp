@@ -4,6 +4,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -82,34 +83,55 @@ class Builder {
 
  private:
   std::uint32_t vertex(const Vec<3>& p, VertexKind kind) {
-    // The current leaf's points (corners, centre, edge midpoints, face centres, neighbour
-    // centres) lie on its grid of half sides, offsets -1..3: a per-leaf memo in front of the
-    // global table (same ids, in the same order of first use).
+    // The points of the current leaf (corners, centre, edge midpoints, face centres, neighbour
+    // centres) lie on its grid of half sides, at offsets -1..5 from its parent's low corner: a
+    // memo shared by consecutive sibling leaves in front of the global table (same ids, in the
+    // same order of first use).
     int slot = 0;
     for (int a = 0; a < 3; ++a) {
-      const double o = (p[a] - leaf_lo_[a]) * leaf_inv_half_;
-      const int oi = o >= -1 && o <= 3 ? static_cast<int>(o) : -2;
+      const double o = (p[a] - memo_lo_[a]) * leaf_inv_half_;
+      const int oi = o >= -1 && o <= 5 ? static_cast<int>(o) : -2;
       if (!(o == oi && oi >= -1)) {
         slot = -1;
         break;
       }
-      slot = 5 * slot + oi + 1;
+      slot = 7 * slot + oi + 1;
     }
-    if (slot >= 0 && memo_stamp_[slot] == leaf_stamp_) return memo_id_[slot];
+    if (slot >= 0 && memo_stamp_[slot] == memo_stamp_now_) return memo_id_[slot];
     bool fresh = false;
     const std::uint32_t id = index_.find_or_add(p, out_.vertices, fresh);
     if (fresh) out_.vertex_kind.push_back(kind);
-    if (slot >= 0) memo_stamp_[slot] = leaf_stamp_, memo_id_[slot] = id;
+    if (slot >= 0) memo_stamp_[slot] = memo_stamp_now_, memo_id_[slot] = id;
     return id;
+  }
+
+  /// Orientation of (a, b, c, d): the points lie on the current leaf's grid of half sides
+  /// within 4 half sides of each other, so the determinant of the scaled differences is a
+  /// small integer, exact in doubles; anything else goes to CGAL's exact predicate.
+  int orientation(const Vec<3>& a, const Vec<3>& b, const Vec<3>& c, const Vec<3>& d) const {
+    double m[3][3];
+    const Vec<3>* q[3] = {&b, &c, &d};
+    bool small = true;
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) {
+        m[i][k] = ((*q[i])[k] - a[k]) * leaf_inv_half_;
+        small = small && m[i][k] == std::floor(m[i][k]) && std::fabs(m[i][k]) <= 8;
+      }
+    if (!small)
+      return CGAL::orientation(K::Point_3(a[0], a[1], a[2]), K::Point_3(b[0], b[1], b[2]),
+                               K::Point_3(c[0], c[1], c[2]), K::Point_3(d[0], d[1], d[2]));
+    const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                       m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                       m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    return det > 0 ? 1 : det < 0 ? -1 : 0;
   }
 
   void tet(const Vec<3>& a, VertexKind ka, const Vec<3>& b, VertexKind kb, const Vec<3>& c,
            VertexKind kc, const Vec<3>& d, VertexKind kd, TetKind kind, tree::NodeId cell) {
     std::array<std::uint32_t, 4> v{vertex(a, ka), vertex(b, kb), vertex(c, kc), vertex(d, kd)};
-    const auto o = CGAL::orientation(K::Point_3(a[0], a[1], a[2]), K::Point_3(b[0], b[1], b[2]),
-                                     K::Point_3(c[0], c[1], c[2]), K::Point_3(d[0], d[1], d[2]));
-    if (o == CGAL::COPLANAR) throw Error("graded BCC lattice: a flat tet in leaf " + std::to_string(cell));
-    if (o == CGAL::NEGATIVE) std::swap(v[2], v[3]);
+    const int o = orientation(a, b, c, d);
+    if (o == 0) throw Error("graded BCC lattice: a flat tet in leaf " + std::to_string(cell));
+    if (o < 0) std::swap(v[2], v[3]);
     out_.tets.push_back(v);
     out_.tet_kind.push_back(kind);
     out_.tet_cell.push_back(cell);
@@ -167,9 +189,13 @@ class Builder {
     for (auto& k : face_known_) k = false;
     for (auto& k : mid_) k = -1;
     const Box<3> b = t_.cell(o);
-    ++leaf_stamp_;
-    leaf_lo_ = b.lo;
     leaf_inv_half_ = 2.0 / (b.hi[0] - b.lo[0]);
+    const tree::NodeId parent = t_.node(o).parent;
+    if (parent == tree::kNoNode || parent != memo_parent_) {
+      ++memo_stamp_now_;
+      memo_parent_ = parent;
+      memo_lo_ = parent == tree::kNoNode ? b.lo : t_.cell(parent).lo;
+    }
     const Vec<3> c = centre(b);
     const int level = t_.node(o).level;
     for (int a = 0; a < 3; ++a)
@@ -277,12 +303,14 @@ class Builder {
   std::optional<tree::NodeId> face_[6];
   bool face_known_[6] = {};
   int mid_[12] = {};
-  // Per-leaf memo of vertex ids by offset from the leaf's low corner in half sides (-1..3).
-  Vec<3> leaf_lo_{};
+  // Memo of vertex ids by offset from the parent's low corner in leaf half sides (-1..5),
+  // valid while memo_stamp_[slot] == memo_stamp_now_ (a new stamp per run of siblings).
   double leaf_inv_half_ = 0;
-  std::uint32_t leaf_stamp_ = 0;
-  std::uint32_t memo_stamp_[125] = {};
-  std::uint32_t memo_id_[125] = {};
+  Vec<3> memo_lo_{};
+  tree::NodeId memo_parent_ = tree::kNoNode;
+  std::uint32_t memo_stamp_now_ = 0;
+  std::uint32_t memo_stamp_[343] = {};
+  std::uint32_t memo_id_[343] = {};
 };
 
 }  // namespace

@@ -114,9 +114,29 @@ struct FacetRec {
   std::uint8_t local;
   bool odd;
   bool operator<(const FacetRec& o) const {
-    return key != o.key ? key < o.key : cell < o.cell;
+    for (int i = 0; i < Dim; ++i)
+      if (key[i] != o.key[i]) return key[i] < o.key[i];
+    return cell < o.cell;
   }
 };
+
+/// A necessary condition for p to lie in the relative interior of the simplex f, exact and free
+/// of arithmetic: a combination with positive weights is strictly between the corners' extreme
+/// coordinates on every axis where they differ, and equal to them where they agree. It spares
+/// the predicates the many lattice vertices on the boundary of a simplex's bounding box.
+template <int Dim, std::size_t N>
+bool in_open_span_box(const SimplexMesh<Dim>& m, const std::array<std::uint32_t, N>& f,
+                      const Vec<Dim>& p) {
+  for (int a = 0; a < Dim; ++a) {
+    double lo = m.vertices[f[0]][a], hi = lo;
+    for (std::size_t i = 1; i < N; ++i) {
+      lo = std::min(lo, m.vertices[f[i]][a]);
+      hi = std::max(hi, m.vertices[f[i]][a]);
+    }
+    if (lo == hi ? p[a] != lo : !(lo < p[a] && p[a] < hi)) return false;
+  }
+  return true;
+}
 
 /// Candidate (vertex, simplex) pairs whose closed bounding boxes meet, from CGAL's
 /// box_intersection_d (streamed segment tree: O(n log^d n + k), whatever the size distribution,
@@ -300,7 +320,11 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
             sort_with_parity(e);
             edges.push_back({e, static_cast<std::uint32_t>(c)});
           }
-      std::sort(edges.begin(), edges.end());
+      std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) {
+        if (x.first[0] != y.first[0]) return x.first[0] < y.first[0];
+        if (x.first[1] != y.first[1]) return x.first[1] < y.first[1];
+        return x.second < y.second;
+      });
       edges.erase(std::unique(edges.begin(), edges.end(),
                               [](const auto& x, const auto& y) { return x.first == y.first; }),
                   edges.end());
@@ -313,6 +337,7 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
     near_pairs(m, used, edge_keys, [&](std::uint32_t v, std::uint32_t k) {
       const auto& e = edge_keys[k];
       if (v == e[0] || v == e[1] || k > bad_edge) return;
+      if (!in_open_span_box<Dim>(m, e, m.vertices[v])) return;
       if (!inside_edge<Dim>(m.vertices[e[0]], m.vertices[e[1]], m.vertices[v])) return;
       if (k < bad_edge || v < bad_vertex) bad_edge = k, bad_vertex = v;
     });
@@ -331,6 +356,7 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
       near_pairs(m, used, faces, [&](std::uint32_t v, std::uint32_t k) {
         const auto& f = faces[k];
         if (v == f[0] || v == f[1] || v == f[2] || k > bad_face) return;
+        if (!in_open_span_box<3>(m, f, m.vertices[v])) return;
         if (!inside_face(m.vertices[f[0]], m.vertices[f[1]], m.vertices[f[2]], m.vertices[v]))
           return;
         if (k < bad_face || v < bad_vertex) bad_face = k, bad_vertex = v;

@@ -9,24 +9,34 @@
 namespace treemesh::mesh {
 
 void for_each_tet_face(const TetMesh& m,
-                       const std::function<void(const std::uint32_t* uses, std::size_t n)>& f) {
+                       const std::function<void(const std::uint32_t* uses, std::size_t n)>& f,
+                       const std::vector<char>* skip) {
   const std::size_t nc = m.cells.size();
   if (nc >= (std::size_t{1} << 30)) throw Error("for_each_tet_face: too many tets");
   const std::size_t nv = m.vertices.size();
-  auto smallest = [](const TetMesh::Cell& c, int k) {
+  constexpr std::uint32_t kSkip = 0xffffffffu;
+  // The face's smallest vertex, or kSkip for a face left out.
+  auto smallest = [skip](const TetMesh::Cell& c, int k) {
     std::uint32_t s = 0xffffffffu;
+    bool all = skip != nullptr;
     for (int i = 0; i < 4; ++i)
-      if (i != k) s = std::min(s, c[i]);
-    return s;
+      if (i != k) s = std::min(s, c[i]), all = all && (*skip)[c[i]];
+    return all ? kSkip : s;
   };
   // Counting sort of the face uses by their smallest vertex.
   std::vector<std::uint32_t> start(nv + 2, 0);
   for (const auto& c : m.cells)
-    for (int k = 0; k < 4; ++k) ++start[smallest(c, k) + 2];
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t s = smallest(c, k);
+      if (s != kSkip) ++start[s + 2];
+    }
   for (std::size_t v = 2; v < start.size(); ++v) start[v] += start[v - 1];
-  std::vector<std::uint32_t> uses(4 * nc);
+  std::vector<std::uint32_t> uses(start.back());
   for (std::uint32_t t = 0; t < nc; ++t)
-    for (int k = 0; k < 4; ++k) uses[start[smallest(m.cells[t], k) + 1]++] = 4 * t + k;
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t s = smallest(m.cells[t], k);
+      if (s != kSkip) uses[start[s + 1]++] = 4 * t + k;
+    }
   // Now bucket v is uses[start[v], start[v + 1]); sort it by the other two vertices.
   struct Use {
     std::uint64_t key;
@@ -67,11 +77,16 @@ void for_each_tet_face(const TetMesh& m,
   }
 }
 
-void compute_tet_boundary(TetMesh& m) {
+void compute_tet_boundary(TetMesh& m) { compute_tet_boundary(m, nullptr); }
+
+void compute_tet_boundary(TetMesh& m, const std::vector<char>* inner) {
   std::vector<std::array<std::uint32_t, 3>> boundary;
-  for_each_tet_face(m, [&](const std::uint32_t* uses, std::size_t n) {
-    if (n == 1) boundary.push_back(tet_face(m.cells[uses[0] >> 2], int(uses[0] & 3)));
-  });
+  for_each_tet_face(
+      m,
+      [&](const std::uint32_t* uses, std::size_t n) {
+        if (n == 1) boundary.push_back(tet_face(m.cells[uses[0] >> 2], int(uses[0] & 3)));
+      },
+      inner);
   m.boundary = std::move(boundary);
   m.boundary_marker.assign(m.boundary.size(), 0);
 }

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "treemesh/mesh/simplex_mesh.h"
 
@@ -14,13 +15,19 @@ namespace treemesh::mesh {
 /// O(#C log d) for vertex degree d; about 16 bytes per tet of scratch.
 void compute_tet_boundary(TetMesh& m);
 
+/// The same, for a caller that knows a face interior when all three of its vertices are flagged
+/// in `inner` (#V entries): such faces are not looked at (the stuffing's inside vertices).
+void compute_tet_boundary(TetMesh& m, const std::vector<char>* inner);
+
 /// Visits every distinct face of the tets of m once, in ascending order of its sorted vertex
 /// triple: f(uses, n) gets the n >= 1 uses of the face as 4 * tet + k (face k of the tet,
 /// opposite its vertex k), ascending. Faces are bucketed by their smallest vertex (a counting
 /// sort) and sorted within a bucket, so the scratch is 4 bytes per face plus 4 per vertex.
+/// With `skip` (#V entries), faces whose three vertices are all flagged are left out.
 /// Precondition: every cell's indices are valid vertex ids; #C < 2^30.
 void for_each_tet_face(const TetMesh& m,
-                       const std::function<void(const std::uint32_t* uses, std::size_t n)>& f);
+                       const std::function<void(const std::uint32_t* uses, std::size_t n)>& f,
+                       const std::vector<char>* skip = nullptr);
 
 /// The vertices of face k of cell c, outward for a positive tet (face 0: (v1, v2, v3), 1:
 /// (v0, v3, v2), 2: (v0, v1, v3), 3: (v0, v2, v1)).

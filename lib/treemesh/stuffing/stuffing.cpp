@@ -38,16 +38,19 @@ class Stuffer {
  public:
   Stuffer(const lattice::BccLattice& lat, const Vec<3>& origin, double unit, const Field& field,
           const StuffingParams& params, StuffingStats& st)
-      : lat_(lat), field_(field), params_(params), st_(st) {
-    const std::size_t n = lat.vertices.size();
-    L_.resize(n);
-    for (std::size_t v = 0; v < n; ++v)
+      : lat_(lat), field_(field), params_(params), st_(st), origin_(origin), unit_(unit) {
+    // Lattice coordinates are recomputed where needed (exact: origin and unit are powers of two
+    // apart from the vertices); here they are checked once, and the lattice's extent found.
+    for (int a = 0; a < 3; ++a) lo_[a] = INT64_MAX, hi_[a] = INT64_MIN;
+    for (const auto& p : lat.vertices)
       for (int a = 0; a < 3; ++a) {
-        const double x = (lat.vertices[v][a] - origin[a]) / unit;
-        L_[v][a] = std::llround(x);
-        if (static_cast<double>(L_[v][a]) != x)
-          throw Error("stuffing: lattice vertex " + to_string<3>(lat.vertices[v]) +
+        const double x = (p[a] - origin[a]) / unit;
+        const std::int64_t l = std::llround(x);
+        if (static_cast<double>(l) != x)
+          throw Error("stuffing: lattice vertex " + to_string<3>(p) +
                       " is not on the finest grid (unit " + std::to_string(unit) + ")");
+        lo_[a] = std::min(lo_[a], l);
+        hi_[a] = std::max(hi_[a], l);
       }
   }
 
@@ -61,9 +64,25 @@ class Stuffer {
   }
 
  private:
+  /// Integer lattice coordinates of vertex v (units of `unit`; black all even, red all odd).
+  I3 L(std::uint32_t v) const {
+    const Vec<3>& p = lat_.vertices[v];
+    // Exact integers (checked in the constructor): a conversion, no rounding needed.
+    return {static_cast<std::int64_t>((p[0] - origin_[0]) / unit_),
+            static_cast<std::int64_t>((p[1] - origin_[1]) / unit_),
+            static_cast<std::int64_t>((p[2] - origin_[2]) / unit_)};
+  }
+  /// Not on the lattice's outer boundary (the root cube's faces).
+  bool strictly_inside_lattice(std::uint32_t v) const {
+    const I3 l = L(v);
+    for (int a = 0; a < 3; ++a)
+      if (l[a] == lo_[a] || l[a] == hi_[a]) return false;
+    return true;
+  }
   bool is_long(std::uint32_t a, std::uint32_t b) const {
+    const I3 la = L(a), lb = L(b);
     for (int k = 0; k < 3; ++k)
-      if ((L_[a][k] - L_[b][k]) % 2 != 0) return false;
+      if ((la[k] - lb[k]) % 2 != 0) return false;
     return true;
   }
   bool is_bcc(std::size_t t) const { return lat_.tet_kind[t] == lattice::TetKind::bcc; }
@@ -202,15 +221,20 @@ class Stuffer {
   }
   /// Reference coordinates in units of unit/2 (stuffing.md 5.4).
   I3 ref(const Item& i) const {
-    if (i.edge == 0xffffffffu) return {2 * L_[i.v][0], 2 * L_[i.v][1], 2 * L_[i.v][2]};
+    if (i.edge == 0xffffffffu) {
+      const I3 l = L(i.v);
+      return {2 * l[0], 2 * l[1], 2 * l[2]};
+    }
     const Cut& e = cuts_[i.edge];
-    return {L_[e.a][0] + L_[e.b][0], L_[e.a][1] + L_[e.b][1], L_[e.a][2] + L_[e.b][2]};
+    const I3 la = L(e.a), lb = L(e.b);
+    return {la[0] + lb[0], la[1] + lb[1], la[2] + lb[2]};
   }
   std::uint32_t out_vertex(const Item& i) {
     std::uint32_t& id = i.edge == kNone ? lattice_out_[i.v] : cut_out_[i.edge];
     if (id == kNone) {
       id = static_cast<std::uint32_t>(m_.vertices.size());
       m_.vertices.push_back(i.edge == kNone ? pos(i.v) : cuts_[i.edge].cut_pos);
+      inner_.push_back(i.edge == kNone && sign_[i.v] > 0 && strictly_inside_lattice(i.v));
     }
     return id;
   }
@@ -235,14 +259,15 @@ class Stuffer {
       if (is_long(a, o)) return {b, a};
       return {a, b};
     }
+    const I3 La = L(a), Lb = L(b), Lo = L(o);
     int axis = 0;
     for (int k = 0; k < 3; ++k)
-      if (L_[a][k] != L_[b][k]) axis = k;
-    const std::uint32_t u = L_[a][axis] > L_[b][axis] ? a : b, l = u == a ? b : a;
+      if (La[k] != Lb[k]) axis = k;
+    const std::uint32_t u = La[axis] > Lb[axis] ? a : b, l = u == a ? b : a;
     int m = 0;
     for (int k = 0; k < 3; ++k)
-      if (k != axis && L_[o][k] < L_[a][k]) ++m;
-    const int red = (L_[a][0] % 2 != 0) ? 1 : 0;
+      if (k != axis && Lo[k] < La[k]) ++m;
+    const int red = (La[0] % 2 != 0) ? 1 : 0;
     return (m + red) % 2 == 0 ? std::pair{u, l} : std::pair{l, u};
   }
 
@@ -307,7 +332,9 @@ class Stuffer {
       }
       st_.stencil_tets += m_.cells.size() - before;
     }
-    mesh::compute_tet_boundary(m_);
+    // A face of three inside lattice vertices off the root's boundary is shared by the tets that
+    // the two lattice tets at it emit (whole or truncated, both keep it): never a boundary face.
+    mesh::compute_tet_boundary(m_, &inner_);
     return std::move(m_);
   }
 
@@ -320,13 +347,16 @@ class Stuffer {
   const Field& field_;
   const StuffingParams& params_;
   StuffingStats& st_;
-  std::vector<I3> L_;
+  Vec<3> origin_;
+  double unit_;
+  I3 lo_{}, hi_{};  ///< the lattice's extent in lattice coordinates
   std::vector<std::int8_t> sign_;
   std::vector<Cut> cuts_;
   lattice::FlatMap64 cut_index_;        ///< edge_key -> cut id
   std::vector<std::uint32_t> warp_cut_;  ///< per lattice vertex: the cut it warped to, or kNone
   mesh::TetMesh m_;
-  std::vector<std::uint32_t> lattice_out_, cut_out_;  ///< output vertex ids, kNone unused
+  std::vector<std::uint32_t> lattice_out_, cut_out_;
+  std::vector<char> inner_;  ///< per output vertex: an inside lattice vertex off the boundary  ///< output vertex ids, kNone unused
 };
 
 }  // namespace
