@@ -238,7 +238,16 @@ TEST(TetSmoothing, without_a_surface_the_boundary_stays) {
   const TetMesh m = mesh_of(s, 0.2);
   TetMesh out = m;
   TetSmoothStats st;
-  smooth_tets(out, nullptr, nullptr, {}, &st);
+  TetSmoothParams p;
+  std::size_t reports = 0;
+  p.progress = [&](const ProgressEvent& e) {
+    EXPECT_EQ(e.stage, "smooth");
+    EXPECT_LE(e.done, e.total);
+    ++reports;
+  };
+  smooth_tets(out, nullptr, nullptr, p, &st);
+  EXPECT_GE(reports, 2 * st.passes_run);  // at least the start and the end of every pass
+  EXPECT_GT(st.moved, 0u);                // interior vertices still move
   for (const auto& f : m.boundary)
     for (auto v : f) EXPECT_EQ(out.vertices[v], m.vertices[v]);
   EXPECT_GE(quality_report(out).min_angle, quality_report(m).min_angle);

@@ -161,6 +161,11 @@ class Smoother {
     for (int k = 0; k < 4; ++k) p[k] = c[k] == v ? x : m_.vertices[c[k]];
     return p;
   }
+  /// An angle (degrees) and its gradient with respect to the moving vertex.
+  struct Angle {
+    double a;
+    P g;
+  };
   /// A vertex's current position, the surface normal there (boundary vertices) and the
   /// smallest dihedral angle of its tets.
   struct State {
@@ -182,6 +187,7 @@ class Smoother {
   std::vector<P> bnormal_;   // unit normals of bfaces_ at the start
   std::vector<Kind> kind_;
   std::vector<double> tlo_, thi_;
+  mutable std::vector<Angle> scratch_;  // ascent_step's angles, kept to reuse the memory
 };
 
 bool Smoother::evaluate(std::uint32_t v, const P& x, double& lo, double& hi, bool capped) const {
@@ -221,23 +227,20 @@ bool Smoother::ascent_step(std::uint32_t v, State& s, double edge) const {
   const P& x = s.x;
   const double f0 = s.f;
   const double h = 1e-7 * edge;
-  struct Angle {
-    double a;
-    P g;
-  };
-  std::vector<Angle> angles;
+  // Tets whose angles all lie in (f0 + kWindow, cap - kWindow) get no gradients: compared as
+  // cosines, which fall as the angle grows.
+  const double cos_lo = std::cos(std::min(180.0, f0 + kWindow) / kRad);
+  const double cos_hi = std::isfinite(cap_) ? std::cos(std::max(0.0, cap_ - kWindow) / kRad) : -2;
+  std::vector<Angle>& angles = scratch_;
+  angles.clear();
   for (std::size_t i = star_.begin(v); i < star_.end(v); ++i) {
     const auto t = star_.items[i];
     std::array<double, 6> c0;
     if (!dihedral_cosines(corners(t, v, x), c0)) return false;
+    const auto [cmin, cmax] = std::minmax_element(c0.begin(), c0.end());
+    if (*cmax < cos_lo && *cmin > cos_hi) continue;
     std::array<double, 6> a0;
-    double lo = kInf, hi = -kInf;
-    for (int k = 0; k < 6; ++k) {
-      a0[k] = angle_of(c0[k]);
-      lo = std::min(lo, a0[k]);
-      hi = std::max(hi, a0[k]);
-    }
-    if (lo > f0 + kWindow && hi < cap_ - kWindow) continue;
+    for (int k = 0; k < 6; ++k) a0[k] = angle_of(c0[k]);
     std::array<P, 6> g;
     for (int d = 0; d < 3; ++d) {
       P y = x;
