@@ -72,6 +72,7 @@ int run_mesh2d_bench(bool quick, int repeats);  // bench_mesh2d.cpp
 // Benchmarks on corpus files: `inputs` are the positional arguments (paths).
 int run_mesh3d_bench(bool quick, int repeats, const std::vector<std::string>& inputs);  // bench_mesh3d.cpp
 int run_index_bench(bool quick, int repeats, const std::vector<std::string>& inputs);   // bench_index.cpp
+int run_points3d_bench(bool quick, int repeats, const std::vector<std::string>& inputs);  // bench_points3d.cpp
 
 namespace {
 
@@ -462,6 +463,8 @@ int run_mesh2d(const Options& opt) { return run_mesh2d_bench(opt.quick, opt.repe
 int run_mesh3d(const Options& opt) { return run_mesh3d_bench(opt.quick, opt.repeats(), opt.inputs); }
 /// `index`: our spatial indexes over triangles against CGAL's AABB_tree (bench_index.cpp).
 int run_index(const Options& opt) { return run_index_bench(opt.quick, opt.repeats(), opt.inputs); }
+/// `points3d`: 3D point sets as vertices, cavity vs warp vs TetGen (bench_points3d.cpp).
+int run_points3d(const Options& opt) { return run_points3d_bench(opt.quick, opt.repeats(), opt.inputs); }
 
 // ---- main ---------------------------------------------------------------------------------
 
@@ -478,6 +481,7 @@ constexpr std::array kSubcommands{
     Subcommand{"mesh3d", "3D mesher on surfaces given as arguments (vs TetGen)", run_mesh3d},
     Subcommand{"index", "triangle indexes on surfaces given as arguments (vs CGAL AABB_tree)",
                run_index},
+    Subcommand{"points3d", "3D point sets as mesh vertices: cavity vs warp vs TetGen", run_points3d},
 };
 
 void print_usage(std::FILE* out) {

@@ -17,6 +17,12 @@ results. Skips (exit 0, with a message) when the corpus is absent.
                  preset's proven range, and check_mesh.py --min-angle 9.3171 --max-angle 161.6432
                  on the .vtu; then every file in corpus/bad: exit code 0 with a mesh that
                  check_mesh.py accepts, or exit code 3 with a message -- never a crash or a hang.
+          points3d every point set in corpus/points3d through `treemesh mesh` (the enlarged box):
+                 exit 0, is_conforming, the proven range, the box meshed exactly (Hausdorff 0)
+                 and check_mesh.py with the proven range; then with --points-as-vertices: every
+                 point inserted (none skipped but repeats), the template tets in the proven
+                 range, and check_mesh.py (angles: only > 0 and < 180, TetGen's cavity tets
+                 have no bound; their range is printed).
 """
 import argparse
 import json
@@ -188,7 +194,52 @@ def stage_mesh3d(cli, corpus, out):
     return len(surfaces) + len(bad), failures
 
 
-STAGES = {"tree": stage_tree, "mesh2d": stage_mesh2d, "mesh3d": stage_mesh3d}
+def stage_points3d(cli, corpus, out):
+    checker = corpus.parent / "tools" / "check_mesh.py"
+    files = sorted(p for p in (corpus / "points3d").iterdir() if p.is_file())
+    failures = 0
+    for f in files:
+        for vertices in (False, True):
+            tag = f.stem + (".pv" if vertices else ".box")
+            vtu, stats = out / (tag + ".vtu"), out / (tag + ".json")
+            cmd = [str(cli), "mesh", str(f), "-o", str(vtu), "--stats", str(stats), "--quiet"]
+            p, secs = run(cmd + (["--points-as-vertices"] if vertices else []), timeout=300)
+            s = json.loads(stats.read_text()) if stats.exists() else {}
+            ps = s.get("point_set", {})
+            why = []
+            if p.returncode != 0:
+                why.append(f"exit {p.returncode}: {p.stderr.strip()[-200:]}")
+            if s.get("is_conforming") is not True:
+                why.append("is_conforming")
+            if s.get("within_proven_range") is not True:
+                why.append("template tets outside the proven range")
+            if not vertices and s.get("fidelity", {}).get("hausdorff", 1) != 0:
+                why.append("the box is not meshed exactly")
+            if vertices and ps.get("inserted", -1) + ps.get("duplicates", 0) != ps.get("points"):
+                why.append(f"{ps.get('outside')} points not inserted")
+            lo, hi = ("9.3171", "161.6432") if not vertices else ("0.01", "179.99")
+            if vtu.exists():
+                chk = subprocess.run([sys.executable, str(checker), str(vtu), "--json", "--min-angle", lo,
+                                      "--max-angle", hi], capture_output=True, text=True, timeout=900)
+                if chk.returncode != 0:
+                    why.append("check_mesh.py failed: " + chk.stdout[-300:].replace("\n", " "))
+            else:
+                why.append("no output")
+            ok = not why
+            q = s.get("quality", {})
+            extra = (f", {ps.get('inserted')} inserted, cavity {ps.get('cavity_mesh_tets')} TetGen tets"
+                     f" [{ps.get('cavity_min_dihedral', 0):.2f}, {ps.get('cavity_max_dihedral', 0):.2f}],"
+                     f" template [{ps.get('template_min_dihedral', 0):.2f}, {ps.get('template_max_dihedral', 0):.2f}]"
+                     if vertices else "")
+            print(f"  {'ok  ' if ok else 'FAIL'} points3d/{f.name}{' --points-as-vertices' if vertices else ''}:"
+                  f" {s.get('tetrahedra', '?')} tets, dihedral [{q.get('min_angle', 0):.2f},"
+                  f" {q.get('max_angle', 0):.2f}]{extra}, {secs:.1f} s" + ("" if ok else "  <- " + "; ".join(why)))
+            failures += 0 if ok else 1
+    return 2 * len(files), failures
+
+
+STAGES = {"tree": stage_tree, "mesh2d": stage_mesh2d, "mesh3d": stage_mesh3d,
+          "points3d": stage_points3d}
 
 
 def main():

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_support.h"
 #include "commands.h"
@@ -28,20 +29,16 @@ namespace treemesh::cli {
 
 namespace {
 
-/// The input as a PSLG: a .poly as it is; a point set inside its enlarged bounding box, or
-/// inside the outline of --domain.
-mesh::Pslg load_input(const MeshOptions& o) {
-  if (ends_with(o.input, ".poly")) {
+/// The input as a PSLG: a .poly as it is; a 2D point set (already read) inside its enlarged
+/// bounding box, or inside the outline of --domain.
+mesh::Pslg load_input(const MeshOptions& o, const io::PointSet* ps) {
+  if (!ps) {
     if (!o.domain.empty())
       throw ParameterError("--domain is for point-set inputs; " + o.input + " is a .poly");
     return io::read_poly(o.input);
   }
-  const io::PointSet ps = io::read_points(o.input);
-  if (ps.dim != 2)
-    throw InputError(o.input + ": a 3D point set without faces; the 3D mesher takes closed "
-                     "surfaces (.off .obj .stl .ply with faces); 3D point sets are not meshed yet");
-  std::vector<Vec<2>> pts(ps.points.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = {ps.points[i][0], ps.points[i][1]};
+  std::vector<Vec<2>> pts(ps->points.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = {ps->points[i][0], ps->points[i][1]};
   if (o.domain.empty()) {
     mesh::Pslg p = mesh::pslg_for_points(pts, o.margin);
     p.source = o.input;
@@ -59,11 +56,18 @@ mesh::Pslg load_input(const MeshOptions& o) {
 }
 
 int run_mesh(const MeshOptions& o) {
-  if (is_surface_file(o.input)) return run_mesh3d(o);
+  if (is_surface_file(o.input)) return run_mesh3d(o, nullptr, 0);
+  Stopwatch sw_read;
+  std::optional<io::PointSet> points;
+  if (!ends_with(o.input, ".poly")) {
+    points = io::read_points(o.input);
+    if (points->dim == 3) return run_mesh3d(o, &*points, sw_read.seconds());
+  }
+  if (o.points_as_vertices)
+    throw ParameterError("--points-as-vertices is for 3D point sets (2D points are always vertices)");
   check_outputs(o, 2);
   Progress progress(o.quiet);
-  Stopwatch sw_read;
-  const mesh::Pslg pslg = load_input(o);
+  const mesh::Pslg pslg = load_input(o, points ? &*points : nullptr);
   mesh::check_pslg(pslg);
   const double read_s = sw_read.seconds();
 
@@ -202,10 +206,10 @@ int run_mesh(const MeshOptions& o) {
 std::function<int()> add_mesh_command(CLI::App& app) {
   auto o = std::make_shared<MeshOptions>();
   CLI::App* c = app.add_subcommand(
-      "mesh", "Mesh a PSLG (.poly) or 2D point set (quadtree), or a closed surface (octree + "
-              "isosurface stuffing)");
+      "mesh", "Mesh a PSLG (.poly) or 2D point set (quadtree), or a closed surface or 3D point set "
+              "(octree + isosurface stuffing)");
   c->add_option("INPUT", o->input,
-                "Triangle .poly, 2D points (.node .xyz .txt .csv .ply), or a closed surface "
+                "Triangle .poly, 2D or 3D points (.node .xyz .txt .csv .ply), or a closed surface "
                 "(.off .obj .stl .ply)")
       ->required();
   c->add_option("-o,--output", o->output,
@@ -219,9 +223,16 @@ std::function<int()> add_mesh_command(CLI::App& app) {
                 "angle target of the Delaunay refinement near the input, degrees (0, 35)")
       ->capture_default_str()->check(number_in(1.0, 34.9));
   c->add_option("--margin", o->margin,
-                "point sets: grow the bounding box by this fraction of its larger side")
+                "point sets: grow the bounding box by this fraction of its larger side (the domain)")
       ->capture_default_str()->check(number_in(1e-6, 100.0));
-  c->add_option("--domain", o->domain, "point sets: mesh inside this .poly outline instead");
+  c->add_option("--domain", o->domain,
+                "point sets: mesh inside this outline instead (2D: a .poly; 3D: a closed surface)");
+  c->add_flag("--points-as-vertices", o->points_as_vertices,
+              "3D point sets: make every point inside the domain a mesh vertex (TetGen meshes a "
+              "cavity around the points; its quality is reported)");
+  c->add_option("--cavity-tetgen", o->cavity_tetgen,
+                "3D, --points-as-vertices: TetGen switches for the cavity ('Y' is added)")
+      ->capture_default_str();
   c->add_option("--min-size", o->min_size,
                 "3D: finest cell side near the surface, model units (0: bounding box / 32)")
       ->capture_default_str()->check(number_in(0.0, HUGE_VAL));

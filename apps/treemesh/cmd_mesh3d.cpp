@@ -1,6 +1,9 @@
 // `treemesh mesh SURFACE -o OUT`: closed triangle surface -> checks -> octree band refinement ->
 // face+edge balance -> graded BCC lattice -> isosurface stuffing -> is_conforming -> quality ->
 // .vtu / .msh / .node / .mesh, with a summary and optional JSON stats (docs/mesh3d.md).
+// `treemesh mesh POINTS -o OUT` (3D points): the same inside the enlarged bounding box (or
+// --domain SURFACE), the octree also refined around the points; --points-as-vertices inserts
+// them (mesh3d_points.h).
 #include <cstdio>
 #include <iostream>
 
@@ -12,6 +15,7 @@
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/mesh/conformity.h"
 #include "treemesh/mesh/mesh3d.h"
+#include "treemesh/mesh/mesh3d_points.h"
 #include "treemesh/mesh/quality.h"
 #include "treemesh/mesh/surface_distance.h"
 #include "treemesh/mesh/surface_check.h"
@@ -27,15 +31,23 @@ stuffing::Preset preset_named(const std::string& name) {
 }
 }  // namespace
 
-int run_mesh3d(const MeshOptions& o) {
-  if (!o.domain.empty()) throw ParameterError("--domain is for 2D point sets");
+int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) {
+  if (!points && !o.domain.empty()) throw ParameterError("--domain is for point sets");
+  if (!points && o.points_as_vertices)
+    throw ParameterError("--points-as-vertices is for 3D point sets");
   if (o.convex_hull) throw ParameterError("--convex-hull is for 2D inputs");
   check_outputs(o, 3);
   Progress progress(o.quiet);
   Stopwatch sw_read;
-  const mesh::TriangleSurface s = io::read_surface(o.input);
-  mesh::check_closed_surface(s);
-  const double read_s = sw_read.seconds();
+  // The surface: the input, or the domain of the point set (--domain, or the enlarged box).
+  mesh::TriangleSurface s;
+  if (!points || !o.domain.empty()) {
+    s = io::read_surface(points ? o.domain : o.input);
+    mesh::check_closed_surface(s);
+  } else {
+    s = mesh::enlarged_box_surface(points->points, o.margin);
+  }
+  read_s += sw_read.seconds();
 
   mesh::Mesh3dParams params;
   params.min_size = o.min_size;
@@ -43,11 +55,25 @@ int run_mesh3d(const MeshOptions& o) {
   params.stuffing.preset = preset_named(o.preset);
   params.progress = progress.callback();
   mesh::Mesh3dStats ms;
+  mesh::PointMesh3dStats ps;
   Stopwatch sw_mesh;
-  const mesh::TetMesh m = mesh::mesh_surface(s, params, &ms);
+  mesh::TetMesh m;
+  if (points) {
+    mesh::PointMesh3dParams pp;
+    pp.mesh = params;
+    pp.points_as_vertices = o.points_as_vertices;
+    pp.vertices.tetgen_switches = o.cavity_tetgen;
+    m = mesh::mesh_points(points->points, &s, pp, &ps);
+    ms = ps.mesh;
+  } else {
+    m = mesh::mesh_surface(s, params, &ms);
+  }
   const double mesh_s = sw_mesh.seconds();
   progress.done();
-
+  const auto& pv = ps.vertices;
+  // With --points-as-vertices TetGen's cavity tets come last (point_vertices.h): the template
+  // tets keep the proven range, the cavity tets are reported apart.
+  const std::size_t n_template = m.cells.size() - pv.strip_tets;
   double check_s = 0;
   tree::Validation conf;
   if (!o.no_check) {
@@ -62,7 +88,13 @@ int run_mesh3d(const MeshOptions& o) {
   Stopwatch sw_fid;
   const mesh::SurfaceDistance fid = mesh::boundary_distance(m, s);
   const double fidelity_s = sw_fid.seconds();
-  const bool in_range = q.min_angle >= pre.min_dihedral - 1e-9 && q.max_angle <= pre.max_dihedral + 1e-9;
+  AngleRange tmpl, cavity;
+  {
+    const auto cq = mesh::cell_qualities(m);
+    for (std::size_t c = 0; c < cq.size(); ++c)
+      (c < n_template ? tmpl : cavity).add(cq[c].min_angle, cq[c].max_angle);
+  }
+  const bool in_range = tmpl.min >= pre.min_dihedral - 1e-9 && tmpl.max <= pre.max_dihedral + 1e-9;
 
   Stopwatch sw_write;
   fem::CurvedBoundaryStats curved;
@@ -83,6 +115,7 @@ int run_mesh3d(const MeshOptions& o) {
         .add("total", total_s);
     Json in;
     in.add("vertices", s.vertices.size()).add("triangles", s.triangles.size());
+    if (points) in.add("points", points->points.size());
     Json stuff;
     stuff.add("lattice_vertices", ss.lattice_vertices).add("lattice_tets", ss.lattice_tets)
         .add("cut_points", ss.cut_points).add("warped", ss.warped)
@@ -104,6 +137,21 @@ int run_mesh3d(const MeshOptions& o) {
         .add("is_conforming", conf.ok).add("within_proven_range", in_range)
         .add("quality", quality_json(q)).add("fidelity", distance_json(fid, ms.finest_side))
         .add("order", o.order);
+    if (points) {
+      Json pj;
+      pj.add("domain", o.domain.empty() ? std::string("enlarged bounding box") : o.domain)
+          .add("margin", o.margin).add("points", points->points.size())
+          .add("point_splits", ms.point_splits).add("points_as_vertices", o.points_as_vertices);
+      if (o.points_as_vertices)
+        pj.add("duplicates", pv.duplicates).add("outside", pv.outside).add("inserted", pv.inserted)
+            .add("cavity_tets", pv.cavity_tets).add("cavity_components", pv.cavity_components)
+            .add("cavity_boundary_triangles", pv.cavity_boundary_triangles)
+            .add("cavity_mesh_tets", pv.strip_tets).add("steiner_points", pv.steiner_points)
+            .add("template_min_dihedral", tmpl.min_or_zero()).add("template_max_dihedral", tmpl.max)
+            .add("cavity_min_dihedral", cavity.min_or_zero()).add("cavity_max_dihedral", cavity.max)
+            .add("seconds", ps.vertices_s);
+      j.add("point_set", pj);
+    }
     if (o.order == 2) {
       Json cj;
       cj.add("boundary_midpoints", curved.boundary_midpoints).add("moved", curved.moved)
@@ -121,10 +169,16 @@ int run_mesh3d(const MeshOptions& o) {
     }
   }
   if (!o.quiet) {
-    std::printf("treemesh mesh: %s (3D, %zu vertices, %zu triangles)\n", o.input.c_str(),
-                s.vertices.size(), s.triangles.size());
-    std::printf("  %-8s %8.3f s  %zu leaves, depth %d, finest side %g\n", "tree", ms.refine_s,
+    if (points)
+      std::printf("treemesh mesh: %s (3D, %zu points; domain: %s)\n", o.input.c_str(),
+                  points->points.size(), o.domain.empty() ? "the enlarged bounding box" : o.domain.c_str());
+    else
+      std::printf("treemesh mesh: %s (3D, %zu vertices, %zu triangles)\n", o.input.c_str(),
+                  s.vertices.size(), s.triangles.size());
+    std::printf("  %-8s %8.3f s  %zu leaves, depth %d, finest side %g", "tree", ms.refine_s,
                 ms.leaves, ms.depth, ms.finest_side);
+    if (points) std::printf(", %zu splits around the points", ms.point_splits);
+    std::printf("\n");
     std::printf("  %-8s %8.3f s  %zu vertices, %zu tets (graded BCC)\n", "lattice", ms.lattice_s,
                 ss.lattice_vertices, ss.lattice_tets);
     std::printf("  %-8s %8.3f s  %zu cut points, %zu warped, %zu whole + %zu stencil tets (%s)\n",
@@ -135,6 +189,11 @@ int run_mesh3d(const MeshOptions& o) {
                   "removed %zu tets, volume %g; lower --min-size to keep them\n",
                   "repair", ms.repair_s, ms.non_manifold_edges, ms.repair.removed_tets,
                   ms.repair.removed_volume);
+    if (o.points_as_vertices)
+      std::printf("  %-8s %8.3f s  %zu inserted (%zu duplicates, %zu outside or on the boundary "
+                  "skipped); cavity %zu tets in %zu parts -> TetGen %zu tets, %zu Steiner points\n",
+                  "points", ps.vertices_s, pv.inserted, pv.duplicates, pv.outside, pv.cavity_tets,
+                  pv.cavity_components, pv.strip_tets, pv.steiner_points);
     std::printf("  %-8s %8s    %zu vertices, %zu tetrahedra, %zu boundary triangles, %zu region%s\n",
                 "mesh", "", m.vertices.size(), m.cells.size(), m.boundary.size(), ms.regions,
                 ms.regions == 1 ? "" : "s");
@@ -144,8 +203,12 @@ int run_mesh3d(const MeshOptions& o) {
     std::printf("  fidelity %7.3f s  Hausdorff distance %g (%.2f finest cells): mesh -> input %g, "
                 "input -> mesh %g (sampled)\n", fidelity_s, fid.hausdorff(),
                 fid.hausdorff() / ms.finest_side, fid.mesh_to_input, fid.input_to_mesh);
-    std::printf("  proven range of %s: [%.4f, %.4f] deg: %s\n", pre.name, pre.min_dihedral,
-                pre.max_dihedral, in_range ? "held" : "NOT HELD");
+    std::printf("  proven range of %s: [%.4f, %.4f] deg: %s%s\n", pre.name, pre.min_dihedral,
+                pre.max_dihedral, in_range ? "held" : "NOT HELD",
+                pv.strip_tets ? " by the template tets" : "");
+    if (pv.strip_tets)
+      std::printf("  cavity tets (TetGen, no bound): %zu, dihedral angles [%.2f, %.2f] deg\n",
+                  pv.strip_tets, cavity.min_or_zero(), cavity.max);
     if (conf.ok && o.order == 2)
       std::printf("  %-8s %8s    10-node tets; %zu of %zu boundary midpoints on the input surface "
                   "(moved up to %g), %zu kept straight for validity; min relative Jacobian %.3f\n",

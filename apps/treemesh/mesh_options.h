@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "treemesh/fem/curved_boundary.h"
+#include "treemesh/io/point_reader.h"
 #include "treemesh/mesh/simplex_mesh.h"
 #include "treemesh/mesh/surface.h"
 
@@ -20,6 +21,8 @@ struct MeshOptions {
   std::string preset = "min_dihedral_safe";  // 3D: stuffing preset
   int order = 1;              // 2: 6-node triangles / 10-node tets (midpoints on straight edges)
   bool convex_hull = false, quiet = false, no_check = false;
+  bool points_as_vertices = false;  // 3D point sets
+  std::string cavity_tetgen = "pq1.414";  // 3D point sets: TetGen switches of the cavity
 };
 
 /// Case-insensitive suffix test (suffix in lower case).
@@ -46,7 +49,8 @@ std::vector<std::string> write_mesh_output(const mesh::SimplexMesh<Dim>& m, cons
                                            const mesh::TriangleSurface* surface = nullptr,
                                            fem::CurvedBoundaryStats* curved = nullptr);
 
-/// Runs the 3D mesher on a surface file (cmd_mesh3d.cpp); returns the exit code.
-int run_mesh3d(const MeshOptions& o);
+/// Runs the 3D mesher (cmd_mesh3d.cpp) on the surface file o.input (points == nullptr) or on a
+/// 3D point set already read from it in read_s seconds; returns the exit code.
+int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s);
 
 }  // namespace treemesh::cli

@@ -591,7 +591,6 @@ const std::vector<BadCase> kBadCases = {
     {"nan_in_point_file", "nan.xyz", "0 0\n1 1\n0.5 nan\n", "", 3, {"nan.xyz:3"}},
     {"empty_file", "empty.poly", "# only a comment\n\n", "", 3, {"empty.poly", "empty"}},
     {"empty_point_file", "empty.xyz", "", "", 3, {"empty.xyz"}},
-    {"three_d_point_set", "p3.xyz", "0 0 0\n1 0 0\n0 1 1\n", "", 3, {"p3.xyz", "3D"}},
     {"missing_input", "missing.poly", nullptr, "", 4, {"missing.poly"}},
     {"missing_output_directory", "", kGoodSquare, "-o DIR/no/such/o.vtu", 4,
      {"no/such", "does not exist"}},
@@ -865,4 +864,89 @@ TEST_F(CliMesh, compare_with_tetgen_side_by_side) {
   const auto tg = treemesh::io::read_mesh<3>(path("tetgen.vtu"));
   EXPECT_EQ(double(tg.cells.size()), j.num("tetgen -pq1.414.tets"));
   EXPECT_EQ(run("compare " + in + " --tetgen 'pq;rm'").code, 2);
+}
+
+// --- mesh: 3D point sets (the enlarged box, or --domain SURFACE; --points-as-vertices).
+
+namespace {
+std::string points_xyz(int n) {
+  std::ostringstream s;
+  s.precision(17);
+  std::uint64_t x = 12345;
+  auto next = [&] { return (x = x * 6364136223846793005ull + 1442695040888963407ull) >> 11; };
+  for (int i = 0; i < n; ++i) {
+    double c[3];
+    for (double& v : c) v = double(next() % 1000000) / 1e6;
+    s << c[0] << " " << c[1] << " " << c[2] << "\n";
+  }
+  return s.str();
+}
+}  // namespace
+
+TEST_F(CliMesh, point_set_3d_box_domain_and_points_as_vertices) {
+  const auto in = write("pts.xyz", points_xyz(40));
+  auto r = run("mesh " + in + " -o " + path("box.vtu") + " --stats " + path("box.json"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("domain: the enlarged bounding box"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[9.3171, 161.6432] deg: held"), std::string::npos) << r.out;
+  FlatJson j = json("box.json");
+  ASSERT_TRUE(j.ok()) << j.error();
+  EXPECT_EQ(j.num("point_set.points"), 40);
+  EXPECT_GT(j.num("point_set.point_splits"), 0);
+  EXPECT_EQ(j.num("fidelity.hausdorff"), 0);  // the box's sides lie on lattice planes
+  auto m = treemesh::io::read_mesh<3>(path("box.vtu"));
+  EXPECT_EQ(std::set<int>(m.boundary_marker.begin(), m.boundary_marker.end()).size(), 6u);
+
+  r = run("mesh " + in + " --points-as-vertices -o " + path("v.msh") + " --stats " + path("v.json"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("40 inserted"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("held by the template tets"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cavity tets (TetGen, no bound)"), std::string::npos) << r.out;
+  j = json("v.json");
+  ASSERT_TRUE(j.ok()) << j.error();
+  EXPECT_TRUE(j.flag("is_conforming"));
+  EXPECT_EQ(j.num("point_set.inserted"), 40);
+  EXPECT_GT(j.num("point_set.cavity_mesh_tets"), 0);
+  EXPECT_GE(j.num("point_set.template_min_dihedral"), 9.3171);
+  EXPECT_GT(j.num("point_set.cavity_min_dihedral"), 0);
+  m = treemesh::io::read_mesh<3>(path("v.msh"));
+  std::set<std::array<double, 3>> verts(m.vertices.begin(), m.vertices.end());
+  std::istringstream pts(points_xyz(40));
+  std::array<double, 3> p;
+  int found = 0;
+  while (pts >> p[0] >> p[1] >> p[2]) found += verts.count(p) ? 1 : 0;
+  EXPECT_EQ(found, 40);  // msh writes 17 significant digits: exact round trip
+}
+
+TEST_F(CliMesh, point_set_3d_inside_a_surface_and_bad_options) {
+  const auto in = write("pts.xyz", points_xyz(30));
+  const auto dom = write("octa.obj", kOctahedronObj);
+  auto r = run("mesh " + in + " --domain " + dom + " --min-size 0.15 --points-as-vertices -o " +
+               path("d.vtu") + " --stats " + path("d.json"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const FlatJson j = json("d.json");
+  ASSERT_TRUE(j.ok()) << j.error();
+  EXPECT_EQ(j.str("point_set.domain"), dom);
+  EXPECT_EQ(j.num("point_set.inserted") + j.num("point_set.outside"), 30);
+  EXPECT_GT(j.num("point_set.outside"), 0);  // the cube's corners stick out of the octahedron
+  // --points-as-vertices on a surface, --domain on a surface: usage errors; nothing written.
+  r = run("mesh " + dom + " --points-as-vertices -o " + path("x.vtu"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--points-as-vertices"), std::string::npos) << r.err;
+  r = run("mesh " + dom + " --domain " + dom + " -o " + path("x.vtu"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  // An open domain surface: refused naming it.
+  std::string open = kOctahedronObj;
+  const auto bad = write("open.obj", open.substr(0, open.rfind("f 1 4 6")));
+  r = run("mesh " + in + " --domain " + bad + " -o " + path("x.vtu"));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("open.obj"), std::string::npos) << r.err;
+  // A NaN coordinate: refused naming the line.
+  const auto nan = write("nan.xyz", "0 0 0\n1 nan 1\n");
+  r = run("mesh " + nan + " -o " + path("x.vtu"));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("nan.xyz:2"), std::string::npos) << r.err;
+  r = run("mesh " + in + " --cavity-tetgen 'pq;x' --points-as-vertices -o " + path("x.vtu"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(path("x.vtu")));
 }

@@ -2,6 +2,7 @@
 #include "treemesh/mesh/mesh3d.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -9,6 +10,7 @@
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
 #include "treemesh/lattice/bcc_lattice.h"
+#include "treemesh/mesh/band_refine.h"
 #include "treemesh/mesh/manifold_repair.h"
 #include "treemesh/mesh/surface_index.h"
 #include "treemesh/mesh/tet_regions.h"
@@ -26,7 +28,7 @@ TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb,
   const auto t0 = std::chrono::steady_clock::now();
   // Finest side: the largest power of two <= h_req (the tree's split planes must be exact); the
   // root: hf * 2^depth covering the box with a margin of 3 finest cells on every side.
-  const double hf = std::ldexp(1.0, static_cast<int>(std::floor(std::log2(h_req))));
+  const double hf = finest_side_for(h_req);
   int depth = 0;
   double side = hf;
   while (side < extent + 6 * hf) side *= 2, ++depth;
@@ -39,26 +41,15 @@ TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb,
     const double c = 0.5 * (bb.lo[a] + bb.hi[a]);
     origin[a] = std::floor((c - 0.5 * side) / hf) * hf;  // on the finest grid
   }
-  auto t = tree::Octree::build(std::vector<Vec<3>>{}, origin, side,
-                               {.capacity = 1, .max_depth = depth});
-  if (params.progress) params.progress({"tree", 0, 0});
-  std::vector<tree::NodeId> stack{t.root()};
-  while (!stack.empty()) {
-    const auto n = stack.back();
-    stack.pop_back();
-    if (t.node(n).level >= depth) continue;
-    const Box<3> b = t.cell(n);
-    const double h = b.hi[0] - b.lo[0];
-    bool split = params.max_size > 0 && h > params.max_size;
-    if (!split) {
-      Box<3> g = b;
-      for (int a = 0; a < 3; ++a) g.lo[a] -= 2 * hf, g.hi[a] += 2 * hf;
-      split = index.meets(g);
-    }
-    if (!split) continue;
-    const auto first = t.split(n);
-    for (int k = 0; k < 8; ++k) stack.push_back(first + k);
-  }
+  BandRefineParams rp;
+  rp.origin = origin;
+  rp.side = side;
+  rp.depth = depth;
+  rp.max_size = params.max_size;
+  rp.size_function = params.size_function;
+  rp.refine_points = params.refine_points;
+  rp.progress = params.progress;
+  auto t = refine_band(index, rp, &st.point_splits);
   if (params.progress) params.progress({"balance", 0, 0});
   tree::balance(t, {.kind = tree::BalanceKind::face_edge});
   st.leaves = t.leaf_count();
@@ -100,6 +91,8 @@ void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& inde
 
 }  // namespace
 
+double finest_side_for(double h) { return std::ldexp(1.0, static_cast<int>(std::floor(std::log2(h)))); }
+
 TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
   if (s.triangles.empty()) throw InputError("the surface has no triangles: nothing to mesh");
   if (!(params.max_depth >= 1 && params.max_depth <= 30))
@@ -115,7 +108,7 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
   // only (a non-manifold boundary). With the default size, halve it (at most twice) while that
   // happens; then remove the tets of the smaller fans at the remaining bad edges
   // (manifold_repair.h: material thinner than a cell, within a cell of the surface).
-  double h_req = params.min_size > 0 ? params.min_size : extent / 32;
+  double h_req = params.min_size > 0 ? params.min_size : extent / kDefaultCellsAcross;
   TetMesh m;
   for (int attempt = 0;; ++attempt) {
     m = mesh_once(index, bb, extent, h_req, params, st);

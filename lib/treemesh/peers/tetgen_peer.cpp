@@ -13,16 +13,24 @@ namespace treemesh::peers {
 
 mesh::TetMesh tetgen_mesh(const mesh::TriangleSurface& s, const std::string& switches,
                           TetgenStats* stats) {
+  TetgenPlc plc;
+  plc.points = s.vertices;
+  plc.triangles = s.triangles;
+  plc.markers = s.triangle_tag;
+  return tetgen_mesh(plc, switches, stats);
+}
+
+mesh::TetMesh tetgen_mesh(const TetgenPlc& s, const std::string& switches, TetgenStats* stats) {
   for (char c : switches)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '/' || c == '-' || c == '+'))
       throw ParameterError("TetGen switches may hold letters, digits and . / - + only (got '" +
                            switches + "')");
   tetgenio in, out;
   in.firstnumber = 0;
-  in.numberofpoints = static_cast<int>(s.vertices.size());
-  in.pointlist = new REAL[3 * s.vertices.size()];
-  for (std::size_t i = 0; i < s.vertices.size(); ++i)
-    for (int a = 0; a < 3; ++a) in.pointlist[3 * i + a] = s.vertices[i][a];
+  in.numberofpoints = static_cast<int>(s.points.size());
+  in.pointlist = new REAL[3 * s.points.size()];
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    for (int a = 0; a < 3; ++a) in.pointlist[3 * i + a] = s.points[i][a];
   in.numberoffacets = static_cast<int>(s.triangles.size());
   in.facetlist = new tetgenio::facet[s.triangles.size()];
   in.facetmarkerlist = new int[s.triangles.size()];
@@ -35,7 +43,7 @@ mesh::TetMesh tetgen_mesh(const mesh::TriangleSurface& s, const std::string& swi
     fc.polygonlist[0].numberofvertices = 3;
     fc.polygonlist[0].vertexlist = new int[3];
     for (int k = 0; k < 3; ++k) fc.polygonlist[0].vertexlist[k] = static_cast<int>(s.triangles[f][k]);
-    in.facetmarkerlist[f] = f < s.triangle_tag.size() ? s.triangle_tag[f] : 0;
+    in.facetmarkerlist[f] = f < s.markers.size() ? s.markers[f] : 0;
   }
   std::string sw = switches + "Qz";
   std::vector<char> buf(sw.begin(), sw.end());
@@ -56,14 +64,7 @@ mesh::TetMesh tetgen_mesh(const mesh::TriangleSurface& s, const std::string& swi
   for (int t = 0; t < out.numberoftetrahedra; ++t) {
     auto& c = m.cells[t];
     for (int k = 0; k < 4; ++k) c[k] = static_cast<std::uint32_t>(out.tetrahedronlist[t * out.numberofcorners + k]);
-    const auto& a = m.vertices[c[0]];
-    const auto& b = m.vertices[c[1]];
-    const auto& cc = m.vertices[c[2]];
-    const auto& d = m.vertices[c[3]];
-    const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
-    const double vx = cc[0] - a[0], vy = cc[1] - a[1], vz = cc[2] - a[2];
-    const double wx = d[0] - a[0], wy = d[1] - a[1], wz = d[2] - a[2];
-    if (ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx) < 0)
+    if (mesh::volume6(m, c) < 0)
       std::swap(c[2], c[3]);
   }
   m.cell_region.assign(m.cells.size(), 0);
