@@ -8,8 +8,9 @@
 //   TetGen (the peer): -pq1.414 on the same box with the points as free vertices.
 //
 // One JSON object per input: per method the tets, seconds, min/max dihedral (warp: over the tets
-// that did not invert, and the number that did), and "ratio" = our cavity tets/s over TetGen's
-// (> 1: we are faster). --quick: the default size (it is the default anyway; no calibration).
+// that did not invert, and the number that did), "ours_s" the cavity run's seconds, and
+// "ratio" = our cavity tets/s over TetGen's (> 1: we are faster). The default size always
+// (--quick changes nothing here).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -130,7 +131,7 @@ int run_points3d_bench(bool /*quick*/, int /*repeats*/, const std::vector<std::s
                     "\", \"points\": " + std::to_string(ps.points.size());
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  ", \"cavity_s\": %.6g, \"cavity_inserted\": %zu, \"cavity_strip_tets\": %zu, "
+                  ", \"ours_s\": %.6g, \"cavity_inserted\": %zu, \"cavity_strip_tets\": %zu, "
                   "\"warp_s\": %.6g, \"warp_moved\": %zu, \"warp_inverted\": %zu, \"peer\": "
                   "\"TetGen -pq1.414\", \"peer_s\": %.6g",
                   cavity_s, cs.vertices.inserted, cs.vertices.strip_tets, warp_s, moved,
