@@ -159,9 +159,10 @@ Outcome smooth_and_check(const TetMesh& m, const TriangleSurface& s, const char*
   EXPECT_NEAR(r.st.min_dihedral_after, r.after.min_angle, 1e-9) << name;
   EXPECT_NEAR(r.st.max_dihedral_after, r.after.max_angle, 1e-9) << name;
   std::printf("%-14s tets %7zu  min %.4f -> %.4f  max %.4f -> %.4f  moved %zu (%zu boundary) "
-              "in %zu passes, %.3f s\n",
+              "in %zu + %zu passes, %.3f s\n",
               name, m.cells.size(), r.before.min_angle, r.after.min_angle, r.before.max_angle,
-              r.after.max_angle, r.st.moved, r.st.boundary_moved, r.st.passes_run, r.st.seconds);
+              r.after.max_angle, r.st.moved, r.st.boundary_moved, r.st.passes_run,
+              r.st.max_passes_run, r.st.seconds);
   return r;
 }
 
@@ -182,8 +183,18 @@ TEST(TetSmoothing, sphere_min_dihedral_rises) {
 
 TEST(TetSmoothing, tori_in_code_and_from_file) {
   const auto s = torus(1.0, 0.35, 96, 48);
-  const auto r = smooth_and_check(mesh_of(s, 0.1), s, "torus");
+  const TetMesh m = mesh_of(s, 0.1);
+  const auto r = smooth_and_check(m, s, "torus");
   EXPECT_GT(r.after.min_angle, r.before.min_angle);
+  EXPECT_LT(r.after.max_angle, r.before.max_angle - 1.0);  // measured: 146.03 -> 141.43
+  // The max phase lowers the largest angle without giving up any of the minimum.
+  TetSmoothParams only_min;
+  only_min.reduce_max = false;
+  const auto r1 = smooth_and_check(m, s, "torus min", only_min);
+  EXPECT_EQ(r1.st.max_moves, 0u);
+  EXPECT_GT(r.st.max_moves, 0u);
+  EXPECT_GE(r.after.min_angle, r1.after.min_angle);
+  EXPECT_LE(r.after.max_angle, r1.after.max_angle);
   const auto f = io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/torus.off");
   smooth_and_check(mesh_of(f, 0), f, "torus.off");
 }
@@ -241,12 +252,12 @@ TEST(TetSmoothing, without_a_surface_the_boundary_stays) {
   TetSmoothParams p;
   std::size_t reports = 0;
   p.progress = [&](const ProgressEvent& e) {
-    EXPECT_EQ(e.stage, "smooth");
+    EXPECT_TRUE(e.stage == "smooth" || e.stage == "smooth max") << e.stage;
     EXPECT_LE(e.done, e.total);
     ++reports;
   };
   smooth_tets(out, nullptr, nullptr, p, &st);
-  EXPECT_GE(reports, 2 * st.passes_run);  // at least the start and the end of every pass
+  EXPECT_GE(reports, st.passes_run + st.max_passes_run);  // at least the end of every pass
   EXPECT_GT(st.moved, 0u);                // interior vertices still move
   for (const auto& f : m.boundary)
     for (auto v : f) EXPECT_EQ(out.vertices[v], m.vertices[v]);
@@ -270,6 +281,9 @@ TEST(TetSmoothing, refuses_bad_input_and_parameters) {
   EXPECT_THROW(smooth_tets(m, nullptr, nullptr, p), ParameterError);
   p = {};
   p.passes = -1;
+  EXPECT_THROW(smooth_tets(m, nullptr, nullptr, p), ParameterError);
+  p = {};
+  p.max_target_angle = 180;
   EXPECT_THROW(smooth_tets(m, nullptr, nullptr, p), ParameterError);
   // One tet: every vertex on the boundary, none on a surface: nothing moves.
   TetSmoothStats st;

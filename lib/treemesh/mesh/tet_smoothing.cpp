@@ -152,9 +152,18 @@ class Smoother {
   void run(TetSmoothStats& st);
 
  private:
+  /// Up to params.passes passes of the current phase over the vertices it visits (min phase:
+  /// smallest incident angle below target_angle, ascending; max phase: largest incident angle
+  /// above max_target_angle, descending); counts passes and accepted visits.
+  void phase(TetSmoothStats& st, std::vector<char>& moved, std::size_t& passes,
+             std::size_t& moves);
   /// Smallest / largest dihedral over v's tets with v at x, false when a tet would not be
-  /// positive, an angle would exceed the cap, or a boundary triangle would turn too far.
-  bool evaluate(std::uint32_t v, const P& x, double& lo, double& hi, bool capped = true) const;
+  /// positive, a boundary triangle would turn too far, or (`bounded`) an angle would leave
+  /// the phase's bound: above the cap (raising the minimum) or below the floor (lowering the
+  /// maximum).
+  bool evaluate(std::uint32_t v, const P& x, double& lo, double& hi, bool bounded = true) const;
+  /// What a phase raises: the smallest angle, or 180 minus the largest.
+  double objective(double lo, double hi) const { return max_phase_ ? 180 - hi : lo; }
   std::array<P, 4> corners(std::uint32_t t, std::uint32_t v, const P& x) const {
     const auto& c = m_.cells[t];
     std::array<P, 4> p;
@@ -167,7 +176,7 @@ class Smoother {
     P g;
   };
   /// A vertex's current position, the surface normal there (boundary vertices) and the
-  /// smallest dihedral angle of its tets.
+  /// objective over its tets.
   struct State {
     P x, normal;
     double f;
@@ -179,8 +188,11 @@ class Smoother {
   TetMesh& m_;
   const Projector* proj_;
   const TetSmoothParams& params_;
+  bool max_phase_ = false;   // lowering the largest angle (else raising the smallest)
   double cap_ = kInf;        // largest angle allowed
   double cos_cap_ = -2;      // its cosine
+  double floor_ = 0;         // smallest angle allowed in the max phase
+  double cos_floor_ = 2;     // its cosine
   double cos_turn_ = -1;     // smallest cosine between a boundary normal and its start
   Incidence star_, bstar_;   // tets per vertex; boundary faces per vertex
   std::vector<TetMesh::Facet> bfaces_;
@@ -190,14 +202,14 @@ class Smoother {
   mutable std::vector<Angle> scratch_;  // ascent_step's angles, kept to reuse the memory
 };
 
-bool Smoother::evaluate(std::uint32_t v, const P& x, double& lo, double& hi, bool capped) const {
+bool Smoother::evaluate(std::uint32_t v, const P& x, double& lo, double& hi, bool bounded) const {
   double cmax = -2, cmin = 2;  // cosines of the smallest and the largest angle
   for (std::size_t i = star_.begin(v); i < star_.end(v); ++i) {
     std::array<double, 6> c;
     if (!dihedral_cosines(corners(star_.items[i], v, x), c)) return false;
     for (double ck : c) cmax = std::max(cmax, ck), cmin = std::min(cmin, ck);
   }
-  if (capped && cmin < cos_cap_) return false;
+  if (bounded && (max_phase_ ? cmax > cos_floor_ : cmin < cos_cap_)) return false;
   lo = angle_of(cmax);
   hi = angle_of(cmin);
   if (kind_[v] != Kind::kSurface) return true;
@@ -216,21 +228,29 @@ bool Smoother::try_move(std::uint32_t v, const P& target, State& s) const {
   P normal = s.normal;
   const P y = kind_[v] == Kind::kSurface ? proj_->project(target, &normal) : target;
   double lo, hi;
-  if (!evaluate(v, y, lo, hi) || !(lo > s.f + kGain)) return false;
-  s = {y, normal, lo};
+  if (!evaluate(v, y, lo, hi)) return false;
+  const double f = objective(lo, hi);
+  if (!(f > s.f + kGain)) return false;
+  s = {y, normal, f};
   return true;
 }
 
 bool Smoother::ascent_step(std::uint32_t v, State& s, double edge) const {
-  constexpr double kWindow = 15;   // degrees: tets this close to the min / cap get gradients
-  constexpr double kActive = 0.05; // degrees: angles this close to the min are active
+  constexpr double kWindow = 15;   // degrees: tets this close to the objective / bound get gradients
+  constexpr double kActive = 0.05; // degrees: values this close to the objective are active
   const P& x = s.x;
   const double f0 = s.f;
   const double h = 1e-7 * edge;
-  // Tets whose angles all lie in (f0 + kWindow, cap - kWindow) get no gradients: compared as
-  // cosines, which fall as the angle grows.
-  const double cos_lo = std::cos(std::min(180.0, f0 + kWindow) / kRad);
-  const double cos_hi = std::isfinite(cap_) ? std::cos(std::max(0.0, cap_ - kWindow) / kRad) : -2;
+  // The phase's values: the angles a (min phase) or 180 - a (max phase), all to be kept at most
+  // `bound`; the objective f0 is their minimum.
+  const double sign = max_phase_ ? -1 : 1;
+  const double bound = max_phase_ ? 180 - floor_ : cap_;
+  // Tets whose angles all lie in (lo_a, hi_a), far from the objective and the bound, get no
+  // gradients: compared as cosines, which fall as the angle grows.
+  const double lo_a = max_phase_ ? floor_ + kWindow : f0 + kWindow;
+  const double hi_a = max_phase_ ? 180 - f0 - kWindow : cap_ - kWindow;
+  const double cos_lo = std::cos(std::clamp(lo_a, 0.0, 180.0) / kRad);
+  const double cos_hi = std::isfinite(hi_a) ? std::cos(std::clamp(hi_a, 0.0, 180.0) / kRad) : -2;
   std::vector<Angle>& angles = scratch_;
   angles.clear();
   for (std::size_t i = star_.begin(v); i < star_.end(v); ++i) {
@@ -240,7 +260,7 @@ bool Smoother::ascent_step(std::uint32_t v, State& s, double edge) const {
     const auto [cmin, cmax] = std::minmax_element(c0.begin(), c0.end());
     if (*cmax < cos_lo && *cmin > cos_hi) continue;
     std::array<double, 6> a0;
-    for (int k = 0; k < 6; ++k) a0[k] = angle_of(c0[k]);
+    for (int k = 0; k < 6; ++k) a0[k] = max_phase_ ? 180 - angle_of(c0[k]) : angle_of(c0[k]);
     std::array<P, 6> g;
     for (int d = 0; d < 3; ++d) {
       P y = x;
@@ -251,7 +271,7 @@ bool Smoother::ascent_step(std::uint32_t v, State& s, double edge) const {
     }
     for (int k = 0; k < 6; ++k) {
       // d(angle) = -d(cos) / sin(angle), in degrees; the angles are far from 0 and 180.
-      g[k] = (-kRad / std::sqrt(std::max(1e-300, 1 - c0[k] * c0[k]))) * g[k];
+      g[k] = (-sign * kRad / std::sqrt(std::max(1e-300, 1 - c0[k] * c0[k]))) * g[k];
       const P gt = g[k] - dot3(g[k], s.normal) * s.normal;
       angles.push_back({a0[k], gt});
     }
@@ -268,7 +288,7 @@ bool Smoother::ascent_step(std::uint32_t v, State& s, double edge) const {
   for (const auto& an : angles) {
     const double s = dot3(an.g, d);
     if (an.a > f0 + kActive && s < rate) alpha = std::min(alpha, (an.a - f0) / (rate - s));
-    if (std::isfinite(cap_) && s > 0) alpha = std::min(alpha, (cap_ - an.a) / s);
+    if (std::isfinite(bound) && s > 0) alpha = std::min(alpha, (bound - an.a) / s);
   }
   for (int k = 0; k < 10; ++k, alpha *= 0.5)
     if (try_move(v, x + alpha * d, s)) return true;
@@ -278,8 +298,9 @@ bool Smoother::ascent_step(std::uint32_t v, State& s, double edge) const {
 bool Smoother::improve(std::uint32_t v) {
   const P x = m_.vertices[v];
   State s{x, {0, 0, 0}, 0};
-  double hi;
-  if (!evaluate(v, x, s.f, hi, false)) return false;
+  double lo, hi;
+  if (!evaluate(v, x, lo, hi, false)) return false;
+  s.f = objective(lo, hi);
   if (kind_[v] == Kind::kSurface) proj_->project(x, &s.normal);
   const double start = s.f;
   // Centroid of the neighbours (boundary vertices: of the boundary neighbours).
@@ -306,6 +327,48 @@ bool Smoother::improve(std::uint32_t v) {
     tet_extremes(corners(t, v, s.x), tlo_[t], thi_[t]);
   }
   return true;
+}
+
+void Smoother::phase(TetSmoothStats& st, std::vector<char>& moved, std::size_t& passes,
+                     std::size_t& moves) {
+  const std::size_t nv = m_.vertices.size();
+  std::vector<double> key(nv);
+  std::vector<std::uint32_t> order;
+  const char* stage = max_phase_ ? "smooth max" : "smooth";
+  for (int pass = 0; pass < params_.passes; ++pass) {
+    order.clear();
+    for (std::uint32_t v = 0; v < nv; ++v) {
+      if (kind_[v] == Kind::kFixed) continue;
+      double lo = kInf, hi = -kInf;
+      for (std::size_t i = star_.begin(v); i < star_.end(v); ++i) {
+        lo = std::min(lo, tlo_[star_.items[i]]);
+        hi = std::max(hi, thi_[star_.items[i]]);
+      }
+      key[v] = max_phase_ ? -hi : lo;
+      if (max_phase_ ? hi > params_.max_target_angle : lo < params_.target_angle)
+        order.push_back(v);
+    }
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return key[a] < key[b] || (key[a] == key[b] && a < b);
+    });
+    std::size_t accepted = 0;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      if (params_.progress && i % 4096 == 0) params_.progress({stage, i, order.size()});
+      const auto v = order[i];
+      if (!improve(v)) continue;
+      ++accepted;
+      if (!moved[v]) {
+        moved[v] = 1;
+        ++st.moved;
+        st.boundary_moved += kind_[v] == Kind::kSurface;
+      }
+    }
+    if (params_.progress) params_.progress({stage, order.size(), order.size()});
+    st.visited += order.size();
+    moves += accepted;
+    ++passes;
+    if (accepted == 0) break;
+  }
 }
 
 void Smoother::run(TetSmoothStats& st) {
@@ -376,38 +439,13 @@ void Smoother::run(TetSmoothStats& st) {
   }
 
   std::vector<char> moved(nv, 0);
-  std::vector<double> worst(nv);
-  std::vector<std::uint32_t> order;
-  for (int pass = 0; pass < params_.passes; ++pass) {
-    order.clear();
-    for (std::uint32_t v = 0; v < nv; ++v) {
-      if (kind_[v] == Kind::kFixed) continue;
-      double w = kInf;
-      for (std::size_t i = star_.begin(v); i < star_.end(v); ++i) w = std::min(w, tlo_[star_.items[i]]);
-      worst[v] = w;
-      if (w < params_.target_angle) order.push_back(v);
-    }
-    std::sort(order.begin(), order.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return worst[a] < worst[b] || (worst[a] == worst[b] && a < b); });
-    std::size_t moves = 0;
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      if (params_.progress && i % 4096 == 0) params_.progress({"smooth", i, order.size()});
-      const auto v = order[i];
-      if (!improve(v)) continue;
-      ++moves;
-      if (!moved[v]) {
-        moved[v] = 1;
-        ++st.moved;
-        if (kind_[v] == Kind::kSurface) {
-          ++st.boundary_moved;
-        }
-      }
-    }
-    if (params_.progress) params_.progress({"smooth", order.size(), order.size()});
-    st.visited += order.size();
-    st.moves += moves;
-    ++st.passes_run;
-    if (moves == 0) break;
+  phase(st, moved, st.passes_run, st.moves);
+  if (params_.reduce_max) {
+    // Lower the largest angles without letting any tet drop below the minimum reached.
+    max_phase_ = true;
+    floor_ = *std::min_element(tlo_.begin(), tlo_.end()) + 1e-7;
+    cos_floor_ = std::cos(floor_ / kRad);
+    phase(st, moved, st.max_passes_run, st.max_moves);
   }
 
   st.min_dihedral_after = nc ? kInf : 0;
@@ -434,6 +472,8 @@ void smooth_tets(TetMesh& m, const TriangleSurface* surface, const SurfaceIndex*
     throw ParameterError("smooth_tets: target_angle must be in (0, 180] degrees");
   if (!(params.max_normal_turn >= 0 && params.max_normal_turn <= 180))
     throw ParameterError("smooth_tets: max_normal_turn must be in [0, 180] degrees");
+  if (!(params.max_target_angle >= 0 && params.max_target_angle < 180))
+    throw ParameterError("smooth_tets: max_target_angle must be in [0, 180) degrees");
   std::unique_ptr<SurfaceIndex> own;
   std::unique_ptr<Projector> proj;
   if (surface && params.move_boundary && !surface->triangles.empty()) {

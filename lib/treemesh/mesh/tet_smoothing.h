@@ -11,7 +11,8 @@
 ///  - no tet inverts (every changed tet keeps a positive volume, and its angles are above the
 ///    old minimum, so it is far from degenerate);
 ///  - with `keep_max_dihedral` the largest dihedral angle never exceeds the input's: no changed
-///    tet may have an angle above the mesh's largest dihedral angle at the start;
+///    tet may have an angle above the mesh's largest dihedral angle at the start; the max
+///    phase only keeps moves that strictly lower the largest angle around the vertex;
 ///  - boundary vertices (on a face of exactly one tet) that lie on the input surface stay on it:
 ///    every candidate position is projected to its closest point on the surface (nearest
 ///    triangle by the SurfaceIndex, closest point on that triangle), and the boundary triangles
@@ -25,6 +26,9 @@
 /// near-smallest angles (finite differences; boundary: in the surface's tangent plane), the
 /// steepest ascent direction of their minimum (the shortest vector in their convex hull), a step
 /// to where the linear model meets the next angle, halved until the local minimum rises.
+/// Then (`reduce_max`) a second phase does the same for 180 minus the largest angle, visiting
+/// the vertices whose largest incident angle exceeds `max_target_angle`, worst first, with no
+/// angle allowed below the minimum the first phase reached.
 /// Cost: O(#C) per pass plus the visited vertices' stars; one surface query per boundary
 /// candidate position.
 
@@ -50,22 +54,31 @@ struct TetSmoothParams {
   bool move_boundary = true;
   /// Never let a dihedral angle exceed the mesh's largest one at the start.
   bool keep_max_dihedral = true;
+  /// After raising the minimum, a second phase (up to `passes` passes) lowers the largest
+  /// angles the same way (objective 180 minus the largest incident angle), never letting an
+  /// angle fall below the minimum the first phase reached.
+  bool reduce_max = true;
+  /// Max phase: vertices whose largest incident dihedral angle is at most this are not visited.
+  /// In [0, 180).
+  double max_target_angle = 135;
   /// Largest turn (degrees) of a boundary triangle's normal from its normal at the start, in
   /// [0, 180]: keeps the boundary close to the surface between its vertices.
   double max_normal_turn = 20;
-  ProgressFn progress;  ///< stage "smooth": done / total vertex visits of the current pass
+  ProgressFn progress;  ///< stage "smooth" ("smooth max"): done / total visits of the current pass
 };
 
 struct TetSmoothStats {
   double min_dihedral_before = 0, min_dihedral_after = 0;  ///< degrees, over all tets
   double max_dihedral_before = 0, max_dihedral_after = 0;  ///< degrees
   std::size_t visited = 0;           ///< vertex visits, all passes
-  std::size_t moves = 0;             ///< accepted visits (a vertex may move in several passes)
+  std::size_t moves = 0;             ///< accepted visits of the min phase (a vertex may move in several passes)
+  std::size_t max_moves = 0;         ///< accepted visits of the max phase
   std::size_t moved = 0;             ///< distinct vertices that moved
   std::size_t boundary_moved = 0;    ///< of those, boundary vertices (moved along the surface)
   std::size_t surface_vertices = 0;  ///< boundary vertices on the surface (movable)
   std::size_t fixed_vertices = 0;    ///< vertices that were not allowed to move
-  std::size_t passes_run = 0;
+  std::size_t passes_run = 0;        ///< passes of the min phase
+  std::size_t max_passes_run = 0;    ///< passes of the max phase
   double max_surface_distance = 0;   ///< largest distance of a moved boundary vertex to the surface
   double seconds = 0;
 };
