@@ -15,7 +15,9 @@
 //
 // One JSON object per input on stdout: "case", "ours_*" and "peer_*" (seconds, tets, tets_per_s,
 // min/max dihedral, peak bytes, bytes per tet), "ratio" = ours tets/s over TetGen's (> 1: we are
-// faster), "min_dihedral_above_peer". Targets of issue 4: ratio >= 20, ours_bytes_per_tet <= 100.
+// faster), "min_dihedral_above_peer", and our seconds per stage ("ours_refine_s", "_lattice_s",
+// "_stuffing_s", "_repair_s", "_tags_s": Mesh3dStats) with the lattice's tet count.
+// Targets of issue 4: ratio >= 20, ours_bytes_per_tet <= 100.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -45,6 +47,9 @@ struct Run {
   double seconds = 0, min_dihedral = 0, max_dihedral = 0, peak_bytes = 0;
   double tets = 0;
   double finest_side = 0;  ///< treemesh runs: the finest side used
+  /// treemesh runs: seconds per stage (Mesh3dStats) and the lattice's size
+  double refine_s = 0, lattice_s = 0, stuffing_s = 0, repair_s = 0, tags_s = 0;
+  double lattice_tets = 0;
 };
 
 double rss_bytes() {
@@ -57,7 +62,7 @@ double rss_bytes() {
 /// Runs `mesher` (returning the mesh and the seconds it took, and setting the finest side for
 /// treemesh) in a child process, so that the parent's heap never holds a mesh (its freed pages
 /// would be reused by later children and hide their growth).
-Run in_child(const std::function<TetMesh(double&, double&)>& mesher) {
+Run in_child(const std::function<TetMesh(double&, Run&)>& mesher) {
   int fd[2];
   if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
   const pid_t pid = fork();
@@ -69,7 +74,7 @@ Run in_child(const std::function<TetMesh(double&, double&)>& mesher) {
     try {
       const double base = rss_bytes();
       double s = 0;
-      const TetMesh m = mesher(s, r.finest_side);
+      const TetMesh m = mesher(s, r);
       rusage u{};
       getrusage(RUSAGE_SELF, &u);
       r.seconds = s;
@@ -101,7 +106,7 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-Run best_of(int repeats, const std::function<TetMesh(double&, double&)>& mesher) {
+Run best_of(int repeats, const std::function<TetMesh(double&, Run&)>& mesher) {
   Run best;
   for (int i = 0; i < repeats; ++i) {
     const Run r = in_child(mesher);
@@ -124,10 +129,10 @@ int run_mesh3d_bench(bool quick, int repeats, const std::vector<std::string>& in
     mesh::Mesh3dParams p;
     int halvings = 0;
     if (!quick) {
-      const Run cal = in_child([&](double&, double& side) {
+      const Run cal = in_child([&](double&, Run& r) {
         mesh::Mesh3dStats st;
         TetMesh m = mesh::mesh_surface(s, p, &st);
-        side = st.finest_side;
+        r.finest_side = st.finest_side;
         return m;
       });
       const double n0 = cal.tets;
@@ -140,16 +145,19 @@ int run_mesh3d_bench(bool quick, int repeats, const std::vector<std::string>& in
     }
     std::fprintf(stderr, "treemesh-bench: mesh3d/%s: treemesh (min size %g)\n", name.c_str(),
                  p.min_size);
-    const Run ours = best_of(repeats, [&](double& secs, double& side) {
+    const Run ours = best_of(repeats, [&](double& secs, Run& r) {
       mesh::Mesh3dStats st;
       const double t0 = now_s();
       TetMesh m = mesh::mesh_surface(s, p, &st);
       secs = now_s() - t0;
-      side = st.finest_side;
+      r.finest_side = st.finest_side;
+      r.refine_s = st.refine_s, r.lattice_s = st.lattice_s, r.stuffing_s = st.stuffing_s;
+      r.repair_s = st.repair_s, r.tags_s = st.tags_s;
+      r.lattice_tets = double(st.lattice_tets);
       return m;
     });
     std::fprintf(stderr, "treemesh-bench: mesh3d/%s: TetGen -pq1.414\n", name.c_str());
-    const Run peer = best_of(repeats, [&](double& secs, double&) {
+    const Run peer = best_of(repeats, [&](double& secs, Run&) {
       treemesh::peers::TetgenStats ts;
       TetMesh m = treemesh::peers::tetgen_mesh(s, "pq1.414", &ts);
       secs = ts.seconds;
@@ -163,12 +171,15 @@ int run_mesh3d_bench(bool quick, int repeats, const std::vector<std::string>& in
         "\"ours_bytes_per_tet\": %.6g, \"peer\": \"TetGen -pq1.414\", \"peer_s\": %.6g, "
         "\"peer_tets\": %.0f, \"peer_tets_per_s\": %.6g, \"peer_min_dihedral\": %.6g, "
         "\"peer_max_dihedral\": %.6g, \"peer_peak_bytes\": %.6g, \"peer_bytes_per_tet\": %.6g, "
-        "\"ratio\": %.6g, \"min_dihedral_above_peer\": %s}\n",
+        "\"ratio\": %.6g, \"min_dihedral_above_peer\": %s, \"ours_refine_s\": %.4g, "
+        "\"ours_lattice_s\": %.4g, \"ours_stuffing_s\": %.4g, \"ours_repair_s\": %.4g, "
+        "\"ours_tags_s\": %.4g, \"ours_lattice_tets\": %.0f}\n",
         name.c_str(), path.c_str(), s.triangles.size(), p.min_size, ours.seconds, ours.tets,
         ours_rate, ours.min_dihedral, ours.max_dihedral, ours.peak_bytes,
         ours.peak_bytes / ours.tets, peer.seconds, peer.tets, peer_rate, peer.min_dihedral,
         peer.max_dihedral, peer.peak_bytes, peer.peak_bytes / peer.tets, ours_rate / peer_rate,
-        ours.min_dihedral > peer.min_dihedral ? "true" : "false");
+        ours.min_dihedral > peer.min_dihedral ? "true" : "false", ours.refine_s, ours.lattice_s,
+        ours.stuffing_s, ours.repair_s, ours.tags_s, ours.lattice_tets);
     std::fflush(stdout);
   }
   return 0;

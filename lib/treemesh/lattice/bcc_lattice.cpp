@@ -74,7 +74,20 @@ Vec<3> mid(const Vec<3>& a, const Vec<3>& b) {
 
 class Builder {
  public:
-  explicit Builder(const tree::Octree& t) : t_(t) {}
+  explicit Builder(const tree::Octree& t) : t_(t) {
+    // Vertices are keyed by their integer coordinates in half finest sides, packed into 64 bits
+    // (21 per axis) when the tree is at most 19 levels deep; deeper trees hash the doubles.
+    const int depth = t.depth();
+    packed_ = depth <= 19;
+    unit_inv_ = std::ldexp(2.0 / t.side(), depth);
+    const std::size_t leaves = t.leaf_count();
+    if (packed_) packed_index_ = FlatMap64(3 * leaves);
+    out_.vertices.reserve(3 * leaves);
+    out_.vertex_kind.reserve(3 * leaves);
+    out_.tets.reserve(14 * leaves);
+    out_.tet_kind.reserve(14 * leaves);
+    out_.tet_cell.reserve(14 * leaves);
+  }
 
   BccLattice run() {
     t_.for_each_leaf([&](tree::NodeId o) { emit_leaf(o); });
@@ -99,7 +112,18 @@ class Builder {
     }
     if (slot >= 0 && memo_stamp_[slot] == memo_stamp_now_) return memo_id_[slot];
     bool fresh = false;
-    const std::uint32_t id = index_.find_or_add(p, out_.vertices, fresh);
+    std::uint32_t id;
+    if (packed_) {
+      std::uint64_t key = 0;
+      for (int a = 2; a >= 0; --a)
+        key = key << 21 | static_cast<std::uint64_t>((p[a] - t_.origin()[a]) * unit_inv_);
+      const auto next = static_cast<std::uint32_t>(out_.vertices.size());
+      id = packed_index_.insert(key, next);
+      fresh = id == next;
+      if (fresh) out_.vertices.push_back(p);
+    } else {
+      id = index_.find_or_add(p, out_.vertices, fresh);
+    }
     if (fresh) out_.vertex_kind.push_back(kind);
     if (slot >= 0) memo_stamp_[slot] = memo_stamp_now_, memo_id_[slot] = id;
     return id;
@@ -297,7 +321,10 @@ class Builder {
 
   const tree::Octree& t_;
   BccLattice out_;
-  VertexIndex index_;
+  bool packed_ = false;
+  double unit_inv_ = 0;        ///< 1 / (half the finest side)
+  FlatMap64 packed_index_{0};  ///< packed integer coordinates -> vertex id
+  VertexIndex index_;          ///< deeper trees: by the doubles
   // Per-leaf memo of the neighbour queries: face neighbours (2 axis + side) and edge midpoints
   // (4 axis + the bits of the next two axes in ascending order; -1 unknown).
   std::optional<tree::NodeId> face_[6];

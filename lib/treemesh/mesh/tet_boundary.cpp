@@ -13,7 +13,10 @@ void for_each_tet_face(const TetMesh& m,
                        const std::vector<char>* skip) {
   const std::size_t nc = m.cells.size();
   if (nc >= (std::size_t{1} << 30)) throw Error("for_each_tet_face: too many tets");
-  const std::size_t nv = m.vertices.size();
+  // Buckets for every id the cells use (a mesh whose vertex list is not filled in yet works).
+  std::size_t nv = m.vertices.size();
+  for (const auto& c : m.cells)
+    for (auto v : c) nv = std::max<std::size_t>(nv, std::size_t(v) + 1);
   constexpr std::uint32_t kSkip = 0xffffffffu;
   // The face's smallest vertex, or kSkip for a face left out.
   auto smallest = [skip](const TetMesh::Cell& c, int k) {

@@ -23,8 +23,8 @@ void compute_tet_boundary(TetMesh& m, const std::vector<char>* inner);
 /// triple: f(uses, n) gets the n >= 1 uses of the face as 4 * tet + k (face k of the tet,
 /// opposite its vertex k), ascending. Faces are bucketed by their smallest vertex (a counting
 /// sort) and sorted within a bucket, so the scratch is 4 bytes per face plus 4 per vertex.
-/// With `skip` (#V entries), faces whose three vertices are all flagged are left out.
-/// Precondition: every cell's indices are valid vertex ids; #C < 2^30.
+/// With `skip` (an entry for every vertex id used), faces whose three vertices are all flagged
+/// are left out. Precondition: #C < 2^30.
 void for_each_tet_face(const TetMesh& m,
                        const std::function<void(const std::uint32_t* uses, std::size_t n)>& f,
                        const std::vector<char>* skip = nullptr);

@@ -26,10 +26,11 @@ using mesh::edge_key;
 /// A cut lattice edge (endpoints of strictly opposite signs before warping).
 struct Cut {
   std::uint32_t a, b;  // a < b
+  double t = 0;        // fraction of the edge from its inside end to the cut point
   bool is_long;
   bool alive = true;
-  double t_a = 0;      // fraction of the edge from a to the cut point
-  Vec<3> cut_pos{};
+  bool a_inside;       // a is the inside end
+  double t_a() const { return a_inside ? t : 1 - t; }  // fraction from a
 };
 
 constexpr std::uint32_t kNone = 0xffffffffu;
@@ -86,9 +87,17 @@ class Stuffer {
     return true;
   }
   bool is_bcc(std::size_t t) const { return lat_.tet_kind[t] == lattice::TetKind::bcc; }
+  /// The position of a cut point, recomputed (the same expression each time: the same bits).
+  Vec<3> cut_pos(const Cut& e) const {
+    const Vec<3>& pin = lat_.vertices[e.a_inside ? e.a : e.b];
+    const Vec<3>& pout = lat_.vertices[e.a_inside ? e.b : e.a];
+    Vec<3> c;
+    for (int k = 0; k < 3; ++k) c[k] = pin[k] + e.t * (pout[k] - pin[k]);
+    return c;
+  }
   /// The current position of lattice vertex v (its cut point once warped).
-  const Vec<3>& pos(std::uint32_t v) const {
-    return warp_cut_[v] == kNone ? lat_.vertices[v] : cuts_[warp_cut_[v]].cut_pos;
+  Vec<3> pos(std::uint32_t v) const {
+    return warp_cut_[v] == kNone ? lat_.vertices[v] : cut_pos(cuts_[warp_cut_[v]]);
   }
 
   void signs() {
@@ -145,15 +154,15 @@ class Stuffer {
           double tt = field_.cut ? field_.cut(pin, pout) : bisect(pin, pout);
           if (!std::isfinite(tt)) tt = 0.5;
           tt = std::clamp(tt, 1e-12, 1 - 1e-12);
-          e.t_a = in == e.a ? tt : 1 - tt;
-          for (int k = 0; k < 3; ++k) e.cut_pos[k] = pin[k] + tt * (pout[k] - pin[k]);
+          e.t = tt;
+          e.a_inside = in == e.a;
           cuts_.push_back(e);
         }
     }
     st_.cut_points = cuts_.size();
   }
 
-  double fraction_from(std::uint32_t v, const Cut& e) const { return v == e.a ? e.t_a : 1 - e.t_a; }
+  double fraction_from(std::uint32_t v, const Cut& e) const { return v == e.a ? e.t_a() : 1 - e.t_a(); }
   double alpha(const Cut& e) const {
     return e.is_long ? params_.preset.alpha_long : params_.preset.alpha_short;
   }
@@ -201,7 +210,7 @@ class Stuffer {
     }
     // Post-condition 4.5.1: no alive cut point violates an endpoint.
     for (const auto& e : cuts_)
-      if (e.alive && (e.t_a < alpha(e) || 1 - e.t_a < alpha(e) || sign_[e.a] * sign_[e.b] >= 0))
+      if (e.alive && (e.t_a() < alpha(e) || 1 - e.t_a() < alpha(e) || sign_[e.a] * sign_[e.b] >= 0))
         throw Error("stuffing: a cut point still violates an endpoint after warping (a bug)");
   }
 
@@ -233,7 +242,7 @@ class Stuffer {
     std::uint32_t& id = i.edge == kNone ? lattice_out_[i.v] : cut_out_[i.edge];
     if (id == kNone) {
       id = static_cast<std::uint32_t>(m_.vertices.size());
-      m_.vertices.push_back(i.edge == kNone ? pos(i.v) : cuts_[i.edge].cut_pos);
+      m_.vertices.push_back(i.edge == kNone ? pos(i.v) : cut_pos(cuts_[i.edge]));
       inner_.push_back(i.edge == kNone && sign_[i.v] > 0 && strictly_inside_lattice(i.v));
     }
     return id;
