@@ -5,9 +5,10 @@
 /// boundary triangles and markers are not touched; only `vertices` change.
 ///
 /// Guarantees (each accepted move is checked on every tet around the moved vertex):
-///  - the smallest dihedral angle of the mesh never decreases: a move is kept only when the
-///    smallest dihedral over the vertex's tets strictly rises (by more than 1e-9 degrees), so
-///    every tet it changes ends above the old local minimum, which is >= the global one;
+///  - the smallest dihedral angle of the mesh never decreases: in the min phase a move is kept
+///    only when the smallest dihedral over the vertex's tets strictly rises (by more than 1e-9
+///    degrees), so every tet it changes ends above the old local minimum, which is >= the
+///    global one; in the max phase no changed tet may go below the minimum the min phase reached;
 ///  - no tet inverts (every changed tet keeps a positive volume, and its angles are above the
 ///    old minimum, so it is far from degenerate);
 ///  - with `keep_max_dihedral` the largest dihedral angle never exceeds the input's: no changed
