@@ -74,7 +74,7 @@ Vec<3> mid(const Vec<3>& a, const Vec<3>& b) {
 
 class Builder {
  public:
-  explicit Builder(const tree::Octree& t) : t_(t) {
+  Builder(const tree::Octree& t, bool tet_cells) : t_(t), tet_cells_(tet_cells) {
     // Vertices are keyed by their integer coordinates in half finest sides, packed into 64 bits
     // (21 per axis) when the tree is at most 19 levels deep; deeper trees hash the doubles.
     const int depth = t.depth();
@@ -86,7 +86,7 @@ class Builder {
     out_.vertex_kind.reserve(3 * leaves);
     out_.tets.reserve(14 * leaves);
     out_.tet_kind.reserve(14 * leaves);
-    out_.tet_cell.reserve(14 * leaves);
+    if (tet_cells_) out_.tet_cell.reserve(14 * leaves);
   }
 
   BccLattice run() {
@@ -158,7 +158,7 @@ class Builder {
     if (o < 0) std::swap(v[2], v[3]);
     out_.tets.push_back(v);
     out_.tet_kind.push_back(kind);
-    out_.tet_cell.push_back(cell);
+    if (tet_cells_) out_.tet_cell.push_back(cell);
   }
 
   static Vec<3> corner(const Box<3>& b, int bits) {
@@ -320,6 +320,7 @@ class Builder {
   }
 
   const tree::Octree& t_;
+  bool tet_cells_;
   BccLattice out_;
   bool packed_ = false;
   double unit_inv_ = 0;        ///< 1 / (half the finest side)
@@ -350,6 +351,8 @@ mesh::TetMesh BccLattice::as_mesh() const {
   return m;
 }
 
-BccLattice graded_bcc_lattice(const tree::Octree& t) { return Builder(t).run(); }
+BccLattice graded_bcc_lattice(const tree::Octree& t, const LatticeParams& params) {
+  return Builder(t, params.tet_cells).run();
+}
 
 }  // namespace treemesh::lattice

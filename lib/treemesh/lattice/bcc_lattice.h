@@ -46,14 +46,21 @@ struct BccLattice {
   std::vector<VertexKind> vertex_kind;           ///< #vertices
   std::vector<std::array<std::uint32_t, 4>> tets;
   std::vector<TetKind> tet_kind;                 ///< #tets
-  std::vector<tree::NodeId> tet_cell;            ///< #tets: the leaf whose centre is a vertex
+  /// #tets when requested (LatticeParams::tet_cells): the leaf whose centre is a vertex; else
+  /// empty (4 bytes per lattice tet that the mesher does not need).
+  std::vector<tree::NodeId> tet_cell;
   /// The lattice as a tetrahedral mesh (region 0, no boundary facets listed).
   mesh::TetMesh as_mesh() const;
 };
 
+struct LatticeParams {
+  bool tet_cells = false;  ///< fill BccLattice::tet_cell
+};
+
 /// Builds the lattice of `t`. @throws InputError when t is not face+edge balanced (checked
 /// locally: a face or edge neighbour more than one level finer), naming the leaf.
-/// Complexity: O(#leaves (d + 1)) neighbour queries for a tree of depth d.
-BccLattice graded_bcc_lattice(const tree::Octree& t);
+/// Complexity: O(#leaves (d + 1)) neighbour queries for a tree of depth d; vertices found by an
+/// open-addressing table of integer coordinates (about 2.1 vertices and 13 tets per leaf).
+BccLattice graded_bcc_lattice(const tree::Octree& t, const LatticeParams& params = {});
 
 }  // namespace treemesh::lattice

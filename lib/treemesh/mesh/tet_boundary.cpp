@@ -46,7 +46,6 @@ void for_each_tet_face(const TetMesh& m,
     std::uint32_t use;
   };
   std::vector<Use> bucket;
-  std::vector<std::uint32_t> group;
   for (std::size_t v = 0; v < nv; ++v) {
     const std::uint32_t b = start[v], e = start[v + 1];
     if (b == e) continue;
@@ -70,11 +69,12 @@ void for_each_tet_face(const TetMesh& m,
     std::sort(bucket.begin(), bucket.end(), [](const Use& p, const Use& q) {
       return p.key != q.key ? p.key < q.key : p.use < q.use;
     });
+    // The bucket's uses in sorted order, in place; each run of one key is a face.
+    for (std::size_t i = 0; i < bucket.size(); ++i) uses[b + i] = bucket[i].use;
     for (std::size_t i = 0; i < bucket.size();) {
-      std::size_t j = i;
-      group.clear();
-      while (j < bucket.size() && bucket[j].key == bucket[i].key) group.push_back(bucket[j++].use);
-      f(group.data(), group.size());
+      std::size_t j = i + 1;
+      while (j < bucket.size() && bucket[j].key == bucket[i].key) ++j;
+      f(&uses[b + i], j - i);
       i = j;
     }
   }
