@@ -13,7 +13,7 @@ option(TREEMESH_BUILD_APPS "Build the treemesh command-line tool" ON)
 include(GNUInstallDirs)
 
 # Dependencies (Debian packages; scripts/install-deps installs them).
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingFreeType)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)

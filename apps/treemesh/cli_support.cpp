@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,6 +36,25 @@ int run_guarded(const std::function<int()>& f) {
     return kInternal;
   }
 }
+
+namespace {
+/// A "Key:   N kB" line of /proc/self/status, in bytes (0 when absent).
+double status_kb(const char* key) {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  const std::string k = std::string(key) + ":";
+  while (std::getline(f, line))
+    if (line.compare(0, k.size(), k) == 0) return 1024.0 * std::atof(line.c_str() + k.size());
+  return 0;
+}
+}  // namespace
+
+void PeakMemory::reset() {
+  std::ofstream("/proc/self/clear_refs") << "5";
+  base_ = status_kb("VmRSS");
+}
+
+double PeakMemory::bytes() const { return std::max(0.0, status_kb("VmHWM") - base_); }
 
 Progress::Progress(bool quiet) : enabled_(!quiet && ::isatty(2)) {}
 Progress::~Progress() { done(); }
@@ -124,6 +144,12 @@ Json& Json::add(const std::string& key, const Json& v) {
 Json& Json::add(const std::string& key, const std::vector<std::string>& v) {
   std::string s = "[";
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_quote(v[i]);
+  fields_.emplace_back(key, s + "]");
+  return *this;
+}
+Json& Json::add(const std::string& key, const std::vector<std::size_t>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
   fields_.emplace_back(key, s + "]");
   return *this;
 }

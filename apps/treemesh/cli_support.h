@@ -43,6 +43,19 @@ class Progress {
   std::chrono::steady_clock::time_point stage_start_, last_draw_;
 };
 
+/// Peak resident memory of this process over a stretch of work (Linux: `reset` writes 5 to
+/// /proc/self/clear_refs, which resets VmHWM; `bytes` is VmHWM minus the resident size at the
+/// reset). 0 when /proc is unavailable.
+class PeakMemory {
+ public:
+  PeakMemory() { reset(); }
+  void reset();
+  double bytes() const;
+
+ private:
+  double base_ = 0;
+};
+
 /// Wall-clock seconds since construction.
 class Stopwatch {
  public:
@@ -69,6 +82,7 @@ class Json {
   Json& add(const std::string& key, const char* v) { return add(key, std::string(v)); }
   Json& add(const std::string& key, const Json& v);
   Json& add(const std::string& key, const std::vector<std::string>& v);
+  Json& add(const std::string& key, const std::vector<std::size_t>& v);
   std::string str() const;
 
  private:

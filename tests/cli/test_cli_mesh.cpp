@@ -855,11 +855,17 @@ TEST_F(CliMesh, compare_with_tetgen_side_by_side) {
   EXPECT_NE(r.out.find("tetgen -pq1.414"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("speed ratio"), std::string::npos) << r.out;
   for (const char* f : {"treemesh.vtu", "tetgen.vtu", "tetgen-matched.vtu"}) EXPECT_TRUE(fs::exists(path(f))) << f;
+  EXPECT_EQ(slurp(path("dihedrals.png")).substr(0, 4), "\x89PNG");
+  EXPECT_NE(r.out.find("radius ratio, % of tets per bin"), std::string::npos) << r.out;
   const FlatJson j = json("c.json");
   ASSERT_TRUE(j.ok()) << j.error();
   EXPECT_GT(j.num("treemesh.tets"), 0);
   EXPECT_GT(j.num("tetgen -pq1.414.tets"), 0);
   EXPECT_GE(j.num("treemesh.quality.min_angle"), 9.3171);
+  EXPECT_GT(j.num("treemesh.peak_bytes"), 0);
+  double in_bins = 0;
+  for (int k = 0; k < 10; ++k) in_bins += j.num("treemesh.radius_ratio_histogram[" + std::to_string(k) + "]");
+  EXPECT_EQ(in_bins, j.num("treemesh.tets"));
   // TetGen's mesh read back is conforming to our validator too.
   const auto tg = treemesh::io::read_mesh<3>(path("tetgen.vtu"));
   EXPECT_EQ(double(tg.cells.size()), j.num("tetgen -pq1.414.tets"));
