@@ -242,6 +242,18 @@ TEST(TetSmoothing, pushed_interior_vertices_come_back) {
   const auto r = smooth_and_check(m, s, "pushed");
   EXPECT_GT(r.after.min_angle, r.before.min_angle + 10.0);  // measured: 5.1 -> 32.8
   EXPECT_GT(r.after.mean_min_angle, r.before.mean_min_angle);
+  // The same with every pushed vertex fixed but one in ten: those stay, the rest still gains.
+  TetSmoothParams p;
+  for (std::uint32_t v = 0; v < m.vertices.size(); v += 3)
+    if (v % 30 != 0) p.fixed.push_back(v);
+  TetMesh out = m;
+  TetSmoothStats st;
+  smooth_tets(out, &s, nullptr, p, &st);
+  for (auto v : p.fixed) EXPECT_EQ(out.vertices[v], m.vertices[v]) << v;
+  EXPECT_GE(quality_report(out).min_angle, r.before.min_angle);
+  EXPECT_GT(st.moved, 0u);
+  p.fixed.push_back(std::uint32_t(m.vertices.size()));
+  EXPECT_THROW(smooth_tets(out, &s, nullptr, p), ParameterError);
 }
 
 TEST(TetSmoothing, without_a_surface_the_boundary_stays) {

@@ -432,6 +432,12 @@ void Smoother::run(TetSmoothStats& st) {
     const double l = std::sqrt(dot3(n, n));
     bnormal_[f] = l > 0 ? (1 / l) * n : P{0, 0, 0};
   }
+  for (auto v : params_.fixed) {
+    if (v >= nv)
+      throw ParameterError("smooth_tets: fixed vertex " + std::to_string(v) + " of " +
+                           std::to_string(nv));
+    kind_[v] = Kind::kFixed;
+  }
   for (std::size_t v = 0; v < nv; ++v) {
     if (star_.begin(v) == star_.end(v)) kind_[v] = Kind::kFixed;
     st.surface_vertices += kind_[v] == Kind::kSurface;

@@ -34,6 +34,8 @@
 /// candidate position.
 
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "treemesh/core/progress.h"
 #include "treemesh/mesh/simplex_mesh.h"
@@ -65,6 +67,9 @@ struct TetSmoothParams {
   /// Largest turn (degrees) of a boundary triangle's normal from its normal at the start, in
   /// [0, 180]: keeps the boundary close to the surface between its vertices.
   double max_normal_turn = 20;
+  /// Vertex ids that must not move (e.g. input points kept as mesh vertices). Ids >= #V are a
+  /// ParameterError.
+  std::vector<std::uint32_t> fixed;
   ProgressFn progress;  ///< stage "smooth" ("smooth max"): done / total visits of the current pass
 };
 
