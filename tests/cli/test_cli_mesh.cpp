@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_run.h"
 #include "support/temp_dir_test.h"
 #include "treemesh/io/mesh_writer.h"
 
@@ -27,10 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using treemesh::mesh::TriMesh;
 
-struct Result {
-  int code;
-  std::string out, err;  // stdout, stderr
-};
+using Result = treemesh::testing::CliResult;
 
 std::string slurp(const std::string& path) {
   std::stringstream s;
@@ -41,15 +39,7 @@ std::string slurp(const std::string& path) {
 /// Runs the CLI with `args`; stderr goes through `err_file`, which must lie outside the
 /// directory whose contents a test counts.
 Result run(const std::string& args, const std::string& err_file) {
-  const std::string cmd = std::string(TREEMESH_CLI) + " " + args + " 2>" + err_file;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  Result r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err_file)};
-  std::remove(err_file.c_str());
-  return r;
+  return treemesh::testing::run_cli(args, err_file);
 }
 
 // --- A small JSON reader: enough to flatten the CLI's JSON into "a.b.c" -> raw value text

@@ -10,24 +10,15 @@
 #include <sstream>
 #include <string>
 
+#include "support/cli_run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr together
-};
+using Result = treemesh::testing::CliResult;  // out: stdout and stderr together
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(TREEMESH_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result run(const std::string& args) { return treemesh::testing::run_cli(args); }
 
 class CliTree : public ::testing::Test {
  protected:

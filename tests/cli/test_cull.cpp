@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/cli_run.h"
 #include "support/temp_dir_test.h"
 #include "treemesh/io/mesh_writer.h"
 #include "treemesh/tree/frustum.h"
@@ -19,25 +20,11 @@ namespace {
 
 using namespace treemesh;
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
+using CliRun = treemesh::testing::CliResult;
 
 class LooseCullCli : public treemesh::testing::TempDirTest {
  protected:
-  CliRun run(const std::string& args) {
-    const std::string err = path("stderr.txt");
-    const std::string cmd = std::string(TREEMESH_CLI) + " cull " + args + " 2>" + err;
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    const int status = pclose(p);
-    std::stringstream e;
-    e << std::ifstream(err).rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, e.str()};
-  }
+  CliRun run(const std::string& args) { return treemesh::testing::run_cli("cull " + args, path("stderr.txt")); }
 
   /// An n^3 grid of unit cubes, each cut into 6 tetrahedra (Kuhn), written as cube.vtu.
   std::string cube_mesh(int n) {

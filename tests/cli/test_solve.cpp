@@ -11,31 +11,19 @@
 #include <sstream>
 #include <string>
 
+#include "support/cli_run.h"
 #include "support/temp_dir_test.h"
 #include "treemesh/io/mesh_writer.h"
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
+using CliRun = treemesh::testing::CliResult;
 
 class CliSolve : public treemesh::testing::TempDirTest {
  protected:
   /// Runs the CLI with `args` (stderr to a file beside the test directory).
   CliRun run(const std::string& args) const {
-    const std::string err_file = dir().string() + ".stderr";
-    const std::string cmd = std::string(TREEMESH_CLI) + " " + args + " 2>" + err_file;
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    const int status = pclose(p);
-    std::stringstream err;
-    err << std::ifstream(err_file).rdbuf();
-    std::remove(err_file.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
+    return treemesh::testing::run_cli(args, dir().string() + ".stderr");
   }
 
   /// The unit square meshed by `treemesh mesh` with --max-size h, as OUT.
