@@ -65,6 +65,7 @@ int run_mesh(const MeshOptions& o) {
   }
   if (o.points_as_vertices)
     throw ParameterError("--points-as-vertices is for 3D point sets (2D points are always vertices)");
+  if (o.smooth) throw ParameterError("--smooth is for 3D meshes");
   check_outputs(o, 2);
   Progress progress(o.quiet);
   const mesh::Pslg pslg = load_input(o, points ? &*points : nullptr);
@@ -230,6 +231,9 @@ std::function<int()> add_mesh_command(CLI::App& app) {
   c->add_flag("--points-as-vertices", o->points_as_vertices,
               "3D point sets: make every point inside the domain a mesh vertex (TetGen meshes a "
               "cavity around the points; its quality is reported)");
+  c->add_flag("--smooth", o->smooth,
+              "3D: optimise vertex positions afterwards (the smallest dihedral only rises, the "
+              "largest never; boundary vertices stay on the surface)");
   c->add_option("--cavity-tetgen", o->cavity_tetgen,
                 "3D, --points-as-vertices: TetGen switches for the cavity ('Y' is added)")
       ->capture_default_str();

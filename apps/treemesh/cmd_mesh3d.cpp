@@ -54,6 +54,7 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
   params.max_size = o.max_size;
   params.stuffing.preset = preset_named(o.preset);
   params.progress = progress.callback();
+  params.smooth = o.smooth;
   mesh::Mesh3dStats ms;
   mesh::PointMesh3dStats ps;
   Stopwatch sw_mesh;
@@ -137,6 +138,16 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
         .add("is_conforming", conf.ok).add("within_proven_range", in_range)
         .add("quality", quality_json(q)).add("fidelity", distance_json(fid, ms.finest_side))
         .add("order", o.order);
+    if (o.smooth) {
+      const auto& sm = ms.smooth;
+      Json sj;
+      sj.add("min_dihedral_before", sm.min_dihedral_before).add("min_dihedral_after", sm.min_dihedral_after)
+          .add("max_dihedral_before", sm.max_dihedral_before).add("max_dihedral_after", sm.max_dihedral_after)
+          .add("moved", sm.moved).add("boundary_moved", sm.boundary_moved)
+          .add("fixed_vertices", sm.fixed_vertices).add("max_surface_distance", sm.max_surface_distance)
+          .add("seconds", sm.seconds);
+      j.add("smoothing", sj);
+    }
     if (points) {
       Json pj;
       pj.add("domain", o.domain.empty() ? std::string("enlarged bounding box") : o.domain)
@@ -194,6 +205,11 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
                   "skipped); cavity %zu tets in %zu parts -> TetGen %zu tets, %zu Steiner points\n",
                   "points", ps.vertices_s, pv.inserted, pv.duplicates, pv.outside, pv.cavity_tets,
                   pv.cavity_components, pv.strip_tets, pv.steiner_points);
+    if (o.smooth)
+      std::printf("  %-8s %8.3f s  %zu vertices moved (%zu on the surface): dihedral [%.2f, %.2f] -> "
+                  "[%.2f, %.2f] deg\n", "smooth", ms.smooth.seconds, ms.smooth.moved,
+                  ms.smooth.boundary_moved, ms.smooth.min_dihedral_before, ms.smooth.max_dihedral_before,
+                  ms.smooth.min_dihedral_after, ms.smooth.max_dihedral_after);
     std::printf("  %-8s %8s    %zu vertices, %zu tetrahedra, %zu boundary triangles, %zu region%s\n",
                 "mesh", "", m.vertices.size(), m.cells.size(), m.boundary.size(), ms.regions,
                 ms.regions == 1 ? "" : "s");

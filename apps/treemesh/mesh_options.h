@@ -22,6 +22,7 @@ struct MeshOptions {
   int order = 1;              // 2: 6-node triangles / 10-node tets (midpoints on straight edges)
   bool convex_hull = false, quiet = false, no_check = false;
   bool points_as_vertices = false;  // 3D point sets
+  bool smooth = false;              // 3D: the optional smoothing pass
   std::string cavity_tetgen = "pq1.414";  // 3D point sets: TetGen switches of the cavity
 };
 

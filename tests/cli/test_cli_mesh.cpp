@@ -942,6 +942,15 @@ TEST_F(CliMesh, point_set_3d_inside_a_surface_and_bad_options) {
   r = run("mesh " + nan + " -o " + path("x.vtu"));
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("nan.xyz:2"), std::string::npos) << r.err;
+  r = run("mesh " + in + " --smooth --points-as-vertices --stats " + path("s.json") + " -o " + path("s.vtu"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("smooth"), std::string::npos) << r.out;
+  const FlatJson sj = json("s.json");
+  EXPECT_GE(sj.num("smoothing.min_dihedral_after"), sj.num("smoothing.min_dihedral_before"));
+  EXPECT_TRUE(sj.flag("within_proven_range"));
+  r = run("mesh " + write("sq.poly", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n") +
+          " --smooth -o " + path("x.vtu"));
+  EXPECT_EQ(r.code, 2) << r.err;  // --smooth is 3D only
   r = run("mesh " + in + " --cavity-tetgen 'pq;x' --points-as-vertices -o " + path("x.vtu"));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_FALSE(fs::exists(path("x.vtu")));

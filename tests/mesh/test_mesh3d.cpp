@@ -118,6 +118,28 @@ TEST(Mesh3d, icosphere_volume_tags_and_grading) {
   EXPECT_LT(double(r.st.leaves), 0.5 * std::pow(2.0, 3 * r.st.depth));
 }
 
+TEST(Mesh3d, the_smoothing_option_raises_the_minimum_and_keeps_the_rest) {
+  const TriangleSurface s = icosphere(1.0, {0, 0, 0}, 3);
+  Mesh3dParams p;
+  p.min_size = 0.1;
+  const Checked plain = mesh_and_check(s, p);
+  p.smooth = true;
+  const Checked smooth = mesh_and_check(s, p);  // conforming, positive, in the proven range
+  EXPECT_EQ(smooth.m.cells, plain.m.cells);
+  EXPECT_EQ(smooth.m.boundary, plain.m.boundary);
+  EXPECT_GT(smooth.min_dihedral, plain.min_dihedral + 5);
+  EXPECT_LE(smooth.max_dihedral, plain.max_dihedral + 1e-9);
+  EXPECT_DOUBLE_EQ(smooth.st.smooth.min_dihedral_before, plain.min_dihedral);
+  EXPECT_GT(smooth.st.smooth.boundary_moved, 0u);
+  // Boundary vertices stay on the sphere's polyhedron: within its chord gap of radius 1.
+  for (const auto& f : smooth.m.boundary)
+    for (auto v : f) {
+      const auto& q = smooth.m.vertices[v];
+      const double r = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+      EXPECT_NEAR(r, 1.0, 0.01);
+    }
+}
+
 TEST(Mesh3d, orientation_does_not_matter) {
   const TriangleSurface s = icosphere(1.0, {0, 0, 0}, 2);
   Mesh3dParams p;

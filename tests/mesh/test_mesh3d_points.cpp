@@ -201,6 +201,35 @@ TEST(PointVertices, every_point_becomes_a_vertex_and_the_rest_is_kept) {
     for (auto v : r.after.cells[c]) ASSERT_FALSE(given.count(r.after.vertices[v])) << c;
 }
 
+TEST(PointVertices, smoothing_moves_only_the_cavity_steiner_vertices) {
+  const auto pts = testing::uniform_points<3>(60, 21, 0.0, 1.0);
+  const TriangleSurface box = enlarged_box_surface(pts, 0.1);
+  PointMesh3dParams p;
+  p.points_as_vertices = true;
+  double e = 0;
+  for (int a = 0; a < 3; ++a) e = std::max(e, box.vertices[7][a] - box.vertices[0][a]);
+  p.mesh.min_size = 2 * e / kDefaultCellsAcross;
+  PointMesh3dStats plain_st, st;
+  const TetMesh plain = mesh_points(pts, &box, p, &plain_st);
+  p.mesh.smooth = true;
+  const TetMesh m = mesh_points(pts, &box, p, &st);
+  expect_valid(m);
+  ASSERT_EQ(m.cells, plain.cells);
+  const std::size_t n_template = m.cells.size() - st.vertices.strip_tets;
+  std::vector<char> template_vertex(m.vertices.size(), 0);
+  for (std::size_t c = 0; c < n_template; ++c)
+    for (auto v : m.cells[c]) template_vertex[v] = 1;
+  const std::set<Vec<3>> given(pts.begin(), pts.end());
+  std::size_t moved = 0;
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    if (template_vertex[v] || given.count(plain.vertices[v])) EXPECT_EQ(m.vertices[v], plain.vertices[v]) << v;
+    moved += m.vertices[v] != plain.vertices[v];
+  }
+  EXPECT_GT(moved, 0u);
+  EXPECT_GE(st.mesh.smooth.min_dihedral_after, st.mesh.smooth.min_dihedral_before);
+  EXPECT_LE(st.mesh.smooth.max_dihedral_after, st.mesh.smooth.max_dihedral_before);
+}
+
 TEST(PointVertices, separate_clusters_give_separate_cavities_and_boundary_points_are_skipped) {
   std::vector<Vec<3>> pts{{0.1, 0.1, 0.1}, {0.12, 0.11, 0.1}, {0.9, 0.9, 0.9}, {0.88, 0.9, 0.91},
                           {0.0, 0.5, 0.5}, {1.0, 1.0, 0.0}};

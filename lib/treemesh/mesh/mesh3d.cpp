@@ -51,7 +51,7 @@ TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb,
   rp.progress = params.progress;
   auto t = refine_band(index, rp, &st.point_splits);
   if (params.progress) params.progress({"balance", 0, 0});
-  tree::balance(t, {.kind = tree::BalanceKind::face_edge});
+  tree::balance(t, {.kind = tree::BalanceKind::face_edge, .progress = params.progress});
   st.leaves = t.leaf_count();
   st.depth = t.depth();
   st.finest_side = hf;
@@ -136,6 +136,11 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
   tag_boundary(m, s, index);
   st.regions = label_tet_regions(m);
   st.tags_s = seconds_since(t3);
+  if (params.smooth) {
+    TetSmoothParams sp = params.smoothing;
+    if (!sp.progress) sp.progress = params.progress;
+    smooth_tets(m, &s, &index, sp, &st.smooth);
+  }
   if (stats_out) *stats_out = st;
   return m;
 }

@@ -23,6 +23,7 @@
 #include "treemesh/mesh/manifold_repair.h"
 #include "treemesh/mesh/simplex_mesh.h"
 #include "treemesh/mesh/surface.h"
+#include "treemesh/mesh/tet_smoothing.h"
 #include "treemesh/stuffing/stuffing.h"
 
 namespace treemesh::mesh {
@@ -53,6 +54,10 @@ struct Mesh3dParams {
   /// min_size), remove the tets of the smaller fans at each bad edge (manifold_repair.h).
   /// false: an InputError instead.
   bool repair_non_manifold = true;
+  /// Run the optional smoothing pass (tet_smoothing.h) at the end: the minimum dihedral only
+  /// rises, the maximum never rises, boundary vertices stay on the surface. Default off.
+  bool smooth = false;
+  TetSmoothParams smoothing;  ///< its progress defaults to `progress`
   ProgressFn progress;
 };
 
@@ -66,6 +71,7 @@ struct Mesh3dStats {
   ManifoldRepairStats repair;          ///< tets removed to make the boundary manifold
   std::size_t regions = 0;             ///< face-connected components (region ids 0..regions-1)
   stuffing::StuffingStats stuffing;
+  TetSmoothStats smooth;               ///< smooth only
   double refine_s = 0, lattice_s = 0, stuffing_s = 0, repair_s = 0, tags_s = 0;
 };
 

@@ -60,14 +60,35 @@ TetMesh mesh_points(const std::vector<Vec<3>>& points, const TriangleSurface* do
                     const PointMesh3dParams& params, PointMesh3dStats* stats_out) {
   PointMesh3dStats st;
   const TriangleSurface box = domain ? TriangleSurface{} : enlarged_box_surface(points, params.margin);
+  const TriangleSurface& surface = domain ? *domain : box;
   Mesh3dParams mp = params.mesh;
   mp.refine_points = points;
-  TetMesh m = mesh_surface(domain ? *domain : box, mp, &st.mesh);
+  mp.smooth = false;  // after the points are in (below), so that the cavity is smoothed too
+  TetMesh m = mesh_surface(surface, mp, &st.mesh);
+  TetSmoothParams sp = params.mesh.smoothing;
   if (params.points_as_vertices) {
     if (mp.progress) mp.progress({"points", 0, points.size()});
     const auto t0 = std::chrono::steady_clock::now();
     insert_points_as_vertices(m, points, params.vertices, &st.vertices);
     st.vertices_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Smoothing moves only the cavity's own vertices: the inserted points stay where they are,
+    // and so does every vertex of a template tet (TetGen's tets come last), which keeps the
+    // template tets' proven range.
+    if (params.mesh.smooth) {
+      std::vector<Vec<3>> sorted_points = points;
+      std::sort(sorted_points.begin(), sorted_points.end());
+      std::vector<char> fix(m.vertices.size(), 0);
+      const std::size_t n_template = m.cells.size() - st.vertices.strip_tets;
+      for (std::size_t c = 0; c < n_template; ++c)
+        for (auto v : m.cells[c]) fix[v] = 1;
+      for (std::uint32_t v = 0; v < m.vertices.size(); ++v)
+        if (fix[v] || std::binary_search(sorted_points.begin(), sorted_points.end(), m.vertices[v]))
+          sp.fixed.push_back(v);
+    }
+  }
+  if (params.mesh.smooth) {
+    if (!sp.progress) sp.progress = mp.progress;
+    smooth_tets(m, &surface, nullptr, sp, &st.mesh.smooth);
   }
   if (stats_out) *stats_out = st;
   return m;

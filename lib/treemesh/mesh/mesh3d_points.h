@@ -7,6 +7,7 @@
 /// (point_vertices.h: TetGen meshes a cavity around the points).
 ///
 ///   points -> domain (enlarged box | surface) -> mesh_surface(refine_points) -> [insert points]
+///   -> [smooth (mesh.smooth): with points_as_vertices only the cavity's Steiner vertices move]
 
 #include <vector>
 
