@@ -23,6 +23,10 @@ results. Skips (exit 0, with a message) when the corpus is absent.
                  point inserted (none skipped but repeats), the template tets in the proven
                  range, and check_mesh.py (angles: only > 0 and < 180, TetGen's cavity tets
                  have no bound; their range is printed).
+          smooth3d bunny, fandisk, knot2 and anchor with --smooth: exit 0, is_conforming, the
+                 minimum dihedral not lower and the maximum not higher than before the pass,
+                 the proven range, check_mesh.py with the proven range, the Hausdorff distance
+                 from the mesh to the input within a cell.
 """
 import argparse
 import json
@@ -238,8 +242,52 @@ def stage_points3d(cli, corpus, out):
     return 2 * len(files), failures
 
 
+SMOOTH3D = ("bunny.off", "fandisk.off", "knot2.off", "anchor.off")
+
+
+def stage_smooth3d(cli, corpus, out):
+    checker = corpus.parent / "tools" / "check_mesh.py"
+    failures = 0
+    for name in SMOOTH3D:
+        f = corpus / "surfaces" / name
+        vtu, stats = out / (f.stem + ".smooth.vtu"), out / (f.stem + ".smooth.json")
+        p, secs = run([str(cli), "mesh", str(f), "-o", str(vtu), "--stats", str(stats), "--quiet", "--smooth"],
+                      timeout=300)
+        s = json.loads(stats.read_text()) if stats.exists() else {}
+        sm, fid = s.get("smoothing", {}), s.get("fidelity", {})
+        why = []
+        if p.returncode != 0:
+            why.append(f"exit {p.returncode}: {p.stderr.strip()[-200:]}")
+        if s.get("is_conforming") is not True:
+            why.append("is_conforming")
+        if s.get("within_proven_range") is not True:
+            why.append("outside the proven range")
+        if not sm.get("min_dihedral_after", -1) >= sm.get("min_dihedral_before", 0):
+            why.append("the minimum dropped")
+        if not sm.get("max_dihedral_after", 1e9) <= sm.get("max_dihedral_before", 0):
+            why.append("the maximum rose")
+        if not fid.get("mesh_to_input", 1e300) <= s.get("finest_side", 0):
+            why.append("mesh boundary farther than a cell from the input")
+        if vtu.exists():
+            chk = subprocess.run([sys.executable, str(checker), str(vtu), "--json", "--min-angle", "9.3171",
+                                  "--max-angle", "161.6432"], capture_output=True, text=True, timeout=900)
+            if chk.returncode != 0:
+                why.append("check_mesh.py failed: " + chk.stdout[-300:].replace("\n", " "))
+        else:
+            why.append("no output")
+        ok = not why
+        print(f"  {'ok  ' if ok else 'FAIL'} surfaces/{name} --smooth: {s.get('tetrahedra', '?')} tets, dihedral"
+              f" [{sm.get('min_dihedral_before', 0):.2f}, {sm.get('max_dihedral_before', 0):.2f}] ->"
+              f" [{sm.get('min_dihedral_after', 0):.2f}, {sm.get('max_dihedral_after', 0):.2f}],"
+              f" {sm.get('moved', 0)} vertices moved ({sm.get('boundary_moved', 0)} on the surface),"
+              f" mesh->input {fid.get('mesh_to_input', 0) / max(s.get('finest_side', 1), 1e-300):.2f} cells,"
+              f" {secs:.1f} s" + ("" if ok else "  <- " + "; ".join(why)))
+        failures += 0 if ok else 1
+    return len(SMOOTH3D), failures
+
+
 STAGES = {"tree": stage_tree, "mesh2d": stage_mesh2d, "mesh3d": stage_mesh3d,
-          "points3d": stage_points3d}
+          "points3d": stage_points3d, "smooth3d": stage_smooth3d}
 
 
 def main():
