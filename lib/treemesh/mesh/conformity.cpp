@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -144,13 +145,18 @@ bool in_open_span_box(const SimplexMesh<Dim>& m, const std::array<std::uint32_t,
 template <int Dim, std::size_t N, class F>
 void near_pairs(const SimplexMesh<Dim>& m, const std::vector<char>& used,
                 const std::vector<std::array<std::uint32_t, N>>& simplices, F&& f) {
+  // Half-open boxes [lo, hi) that meet exactly when p is strictly inside the simplex's box on
+  // every axis where the simplex has extent and equal to it elsewhere (the necessary condition
+  // of in_open_span_box): point [p, p+), simplex [lo+, hi) or [lo, lo+) on a flat axis, where
+  // x+ is the next double up. The many vertices on a box's boundary are never reported.
   using IBox = CGAL::Box_intersection_d::Box_with_info_d<double, Dim, std::uint32_t>;
+  auto next = [](double x) { return std::nextafter(x, INFINITY); };
   std::vector<IBox> points, boxes;
   for (std::uint32_t v = 0; v < m.vertices.size(); ++v) {
     if (!used[v]) continue;
-    double lo[Dim];
-    for (int a = 0; a < Dim; ++a) lo[a] = m.vertices[v][a];
-    points.emplace_back(lo, lo, v);
+    double lo[Dim], hi[Dim];
+    for (int a = 0; a < Dim; ++a) lo[a] = m.vertices[v][a], hi[a] = next(lo[a]);
+    points.emplace_back(lo, hi, v);
   }
   for (std::uint32_t k = 0; k < simplices.size(); ++k) {
     double lo[Dim], hi[Dim];
@@ -160,10 +166,17 @@ void near_pairs(const SimplexMesh<Dim>& m, const std::vector<char>& used,
         lo[a] = std::min(lo[a], m.vertices[simplices[k][i]][a]);
         hi[a] = std::max(hi[a], m.vertices[simplices[k][i]][a]);
       }
+    for (int a = 0; a < Dim; ++a) {
+      if (lo[a] == hi[a]) hi[a] = next(hi[a]);
+      else lo[a] = next(lo[a]);
+    }
     boxes.emplace_back(lo, hi, k);
   }
-  CGAL::box_intersection_d(points.begin(), points.end(), boxes.begin(), boxes.end(),
-                           [&](const IBox& p, const IBox& b) { f(p.info(), b.info()); });
+  // Cutoff 1000 (default 10): measured about 1.5x faster on graded stuffing meshes.
+  CGAL::box_intersection_d(
+      points.begin(), points.end(), boxes.begin(), boxes.end(),
+      [&](const IBox& p, const IBox& b) { f(p.info(), b.info()); }, std::ptrdiff_t{1000},
+      CGAL::Box_intersection_d::HALF_OPEN);
 }
 
 
@@ -313,21 +326,21 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
       for (std::size_t g = 0; g + 1 < group_start.size(); ++g)
         edges.push_back({facets[group_start[g]].key, facets[group_start[g]].cell});
     } else {
+      // Sorted unique edges as 64-bit keys; the cell named in a message (the smallest holding
+      // the edge) is looked up only when one is needed.
+      std::vector<std::uint64_t> keys;
+      keys.reserve(6 * nc);
       for (std::size_t c = 0; c < nc; ++c)
         for (int i = 0; i < 4; ++i)
           for (int j = i + 1; j < 4; ++j) {
-            std::array<std::uint32_t, 2> e{m.cells[c][i], m.cells[c][j]};
-            sort_with_parity(e);
-            edges.push_back({e, static_cast<std::uint32_t>(c)});
+            const std::uint32_t a = m.cells[c][i], b = m.cells[c][j];
+            keys.push_back(a < b ? std::uint64_t(a) << 32 | b : std::uint64_t(b) << 32 | a);
           }
-      std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) {
-        if (x.first[0] != y.first[0]) return x.first[0] < y.first[0];
-        if (x.first[1] != y.first[1]) return x.first[1] < y.first[1];
-        return x.second < y.second;
-      });
-      edges.erase(std::unique(edges.begin(), edges.end(),
-                              [](const auto& x, const auto& y) { return x.first == y.first; }),
-                  edges.end());
+      std::sort(keys.begin(), keys.end());
+      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+      edges.reserve(keys.size());
+      for (auto k : keys)
+        edges.push_back({{std::uint32_t(k >> 32), std::uint32_t(k)}, 0xffffffffu});
     }
     std::vector<std::array<std::uint32_t, 2>> edge_keys;
     edge_keys.reserve(edges.size());
@@ -341,10 +354,15 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
       if (!inside_edge<Dim>(m.vertices[e[0]], m.vertices[e[1]], m.vertices[v])) return;
       if (k < bad_edge || v < bad_vertex) bad_edge = k, bad_vertex = v;
     });
-    if (bad_edge != kNone)
-      return fail(d.vertex(bad_vertex) + " lies inside edge " + d.simplex(edges[bad_edge].first) +
-                  " of " + d.cell(edges[bad_edge].second, false) +
-                  " (a hanging node / T-junction)");
+    if (bad_edge != kNone) {
+      auto& [e, cell] = edges[bad_edge];
+      for (std::uint32_t c = 0; c < nc && cell == 0xffffffffu; ++c)
+        if (std::find(m.cells[c].begin(), m.cells[c].end(), e[0]) != m.cells[c].end() &&
+            std::find(m.cells[c].begin(), m.cells[c].end(), e[1]) != m.cells[c].end())
+          cell = c;
+      return fail(d.vertex(bad_vertex) + " lies inside edge " + d.simplex(e) + " of " +
+                  d.cell(cell, false) + " (a hanging node / T-junction)");
+    }
     if constexpr (Dim == 3) {
       std::vector<std::array<std::uint32_t, 3>> faces;
       std::vector<std::uint32_t> face_cell;
