@@ -146,6 +146,43 @@ std::vector<ObjectId> segment_query(const Tree& t, const Vec<Tree::kDim>& a,
   return out;
 }
 
+namespace detail {
+/// The best-first loop of first_hit and nearest: nodes by increasing key(node box) (a lower
+/// bound of exact() over the node's objects; +inf = not met), entries whose key exceeds the
+/// best so far skipped, exact(id) -> std::optional<double> the object's own value; ties go to
+/// the smaller id. Returns {kNoObject, +inf} when nothing qualifies.
+template <class Tree, class Key, class Exact>
+std::pair<ObjectId, double> best_first(const Tree& t, Key&& key, Exact&& exact, QueryStats& st) {
+  constexpr int D = Tree::kDim;
+  double best = std::numeric_limits<double>::infinity();
+  ObjectId best_id = kNoObject;
+  MinHeap& heap = MinHeap::local();
+  ++st.nodes_tested;
+  const double k_root = key(t.node_box(t.root()));
+  if (std::isfinite(k_root)) heap.push({k_root, t.root()});
+  while (!heap.empty()) {
+    const auto [kn, n] = heap.pop();
+    if (kn > best) break;
+    t.for_each_entry(n, [&](ObjectId id, const Box<D>& b) {
+      ++st.objects_tested;
+      const double ke = key(b);
+      if (!std::isfinite(ke) || ke > best) return;
+      if (const std::optional<double> v = exact(id); v && (*v < best || (*v == best && id < best_id))) {
+        best = *v;
+        best_id = id;
+      }
+    });
+    t.for_each_child(n, [&](NodeId c) {
+      ++st.nodes_tested;
+      const double kc = key(t.node_box(c));
+      if (std::isfinite(kc) && kc <= best) heap.push({kc, c});
+    });
+  }
+  st.objects_returned = best_id == kNoObject ? 0 : 1;
+  return {best_id, best};
+}
+}  // namespace detail
+
 /// The first object along a -> e that `hit(id) -> std::optional<double>` (the caller's exact
 /// test, returning the parameter t in [0, 1] of its first crossing) reports, and its t; nodes
 /// and entries whose box the segment enters after the best t so far are skipped, children are
@@ -156,35 +193,11 @@ std::optional<std::pair<ObjectId, double>> first_hit(const Tree& t, const Vec<Tr
                                                      QueryStats* stats = nullptr) {
   constexpr int D = Tree::kDim;
   QueryStats st;
-  double best = std::numeric_limits<double>::infinity();
-  ObjectId best_id = kNoObject;
-  // Best-first by entry parameter: a min-heap of (t_enter, node).
-  detail::MinHeap& heap = detail::MinHeap::local();
-  ++st.nodes_tested;
-  const double t_root = detail::segment_entry<D>(a, e, t.node_box(t.root()));
-  if (std::isfinite(t_root)) heap.push({t_root, t.root()});
-  while (!heap.empty()) {
-    const auto [tn, n] = heap.pop();
-    if (tn > best) break;
-    t.for_each_entry(n, [&](ObjectId id, const Box<D>& b) {
-      ++st.objects_tested;
-      const double te = detail::segment_entry<D>(a, e, b);
-      if (!std::isfinite(te) || te > best) return;
-      if (const std::optional<double> th = hit(id); th && (*th < best || (*th == best && id < best_id))) {
-        best = *th;
-        best_id = id;
-      }
-    });
-    t.for_each_child(n, [&](NodeId c) {
-      ++st.nodes_tested;
-      const double tc = detail::segment_entry<D>(a, e, t.node_box(c));
-      if (std::isfinite(tc) && tc <= best) heap.push({tc, c});
-    });
-  }
-  st.objects_returned = best_id == kNoObject ? 0 : 1;
+  const auto r = detail::best_first(
+      t, [&](const Box<D>& b) { return detail::segment_entry<D>(a, e, b); }, hit, st);
   if (stats) *stats = st;
-  if (best_id == kNoObject) return std::nullopt;
-  return std::make_pair(best_id, best);
+  if (r.first == kNoObject) return std::nullopt;
+  return r;
 }
 
 /// The object nearest to p: minimises dist2(id) (the caller's squared distance from p to the
@@ -195,32 +208,11 @@ std::pair<ObjectId, double> nearest(const Tree& t, const Vec<Tree::kDim>& p, Dis
                                     QueryStats* stats = nullptr) {
   constexpr int D = Tree::kDim;
   QueryStats st;
-  double best = std::numeric_limits<double>::infinity();
-  ObjectId best_id = kNoObject;
-  detail::MinHeap& heap = detail::MinHeap::local();
-  ++st.nodes_tested;
-  heap.push({t.node_box(t.root()).squared_distance(p), t.root()});
-  while (!heap.empty()) {
-    const auto [dn, n] = heap.pop();
-    if (dn > best) break;
-    t.for_each_entry(n, [&](ObjectId id, const Box<D>& b) {
-      ++st.objects_tested;
-      if (b.squared_distance(p) > best) return;
-      const double d = dist2(id);
-      if (d < best || (d == best && id < best_id)) {
-        best = d;
-        best_id = id;
-      }
-    });
-    t.for_each_child(n, [&](NodeId c) {
-      ++st.nodes_tested;
-      const double dc = t.node_box(c).squared_distance(p);
-      if (dc <= best) heap.push({dc, c});
-    });
-  }
-  st.objects_returned = best_id == kNoObject ? 0 : 1;
+  const auto r = detail::best_first(
+      t, [&](const Box<D>& b) { return b.squared_distance(p); },
+      [&](ObjectId id) { return std::optional<double>(dist2(id)); }, st);
   if (stats) *stats = st;
-  return {best_id, best};
+  return r;
 }
 
 /// nearest() under the bounding box distance.
