@@ -81,8 +81,9 @@ std::size_t warp_onto_points(mesh::TetMesh& m, const std::vector<Vec<3>>& points
 
 void add_range(std::string& j, const char* key, const Range& r) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, ", \"%s_tets\": %zu, \"%s_min_dihedral\": %.6g, \"%s_max_dihedral\": %.6g",
-                key, r.cells, key, r.cells ? r.min : 0.0, key, r.max);
+  std::snprintf(buf, sizeof buf,
+                ", \"%s_tets\": %zu, \"%s_min_dihedral\": %.6g, \"%s_max_dihedral\": %.6g", key,
+                r.cells, key, r.cells ? r.min : 0.0, key, r.max);
   j += buf;
 }
 
@@ -90,7 +91,8 @@ void add_range(std::string& j, const char* key, const Range& r) {
 
 int run_points3d_bench(bool /*quick*/, int /*repeats*/, const std::vector<std::string>& inputs) {
   if (inputs.empty())
-    throw std::invalid_argument("points3d needs point files, e.g. ../shared/corpus/points3d/oni.xyz");
+    throw std::invalid_argument(
+        "points3d needs point files, e.g. ../shared/corpus/points3d/oni.xyz");
   for (const auto& path : inputs) {
     const auto ps = treemesh::io::read_points(path);
     if (ps.dim != 3) throw std::invalid_argument(path + ": not a 3D point set");
@@ -144,7 +146,8 @@ int run_points3d_bench(bool /*quick*/, int /*repeats*/, const std::vector<std::s
     add_range(j, "peer", peer_r);
     const double ours_rate = double(cavity.cells.size()) / cavity_s;
     const double peer_rate = double(peer.cells.size()) / ts.seconds;
-    std::snprintf(buf, sizeof buf, ", \"ours_tets_per_s\": %.6g, \"peer_tets_per_s\": %.6g, \"ratio\": %.6g}",
+    std::snprintf(buf, sizeof buf,
+                  ", \"ours_tets_per_s\": %.6g, \"peer_tets_per_s\": %.6g, \"ratio\": %.6g}",
                   ours_rate, peer_rate, ours_rate / peer_rate);
     j += buf;
     std::printf("%s\n", j.c_str());

@@ -44,8 +44,14 @@ Row row(const std::string& name, const mesh::TetMesh& m, double seconds, double 
   std::vector<double> rr;
   rr.reserve(m.cells.size());
   for (const auto& q : mesh::cell_qualities(m)) rr.push_back(q.radius_ratio);
-  return {name, seconds, peak_bytes, m.vertices.size(), m.cells.size(), mesh::quality_report(m),
-          mesh::boundary_distance(m, s), mesh::histogram(rr, mesh::uniform_edges(0.1, 1.0))};
+  return {name,
+          seconds,
+          peak_bytes,
+          m.vertices.size(),
+          m.cells.size(),
+          mesh::quality_report(m),
+          mesh::boundary_distance(m, s),
+          mesh::histogram(rr, mesh::uniform_edges(0.1, 1.0))};
 }
 
 /// All six dihedral angles of every tet (the histogram PNG).
@@ -121,8 +127,8 @@ int run_compare(const CompareOptions& o) {
   if (o.json != "-") {
     std::printf("treemesh compare: %s (%zu triangles)\n", o.input.c_str(), s.triangles.size());
     std::printf("  %-36s %10s %10s %9s %10s %9s %9s %8s %10s %9s %8s\n", "mesher", "vertices",
-                "tets", "seconds", "tets/s", "min dih", "max dih", "min rr", "Hausdorff",
-                "peak MB", "B/tet");
+                "tets", "seconds", "tets/s", "min dih", "max dih", "min rr", "Hausdorff", "peak MB",
+                "B/tet");
     for (const auto& r : rows)
       std::printf("  %-36s %10zu %10zu %9.3f %10.0f %9.3f %9.3f %8.4f %10.3g %9.1f %8.0f\n",
                   r.name.c_str(), r.vertices, r.tets, r.seconds, r.tets / r.seconds, r.q.min_angle,
@@ -133,12 +139,14 @@ int run_compare(const CompareOptions& o) {
     std::printf("\n");
     for (const auto& r : rows) {
       std::printf("  %-36s", r.name.c_str());
-      for (auto c : r.radius_ratio.counts) std::printf(" %5.1f", 100.0 * double(c) / double(r.tets));
+      for (auto c : r.radius_ratio.counts)
+        std::printf(" %5.1f", 100.0 * double(c) / double(r.tets));
       std::printf("\n");
     }
-    std::printf("  speed ratio (our tets/s over TetGen's): %.2f (default switches), %.2f (matched count)\n",
-                (rows[0].tets / rows[0].seconds) / (rows[1].tets / rows[1].seconds),
-                (rows[0].tets / rows[0].seconds) / (rows[2].tets / rows[2].seconds));
+    std::printf(
+        "  speed ratio (our tets/s over TetGen's): %.2f (default switches), %.2f (matched count)\n",
+        (rows[0].tets / rows[0].seconds) / (rows[1].tets / rows[1].seconds),
+        (rows[0].tets / rows[0].seconds) / (rows[2].tets / rows[2].seconds));
     if (!o.out_dir.empty())
       std::printf("  wrote %s/{treemesh,tetgen,tetgen-matched}.vtu and dihedrals.png\n",
                   o.out_dir.c_str());
@@ -148,8 +156,11 @@ int run_compare(const CompareOptions& o) {
     j.add("command", "compare").add("input", o.input).add("triangles", s.triangles.size());
     for (const auto& r : rows) {
       Json e;
-      e.add("vertices", r.vertices).add("tets", r.tets).add("seconds", r.seconds)
-          .add("tets_per_s", r.tets / r.seconds).add("peak_bytes", r.peak_bytes)
+      e.add("vertices", r.vertices)
+          .add("tets", r.tets)
+          .add("seconds", r.seconds)
+          .add("tets_per_s", r.tets / r.seconds)
+          .add("peak_bytes", r.peak_bytes)
           .add("bytes_per_tet", r.peak_bytes / double(r.tets))
           .add("radius_ratio_histogram", r.radius_ratio.counts)
           .add("quality", quality_json(r.q))
@@ -173,9 +184,11 @@ std::function<int()> add_compare_command(CLI::App& app) {
   c->add_option("--tetgen", o->tetgen, "TetGen switches (without '-'; Q and z are added)")
       ->capture_default_str();
   c->add_option("--min-size", o->min_size, "treemesh: finest cell side (0: bounding box / 32)")
-      ->capture_default_str()->check(number_in(0.0, HUGE_VAL));
+      ->capture_default_str()
+      ->check(number_in(0.0, HUGE_VAL));
   c->add_option("--json", o->json, "write the table as JSON to this file ('-': stdout only)")
-      ->expected(0, 1)->default_str("-");
+      ->expected(0, 1)
+      ->default_str("-");
   return [o]() { return run_compare(*o); };
 }
 

@@ -17,8 +17,8 @@
 #include "treemesh/mesh/mesh3d.h"
 #include "treemesh/mesh/mesh3d_points.h"
 #include "treemesh/mesh/quality.h"
-#include "treemesh/mesh/surface_distance.h"
 #include "treemesh/mesh/surface_check.h"
+#include "treemesh/mesh/surface_distance.h"
 
 namespace treemesh::cli {
 
@@ -109,64 +109,101 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
 
   if (!o.stats.empty()) {
     Json sec;
-    sec.add("read", read_s).add("refine", ms.refine_s).add("lattice", ms.lattice_s)
-        .add("stuffing", ms.stuffing_s).add("repair", ms.repair_s).add("tags", ms.tags_s).add("mesh", mesh_s)
-        .add("check", check_s).add("quality", quality_s).add("fidelity", fidelity_s)
+    sec.add("read", read_s)
+        .add("refine", ms.refine_s)
+        .add("lattice", ms.lattice_s)
+        .add("stuffing", ms.stuffing_s)
+        .add("repair", ms.repair_s)
+        .add("tags", ms.tags_s)
+        .add("mesh", mesh_s)
+        .add("check", check_s)
+        .add("quality", quality_s)
+        .add("fidelity", fidelity_s)
         .add("write", write_s)
         .add("total", total_s);
     Json in;
     in.add("vertices", s.vertices.size()).add("triangles", s.triangles.size());
     if (points) in.add("points", points->points.size());
     Json stuff;
-    stuff.add("lattice_vertices", ss.lattice_vertices).add("lattice_tets", ss.lattice_tets)
-        .add("cut_points", ss.cut_points).add("warped", ss.warped)
-        .add("kept_whole", ss.kept_whole).add("stencil_tets", ss.stencil_tets)
+    stuff.add("lattice_vertices", ss.lattice_vertices)
+        .add("lattice_tets", ss.lattice_tets)
+        .add("cut_points", ss.cut_points)
+        .add("warped", ss.warped)
+        .add("kept_whole", ss.kept_whole)
+        .add("stencil_tets", ss.stencil_tets)
         .add("quadruple_zero_discarded", ss.quadruple_zero_discarded)
         .add("inverted_bcc", ss.inverted_bcc);
     Json j;
-    j.add("command", "mesh").add("input", o.input).add("dim", 3).add("input_surface", in)
-        .add("preset", pre.name).add("proven_min_dihedral", pre.min_dihedral)
-        .add("proven_max_dihedral", pre.max_dihedral).add("min_size", o.min_size)
-        .add("max_size", o.max_size).add("finest_side", ms.finest_side)
-        .add("leaves", ms.leaves).add("depth", ms.depth).add("refinements", ms.refinements)
+    j.add("command", "mesh")
+        .add("input", o.input)
+        .add("dim", 3)
+        .add("input_surface", in)
+        .add("preset", pre.name)
+        .add("proven_min_dihedral", pre.min_dihedral)
+        .add("proven_max_dihedral", pre.max_dihedral)
+        .add("min_size", o.min_size)
+        .add("max_size", o.max_size)
+        .add("finest_side", ms.finest_side)
+        .add("leaves", ms.leaves)
+        .add("depth", ms.depth)
+        .add("refinements", ms.refinements)
         .add("stuffing", stuff)
         .add("non_manifold_edges", ms.non_manifold_edges)
         .add("repair_removed_tets", ms.repair.removed_tets)
-        .add("repair_removed_volume", ms.repair.removed_volume).add("regions", ms.regions)
-        .add("vertices", m.vertices.size()).add("tetrahedra", m.cells.size())
-        .add("boundary_triangles", m.boundary.size()).add("checked", !o.no_check)
-        .add("is_conforming", conf.ok).add("within_proven_range", in_range)
-        .add("quality", quality_json(q)).add("fidelity", distance_json(fid, ms.finest_side))
+        .add("repair_removed_volume", ms.repair.removed_volume)
+        .add("regions", ms.regions)
+        .add("vertices", m.vertices.size())
+        .add("tetrahedra", m.cells.size())
+        .add("boundary_triangles", m.boundary.size())
+        .add("checked", !o.no_check)
+        .add("is_conforming", conf.ok)
+        .add("within_proven_range", in_range)
+        .add("quality", quality_json(q))
+        .add("fidelity", distance_json(fid, ms.finest_side))
         .add("order", o.order);
     if (o.smooth) {
       const auto& sm = ms.smooth;
       Json sj;
-      sj.add("min_dihedral_before", sm.min_dihedral_before).add("min_dihedral_after", sm.min_dihedral_after)
-          .add("max_dihedral_before", sm.max_dihedral_before).add("max_dihedral_after", sm.max_dihedral_after)
-          .add("moved", sm.moved).add("boundary_moved", sm.boundary_moved)
-          .add("fixed_vertices", sm.fixed_vertices).add("max_surface_distance", sm.max_surface_distance)
+      sj.add("min_dihedral_before", sm.min_dihedral_before)
+          .add("min_dihedral_after", sm.min_dihedral_after)
+          .add("max_dihedral_before", sm.max_dihedral_before)
+          .add("max_dihedral_after", sm.max_dihedral_after)
+          .add("moved", sm.moved)
+          .add("boundary_moved", sm.boundary_moved)
+          .add("fixed_vertices", sm.fixed_vertices)
+          .add("max_surface_distance", sm.max_surface_distance)
           .add("seconds", sm.seconds);
       j.add("smoothing", sj);
     }
     if (points) {
       Json pj;
       pj.add("domain", o.domain.empty() ? std::string("enlarged bounding box") : o.domain)
-          .add("margin", o.margin).add("points", points->points.size())
-          .add("point_splits", ms.point_splits).add("points_as_vertices", o.points_as_vertices);
+          .add("margin", o.margin)
+          .add("points", points->points.size())
+          .add("point_splits", ms.point_splits)
+          .add("points_as_vertices", o.points_as_vertices);
       if (o.points_as_vertices)
-        pj.add("duplicates", pv.duplicates).add("outside", pv.outside).add("inserted", pv.inserted)
-            .add("cavity_tets", pv.cavity_tets).add("cavity_components", pv.cavity_components)
+        pj.add("duplicates", pv.duplicates)
+            .add("outside", pv.outside)
+            .add("inserted", pv.inserted)
+            .add("cavity_tets", pv.cavity_tets)
+            .add("cavity_components", pv.cavity_components)
             .add("cavity_boundary_triangles", pv.cavity_boundary_triangles)
-            .add("cavity_mesh_tets", pv.strip_tets).add("steiner_points", pv.steiner_points)
-            .add("template_min_dihedral", tmpl.min_or_zero()).add("template_max_dihedral", tmpl.max)
-            .add("cavity_min_dihedral", cavity.min_or_zero()).add("cavity_max_dihedral", cavity.max)
+            .add("cavity_mesh_tets", pv.strip_tets)
+            .add("steiner_points", pv.steiner_points)
+            .add("template_min_dihedral", tmpl.min_or_zero())
+            .add("template_max_dihedral", tmpl.max)
+            .add("cavity_min_dihedral", cavity.min_or_zero())
+            .add("cavity_max_dihedral", cavity.max)
             .add("seconds", ps.vertices_s);
       j.add("point_set", pj);
     }
     if (o.order == 2) {
       Json cj;
-      cj.add("boundary_midpoints", curved.boundary_midpoints).add("moved", curved.moved)
-          .add("kept_straight", curved.kept_straight).add("max_shift", curved.max_shift)
+      cj.add("boundary_midpoints", curved.boundary_midpoints)
+          .add("moved", curved.moved)
+          .add("kept_straight", curved.kept_straight)
+          .add("max_shift", curved.max_shift)
           .add("min_relative_jacobian", curved.min_jacobian);
       j.add("curved_boundary", cj);
     }
@@ -182,7 +219,8 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
   if (!o.quiet) {
     if (points)
       std::printf("treemesh mesh: %s (3D, %zu points; domain: %s)\n", o.input.c_str(),
-                  points->points.size(), o.domain.empty() ? "the enlarged bounding box" : o.domain.c_str());
+                  points->points.size(),
+                  o.domain.empty() ? "the enlarged bounding box" : o.domain.c_str());
     else
       std::printf("treemesh mesh: %s (3D, %zu vertices, %zu triangles)\n", o.input.c_str(),
                   s.vertices.size(), s.triangles.size());
@@ -193,32 +231,40 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
     std::printf("  %-8s %8.3f s  %zu vertices, %zu tets (graded BCC)\n", "lattice", ms.lattice_s,
                 ss.lattice_vertices, ss.lattice_tets);
     std::printf("  %-8s %8.3f s  %zu cut points, %zu warped, %zu whole + %zu stencil tets (%s)\n",
-                "stuffing", ms.stuffing_s, ss.cut_points, ss.warped, ss.kept_whole,
-                ss.stencil_tets, pre.name);
+                "stuffing", ms.stuffing_s, ss.cut_points, ss.warped, ss.kept_whole, ss.stencil_tets,
+                pre.name);
     if (ms.non_manifold_edges > 0)
-      std::printf("  %-8s %8.3f s  %zu non-manifold boundary edges (parts thinner than a cell): "
-                  "removed %zu tets, volume %g; lower --min-size to keep them\n",
-                  "repair", ms.repair_s, ms.non_manifold_edges, ms.repair.removed_tets,
-                  ms.repair.removed_volume);
+      std::printf(
+          "  %-8s %8.3f s  %zu non-manifold boundary edges (parts thinner than a cell): "
+          "removed %zu tets, volume %g; lower --min-size to keep them\n",
+          "repair", ms.repair_s, ms.non_manifold_edges, ms.repair.removed_tets,
+          ms.repair.removed_volume);
     if (o.points_as_vertices)
-      std::printf("  %-8s %8.3f s  %zu inserted (%zu duplicates, %zu outside or on the boundary "
-                  "skipped); cavity %zu tets in %zu parts -> TetGen %zu tets, %zu Steiner points\n",
-                  "points", ps.vertices_s, pv.inserted, pv.duplicates, pv.outside, pv.cavity_tets,
-                  pv.cavity_components, pv.strip_tets, pv.steiner_points);
+      std::printf(
+          "  %-8s %8.3f s  %zu inserted (%zu duplicates, %zu outside or on the boundary "
+          "skipped); cavity %zu tets in %zu parts -> TetGen %zu tets, %zu Steiner points\n",
+          "points", ps.vertices_s, pv.inserted, pv.duplicates, pv.outside, pv.cavity_tets,
+          pv.cavity_components, pv.strip_tets, pv.steiner_points);
     if (o.smooth)
-      std::printf("  %-8s %8.3f s  %zu vertices moved (%zu on the surface): dihedral [%.2f, %.2f] -> "
-                  "[%.2f, %.2f] deg\n", "smooth", ms.smooth.seconds, ms.smooth.moved,
-                  ms.smooth.boundary_moved, ms.smooth.min_dihedral_before, ms.smooth.max_dihedral_before,
-                  ms.smooth.min_dihedral_after, ms.smooth.max_dihedral_after);
-    std::printf("  %-8s %8s    %zu vertices, %zu tetrahedra, %zu boundary triangles, %zu region%s\n",
-                "mesh", "", m.vertices.size(), m.cells.size(), m.boundary.size(), ms.regions,
-                ms.regions == 1 ? "" : "s");
+      std::printf(
+          "  %-8s %8.3f s  %zu vertices moved (%zu on the surface): dihedral [%.2f, %.2f] -> "
+          "[%.2f, %.2f] deg\n",
+          "smooth", ms.smooth.seconds, ms.smooth.moved, ms.smooth.boundary_moved,
+          ms.smooth.min_dihedral_before, ms.smooth.max_dihedral_before,
+          ms.smooth.min_dihedral_after, ms.smooth.max_dihedral_after);
+    std::printf(
+        "  %-8s %8s    %zu vertices, %zu tetrahedra, %zu boundary triangles, %zu region%s\n",
+        "mesh", "", m.vertices.size(), m.cells.size(), m.boundary.size(), ms.regions,
+        ms.regions == 1 ? "" : "s");
     if (!o.no_check)
-      std::printf("  %-8s %8.3f s  is_conforming %s\n", "checks", check_s, conf.ok ? "ok" : "FAILED");
+      std::printf("  %-8s %8.3f s  is_conforming %s\n", "checks", check_s,
+                  conf.ok ? "ok" : "FAILED");
     print_quality(q);
-    std::printf("  fidelity %7.3f s  Hausdorff distance %g (%.2f finest cells): mesh -> input %g, "
-                "input -> mesh %g (sampled)\n", fidelity_s, fid.hausdorff(),
-                fid.hausdorff() / ms.finest_side, fid.mesh_to_input, fid.input_to_mesh);
+    std::printf(
+        "  fidelity %7.3f s  Hausdorff distance %g (%.2f finest cells): mesh -> input %g, "
+        "input -> mesh %g (sampled)\n",
+        fidelity_s, fid.hausdorff(), fid.hausdorff() / ms.finest_side, fid.mesh_to_input,
+        fid.input_to_mesh);
     std::printf("  proven range of %s: [%.4f, %.4f] deg: %s%s\n", pre.name, pre.min_dihedral,
                 pre.max_dihedral, in_range ? "held" : "NOT HELD",
                 pv.strip_tets ? " by the template tets" : "");
@@ -226,10 +272,11 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
       std::printf("  cavity tets (TetGen, no bound): %zu, dihedral angles [%.2f, %.2f] deg\n",
                   pv.strip_tets, cavity.min_or_zero(), cavity.max);
     if (conf.ok && o.order == 2)
-      std::printf("  %-8s %8s    10-node tets; %zu of %zu boundary midpoints on the input surface "
-                  "(moved up to %g), %zu kept straight for validity; min relative Jacobian %.3f\n",
-                  "order 2", "", curved.moved, curved.boundary_midpoints, curved.max_shift,
-                  curved.kept_straight, curved.min_jacobian);
+      std::printf(
+          "  %-8s %8s    10-node tets; %zu of %zu boundary midpoints on the input surface "
+          "(moved up to %g), %zu kept straight for validity; min relative Jacobian %.3f\n",
+          "order 2", "", curved.moved, curved.boundary_midpoints, curved.max_shift,
+          curved.kept_straight, curved.min_jacobian);
     if (conf.ok) {
       std::printf("  %-8s %8.3f s ", "output", write_s);
       for (const auto& f : outs) std::printf(" %s", f.c_str());

@@ -100,12 +100,15 @@ TEST(Mesh3dPoints, enlarged_box_is_closed_snapped_and_contains_the_points) {
   EXPECT_EQ(std::set<int>(s.triangle_tag.begin(), s.triangle_tag.end()).size(), 6u);
   Box<3> b{s.vertices[0], s.vertices[0]};
   for (const auto& v : s.vertices)
-    for (int a = 0; a < 3; ++a) b.lo[a] = std::min(b.lo[a], v[a]), b.hi[a] = std::max(b.hi[a], v[a]);
+    for (int a = 0; a < 3; ++a)
+      b.lo[a] = std::min(b.lo[a], v[a]), b.hi[a] = std::max(b.hi[a], v[a]);
   Box<3> pb{pts[0], pts[0]};
   for (const auto& q : pts)
-    for (int a = 0; a < 3; ++a) pb.lo[a] = std::min(pb.lo[a], q[a]), pb.hi[a] = std::max(pb.hi[a], q[a]);
+    for (int a = 0; a < 3; ++a)
+      pb.lo[a] = std::min(pb.lo[a], q[a]), pb.hi[a] = std::max(pb.hi[a], q[a]);
   double e = 0, pe = 0;
-  for (int a = 0; a < 3; ++a) e = std::max(e, b.hi[a] - b.lo[a]), pe = std::max(pe, pb.hi[a] - pb.lo[a]);
+  for (int a = 0; a < 3; ++a)
+    e = std::max(e, b.hi[a] - b.lo[a]), pe = std::max(pe, pb.hi[a] - pb.lo[a]);
   const double h = finest_side_for(e / kDefaultCellsAcross);
   for (int a = 0; a < 3; ++a) {
     EXPECT_LE(b.lo[a], pb.lo[a] - 0.1 * pe);
@@ -174,7 +177,7 @@ Inserted insert(const std::vector<Vec<3>>& pts, const TriangleSurface& domain, d
 TEST(PointVertices, every_point_becomes_a_vertex_and_the_rest_is_kept) {
   auto pts = testing::uniform_points<3>(120, 5, 0.0, 1.0);
   const TriangleSurface box = enlarged_box_surface(pts, 0.1);
-  pts.push_back(pts[3]);        // a duplicate
+  pts.push_back(pts[3]);           // a duplicate
   pts.push_back({5.0, 0.5, 0.5});  // outside the box
   const Inserted r = insert(pts, box, 3);
   expect_valid(r.after);
@@ -222,7 +225,8 @@ TEST(PointVertices, smoothing_moves_only_the_cavity_steiner_vertices) {
   const std::set<Vec<3>> given(pts.begin(), pts.end());
   std::size_t moved = 0;
   for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-    if (template_vertex[v] || given.count(plain.vertices[v])) EXPECT_EQ(m.vertices[v], plain.vertices[v]) << v;
+    if (template_vertex[v] || given.count(plain.vertices[v]))
+      EXPECT_EQ(m.vertices[v], plain.vertices[v]) << v;
     moved += m.vertices[v] != plain.vertices[v];
   }
   EXPECT_GT(moved, 0u);
@@ -231,8 +235,8 @@ TEST(PointVertices, smoothing_moves_only_the_cavity_steiner_vertices) {
 }
 
 TEST(PointVertices, separate_clusters_give_separate_cavities_and_boundary_points_are_skipped) {
-  std::vector<Vec<3>> pts{{0.1, 0.1, 0.1}, {0.12, 0.11, 0.1}, {0.9, 0.9, 0.9}, {0.88, 0.9, 0.91},
-                          {0.0, 0.5, 0.5}, {1.0, 1.0, 0.0}};
+  std::vector<Vec<3>> pts{{0.1, 0.1, 0.1},   {0.12, 0.11, 0.1}, {0.9, 0.9, 0.9},
+                          {0.88, 0.9, 0.91}, {0.0, 0.5, 0.5},   {1.0, 1.0, 0.0}};
   TriangleSurface box = enlarged_box_surface(pts, 0.1);
   // A point exactly on the box's xmin side.
   pts.push_back({box.vertices[0][0], 0.5, 0.5});

@@ -21,7 +21,8 @@ struct CliResult {
 /// Runs `TREEMESH_CLI args`. stderr goes through `err_file` (removed afterwards; it must lie
 /// outside a directory whose contents a test counts), or into `out` when err_file is empty.
 inline CliResult run_cli(const std::string& args, const std::string& err_file = "") {
-  const std::string cmd = std::string(TREEMESH_CLI) + " " + args + " 2>" + (err_file.empty() ? "&1" : err_file);
+  const std::string cmd =
+      std::string(TREEMESH_CLI) + " " + args + " 2>" + (err_file.empty() ? "&1" : err_file);
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;

@@ -32,7 +32,8 @@ class Canvas {
   void blend(int x, int y, const Rgb& c, double a) {
     if (x < 0 || y < 0 || x >= w_ || y >= h_ || a <= 0) return;
     unsigned char* p = &px_[(std::size_t(y) * w_ + x) * 3];
-    for (int k = 0; k < 3; ++k) p[k] = static_cast<unsigned char>(std::lround(p[k] * (1 - a) + c[k] * a));
+    for (int k = 0; k < 3; ++k)
+      p[k] = static_cast<unsigned char>(std::lround(p[k] * (1 - a) + c[k] * a));
   }
   void box(int x0, int y0, int x1, int y1, const Rgb& c) {
     for (int y = std::min(y0, y1); y <= std::max(y0, y1); ++y)
@@ -42,8 +43,8 @@ class Canvas {
   void hline(int x0, int x1, int y, const Rgb& c, int t = 1) { box(x0, y, x1, y + t - 1, c); }
   void vline(int x, int y0, int y1, const Rgb& c, int t = 1) { box(x, y0, x + t - 1, y1, c); }
   /// Text with its anchor at (x, y): h_align/v_align 0 = left/bottom, 1 = centre, 2 = right/top.
-  void text(const std::string& s, int x, int y, int size, int h_align, int v_align, bool bold = false,
-            double angle = 0) {
+  void text(const std::string& s, int x, int y, int size, int h_align, int v_align,
+            bool bold = false, double angle = 0) {
     vtkNew<vtkTextProperty> tp;
     tp->SetFontFamilyToArial();
     tp->SetFontSize(size);
@@ -87,10 +88,14 @@ void write_histogram_png(const std::string& path, const HistogramPlot& p,
   if (p.width < 200 || p.height < 150) throw ParameterError("histogram: image below 200 x 150");
   const int bins = std::max(1, static_cast<int>(std::ceil((p.x_max - p.x_min) / p.bin - 1e-9)));
   Canvas c(p.width, p.height);
-  const int left = 80, right = p.width - 20, bottom = 60, top = p.height - (p.title.empty() ? 20 : 45);
+  const int left = 80, right = p.width - 20, bottom = 60,
+            top = p.height - (p.title.empty() ? 20 : 45);
   const Rgb black{0, 0, 0}, grid{225, 225, 225};
   const double y_lo = p.log_y ? -6.0 : 0.0, y_hi = p.log_y ? 0.0 : 1.0;
-  auto X = [&](double x) { return left + static_cast<int>(std::lround((x - p.x_min) / (p.x_max - p.x_min) * (right - left))); };
+  auto X = [&](double x) {
+    return left +
+           static_cast<int>(std::lround((x - p.x_min) / (p.x_max - p.x_min) * (right - left)));
+  };
   auto Y = [&](double f) {
     double v = p.log_y ? (f > 0 ? std::log10(f) : y_lo) : f;
     v = std::clamp(v, y_lo, y_hi);
@@ -150,7 +155,8 @@ void write_histogram_png(const std::string& path, const HistogramPlot& p,
   vtkNew<vtkImageData> img;
   img->SetDimensions(p.width, p.height, 1);
   img->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
-  std::copy(c.pixels().begin(), c.pixels().end(), static_cast<unsigned char*>(img->GetScalarPointer()));
+  std::copy(c.pixels().begin(), c.pixels().end(),
+            static_cast<unsigned char*>(img->GetScalarPointer()));
   OutputTransaction tx;
   const std::string tmp = tx.add(path);
   vtkNew<vtkPNGWriter> w;

@@ -31,6 +31,21 @@ inline std::optional<PlyType> ply_type(std::string_view s) {
   return std::nullopt;
 }
 
+/// The classic name of a type ("char" .. "double").
+inline const char* ply_type_name(PlyType t) {
+  switch (t) {
+    case PlyType::Int8: return "char";
+    case PlyType::UInt8: return "uchar";
+    case PlyType::Int16: return "short";
+    case PlyType::UInt16: return "ushort";
+    case PlyType::Int32: return "int";
+    case PlyType::UInt32: return "uint";
+    case PlyType::Float32: return "float";
+    case PlyType::Float64: return "double";
+  }
+  return "?";
+}
+
 /// Bytes of one value.
 inline std::size_t ply_size(PlyType t) {
   switch (t) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "treemesh/core/error.h"
+#include "treemesh/io/ply_header.h"
 #include "treemesh/io/ply_scalar.h"
 #include "treemesh/io/text_tokens.h"
 
@@ -33,15 +34,10 @@ using detail::parse_double;
 using detail::parse_int;
 using detail::split_ws;
 using detail::strip_comment;
+using detail::trim;
 
 // ---------------------------------------------------------------------------------------------
 // Small text helpers (the shared ones are in text_tokens.h)
-
-string_view trim(string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
-}
 
 std::string lower(string_view s) {
   std::string r(s);
@@ -144,8 +140,8 @@ PointSet read_csv(const Reader& r) {
       sep = line.find(';') != string_view::npos ? ';' : ',';
       split_sep(line, sep, f);
       if (f.size() < 2)
-        r.fail(cur.line(), "expected 2 or 3 fields separated by ',' or ';', found 1 (" +
-                               in_quotes(line) + ")");
+        r.fail(cur.line(),
+               "expected 2 or 3 fields separated by ',' or ';', found 1 (" + in_quotes(line) + ")");
       fields = f.size();
       first_line = cur.line();
       header = !std::all_of(f.begin(), f.end(),
@@ -156,8 +152,7 @@ PointSet read_csv(const Reader& r) {
           const std::string name = lower(unquote(f[i]));
           if (name.size() != 1 || name[0] < 'x' || name[0] > 'z') continue;
           auto& slot = found[name[0] - 'x'];
-          if (slot)
-            r.fail(cur.line(), "header names column " + in_quotes(name) + " twice");
+          if (slot) r.fail(cur.line(), "header names column " + in_quotes(name) + " twice");
           slot = i;
         }
         if (!found[0] || !found[1])
@@ -201,8 +196,10 @@ PointSet read_node(const Reader& r) {
     throw InputError(r.file + ": no points in the file (no .node header line)");
   const std::size_t header_line = cur.line();
   if (tok.size() < 2 || tok.size() > 4)
-    r.fail(header_line, "bad .node header: expected '<#points> <dim> <#attributes> <#markers>', "
-                        "found " + std::to_string(tok.size()) + " fields");
+    r.fail(header_line,
+           "bad .node header: expected '<#points> <dim> <#attributes> <#markers>', "
+           "found " +
+               std::to_string(tok.size()) + " fields");
   long long h[4] = {0, 0, 0, 0};
   static const char* const names[4] = {"#points", "dimension", "#attributes", "#markers"};
   for (std::size_t i = 0; i < tok.size(); ++i) {
@@ -250,8 +247,8 @@ PointSet read_node(const Reader& r) {
     for (int a = 0; a < ps.dim; ++a) c[a] = r.coordinate(tok[1 + a], cur.line(), 2 + a);
     for (std::size_t i = 1 + ps.dim; i < columns; ++i)
       if (!parse_double(tok[i]))
-        r.fail(cur.line(), "column " + std::to_string(i + 1) + ": " + in_quotes(tok[i]) +
-                               " is not a number");
+        r.fail(cur.line(),
+               "column " + std::to_string(i + 1) + ": " + in_quotes(tok[i]) + " is not a number");
     push_point(ps, c[0], c[1], c[2], cur.line());
   }
   if (ps.points.size() < count)
@@ -270,118 +267,42 @@ using detail::ply_size;
 using detail::ply_type;
 using detail::PlyType;
 
-struct PlyProperty {
-  std::string name;
-  PlyType type = PlyType::Float32;  // the item type for lists
-  bool list = false;
-  PlyType count_type = PlyType::UInt8;
-  int axis = -1;  // 0, 1, 2 for x, y, z of the vertex element
-};
+using detail::PlyElement;
+using detail::PlyFormat;
+using detail::PlyProperty;
+using detail::PlyRole;
 
-struct PlyElement {
-  std::string name;
-  std::size_t count = 0;
-  std::size_t line = 0;
-  std::vector<PlyProperty> props;
-};
-
-enum class PlyFormat { Ascii, BinaryLE, BinaryBE };
-
-struct PlyHeader {
-  PlyFormat format = PlyFormat::Ascii;
-  std::vector<PlyElement> elements;
-  std::size_t vertex = 0;        // index of the vertex element
-  std::size_t body_offset = 0;   // first byte after end_header's line
-  std::size_t body_line = 0;     // number of the end_header line
+/// The shared header (ply_header.h), then ours: one vertex element with scalar x and y (and
+/// optionally z) properties, which become its coordinates.
+struct PlyHeader : detail::PlyHeader {
+  std::size_t vertex = 0;  // index of the vertex element
 };
 
 PlyHeader read_ply_header(const Reader& r) {
   PlyHeader h;
-  LineCursor cur(r.text);
-  string_view line;
-  std::vector<string_view> tok;
-  const auto bad = [&](const std::string& what) { r.fail(cur.line(), "bad PLY header: " + what); };
-
-  if (!cur.next(line) || trim(line) != "ply") bad("the first line must be 'ply'");
-  bool have_format = false, ended = false;
+  static_cast<detail::PlyHeader&>(h) = detail::parse_ply_header(
+      r.text, [&](std::size_t line, const std::string& m) { r.fail(line, m); });
   std::optional<std::size_t> vertex;
-  while (!ended && cur.next(line)) {
-    split_ws(line, tok);
-    if (tok.empty()) continue;
-    const string_view key = tok[0];
-    if (key == "comment" || key == "obj_info") continue;
-    if (key == "format") {
-      if (tok.size() != 3)
-        bad("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
-      if (tok[1] == "ascii") h.format = PlyFormat::Ascii;
-      else if (tok[1] == "binary_little_endian") h.format = PlyFormat::BinaryLE;
-      else if (tok[1] == "binary_big_endian") h.format = PlyFormat::BinaryBE;
-      else bad("unknown format " + in_quotes(tok[1]));
-      have_format = true;
-    } else if (key == "element") {
-      if (tok.size() != 3) bad("expected 'element <name> <count>'");
-      const auto n = parse_int(tok[2]);
-      if (!n || *n < 0)
-        bad("element count " + in_quotes(tok[2]) + " is not a non-negative integer");
-      PlyElement e;
-      e.name = std::string(tok[1]);
-      e.count = static_cast<std::size_t>(*n);
-      e.line = cur.line();
-      if (e.name == "vertex") {
-        if (vertex) bad("a second vertex element");
-        vertex = h.elements.size();
-      }
-      h.elements.push_back(std::move(e));
-    } else if (key == "property") {
-      if (h.elements.empty()) bad("a property before any element");
-      PlyProperty p;
-      if (tok.size() >= 2 && tok[1] == "list") {
-        if (tok.size() != 5) bad("expected 'property list <count type> <item type> <name>'");
-        const auto ct = ply_type(tok[2]);
-        const auto it = ply_type(tok[3]);
-        if (!ct) bad("unknown property type " + in_quotes(tok[2]));
-        if (!it) bad("unknown property type " + in_quotes(tok[3]));
-        if (!ply_integral(*ct))
-          bad("list count type " + in_quotes(tok[2]) + " is not an integer type");
-        p.list = true;
-        p.count_type = *ct;
-        p.type = *it;
-        p.name = std::string(tok[4]);
-      } else {
-        if (tok.size() != 3) bad("expected 'property <type> <name>'");
-        const auto t = ply_type(tok[1]);
-        if (!t) bad("unknown property type " + in_quotes(tok[1]));
-        p.type = *t;
-        p.name = std::string(tok[2]);
-      }
-      PlyElement& e = h.elements.back();
-      if (vertex && *vertex + 1 == h.elements.size() && p.name.size() == 1 && p.name[0] >= 'x' &&
-          p.name[0] <= 'z') {
-        p.axis = p.name[0] - 'x';
-        for (const auto& q : e.props)
-          if (q.axis == p.axis)
-            bad("the vertex element has two " + in_quotes(p.name) + " properties");
-        if (p.list) bad("vertex property " + in_quotes(p.name) + " is a list, expected a scalar");
-      }
-      e.props.push_back(std::move(p));
-    } else if (key == "end_header") {
-      ended = true;
-    } else {
-      bad("unknown keyword " + in_quotes(key));
-    }
+  for (std::size_t k = 0; k < h.elements.size(); ++k) {
+    if (h.elements[k].name != "vertex") continue;
+    if (vertex) r.fail(h.elements[k].line, "bad PLY header: a second vertex element");
+    vertex = k;
   }
-  if (!ended) bad("no end_header line");
-  if (!have_format) bad("no format line");
-  if (!vertex) bad("no vertex element");
+  if (!vertex) r.fail(h.body_line, "bad PLY header: no vertex element");
   h.vertex = *vertex;
-  const PlyElement& v = h.elements[h.vertex];
+  PlyElement& v = h.elements[h.vertex];
   bool has[3] = {false, false, false};
-  for (const auto& p : v.props)
-    if (p.axis >= 0) has[p.axis] = true;
+  for (auto& p : v.props) {
+    if (p.name.size() != 1 || p.name[0] < 'x' || p.name[0] > 'z') continue;
+    if (p.list)
+      r.fail(p.line, "bad PLY header: vertex property " + in_quotes(p.name) +
+                         " is a list, expected a scalar");
+    p.role = PlyRole::Coord;
+    p.axis = p.name[0] - 'x';
+    has[p.axis] = true;
+  }
   if (!has[0] || !has[1])
     r.fail(v.line, "bad PLY header: the vertex element has no x and y properties");
-  h.body_offset = cur.pos();
-  h.body_line = cur.line();
   return h;
 }
 
@@ -417,8 +338,8 @@ PointSet read_ply_ascii(const Reader& r, const PlyHeader& h) {
   for (std::size_t i = 0; i < v.count; ++i) {
     do {
       if (!cur.next(line))
-        r.fail(cur.line(), "fewer points than the header announces: found " +
-                               of_count(i, v.count) + " vertices at the end of the file");
+        r.fail(cur.line(), "fewer points than the header announces: found " + of_count(i, v.count) +
+                               " vertices at the end of the file");
       split_ws(line, tok);
     } while (tok.empty());
     const std::string where = "vertex " + std::to_string(i) + ": ";
@@ -436,10 +357,11 @@ PointSet read_ply_ascii(const Reader& r, const PlyHeader& h) {
         t += 1 + static_cast<std::size_t>(*n);
         continue;
       }
-      if (p.axis >= 0) c[p.axis] = r.coordinate(tok[t], cur.line(), t + 1);
+      if (p.axis >= 0)
+        c[p.axis] = r.coordinate(tok[t], cur.line(), t + 1);
       else if (!parse_double(tok[t]))
-        r.fail(cur.line(), "column " + std::to_string(t + 1) + ": " + in_quotes(tok[t]) +
-                               " is not a number");
+        r.fail(cur.line(),
+               "column " + std::to_string(t + 1) + ": " + in_quotes(tok[t]) + " is not a number");
       ++t;
     }
     if (t != tok.size())
@@ -535,10 +457,14 @@ PointSet read_ply(const Reader& r) {
 PointSet read_points(const std::string& path) {
   const std::string ext = lower(std::filesystem::path(path).extension().string());
   PointSet (*parse)(const Reader&) = nullptr;
-  if (ext == ".xyz" || ext == ".txt") parse = &read_xyz;
-  else if (ext == ".csv") parse = &read_csv;
-  else if (ext == ".node") parse = &read_node;
-  else if (ext == ".ply") parse = &read_ply;
+  if (ext == ".xyz" || ext == ".txt")
+    parse = &read_xyz;
+  else if (ext == ".csv")
+    parse = &read_csv;
+  else if (ext == ".node")
+    parse = &read_node;
+  else if (ext == ".ply")
+    parse = &read_ply;
   else
     throw ParameterError("cannot read points from " + path + ": unknown extension " +
                          (ext.empty() ? std::string("(none)") : in_quotes(ext)) +

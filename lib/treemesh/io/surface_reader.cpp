@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "treemesh/core/error.h"
+#include "treemesh/io/ply_header.h"
 #include "treemesh/io/ply_scalar.h"
 #include "treemesh/io/text_tokens.h"
 #include "treemesh/mesh/surface_check.h"
@@ -56,6 +57,7 @@ using detail::parse_double;
 using detail::parse_int;
 using detail::split_ws;
 using detail::strip_comment;
+using detail::trim;
 
 constexpr std::size_t kMaxVertices = UINT32_MAX;  // vertex indices are std::uint32_t
 
@@ -66,12 +68,6 @@ std::string lower(string_view s) {
   std::string r(s);
   for (char& c : r) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return r;
-}
-
-string_view trim(string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
 }
 
 std::string fmt(double v) {
@@ -109,9 +105,9 @@ std::string numbering(std::size_t nv, long long base) {
 // What a parser produces: vertices and faces (polygons) before triangulation
 
 struct Faces {
-  std::vector<std::uint32_t> corners;      // all faces' vertex indices, concatenated
-  std::vector<std::size_t> begin{0};       // face f is corners[begin[f], begin[f + 1])
-  std::vector<int> tag;                    // per face, when the file has groups
+  std::vector<std::uint32_t> corners;  // all faces' vertex indices, concatenated
+  std::vector<std::size_t> begin{0};   // face f is corners[begin[f], begin[f + 1])
+  std::vector<int> tag;                // per face, when the file has groups
 
   std::size_t size() const { return begin.size() - 1; }
   void close() { begin.push_back(corners.size()); }
@@ -148,8 +144,7 @@ class Source {
   /// A count in a header: a non-negative integer.
   std::size_t count(string_view tok, std::size_t line, const std::string& what) const {
     const auto v = parse_int(tok);
-    if (!v || *v < 0)
-      fail(line, what + " " + in_quotes(tok) + " is not a non-negative integer");
+    if (!v || *v < 0) fail(line, what + " " + in_quotes(tok) + " is not a non-negative integer");
     return static_cast<std::size_t>(*v);
   }
 
@@ -306,8 +301,10 @@ Parsed read_off(const Source& src) {
   if (!parse_int(tok[0])) {
     bool four = false, ndim = false;
     if (!off_keyword(tok[0], four, ndim))
-      src.fail(cur.line(), "expected the OFF header keyword ('OFF', 'COFF', 'NOFF', ...) or "
-                           "the vertex and face counts, found " + in_quotes(tok[0]));
+      src.fail(cur.line(),
+               "expected the OFF header keyword ('OFF', 'COFF', 'NOFF', ...) or "
+               "the vertex and face counts, found " +
+                   in_quotes(tok[0]));
     if (tok.size() > 1 && lower(tok[1]) == "binary")
       src.fail(cur.line(), "binary OFF is not supported (only ascii OFF)");
     if (four || ndim)
@@ -316,8 +313,9 @@ Parsed read_off(const Source& src) {
     first = 1;
     if (tok.size() == 1) {  // the counts are on the next line
       if (!cur.next_fields(tok))
-        src.fail(cur.line(), "unexpected end of file: expected the counts "
-                             "'<#vertices> <#faces> <#edges>' after the OFF keyword");
+        src.fail(cur.line(),
+                 "unexpected end of file: expected the counts "
+                 "'<#vertices> <#faces> <#edges>' after the OFF keyword");
       first = 0;
     }
   }
@@ -330,8 +328,7 @@ Parsed read_off(const Source& src) {
   const std::size_t nf = src.count(tok[first + 1], header_line, "the number of faces");
   if (nfields == 3) src.count(tok[first + 2], header_line, "the number of edges");
   if (nv > kMaxVertices)
-    src.fail(header_line, "too many vertices (" + num(nv) + "; at most " + num(kMaxVertices) +
-                              ")");
+    src.fail(header_line, "too many vertices (" + num(nv) + "; at most " + num(kMaxVertices) + ")");
   const std::string announced = "the header at line " + num(header_line) + " announces " +
                                 plural(nv, "vertex", "vertices") + " and " +
                                 plural(nf, "face", "faces");
@@ -339,12 +336,11 @@ Parsed read_off(const Source& src) {
   out.vertices.reserve(src.guess(nv, 6));
   for (std::size_t i = 0; i < nv; ++i) {
     if (!cur.next_fields(tok))
-      src.fail(cur.line(), "unexpected end of file: expected vertex " + num(i) + " (" +
-                               announced + ", " + num(i) + " read)");
+      src.fail(cur.line(), "unexpected end of file: expected vertex " + num(i) + " (" + announced +
+                               ", " + num(i) + " read)");
     const std::string name = "vertex " + num(i);
     if (tok.size() < 3)
-      src.fail(cur.line(), name + ": expected at least 3 fields (x y z), found " +
-                               num(tok.size()));
+      src.fail(cur.line(), name + ": expected at least 3 fields (x y z), found " + num(tok.size()));
     Vec<3> x;
     for (int a = 0; a < 3; ++a)
       x[a] = src.coordinate(tok[a], cur.line(), name + ": " + kAxis[a] + " coordinate");
@@ -355,16 +351,16 @@ Parsed read_off(const Source& src) {
   out.faces.begin.reserve(src.guess(nf, 6) + 1);
   for (std::size_t f = 0; f < nf; ++f) {
     if (!cur.next_fields(tok))
-      src.fail(cur.line(), "unexpected end of file: expected face " + num(f) + " (" +
-                               announced + ", " + plural(f, "face", "faces") + " read)");
+      src.fail(cur.line(), "unexpected end of file: expected face " + num(f) + " (" + announced +
+                               ", " + plural(f, "face", "faces") + " read)");
     const std::string name = "face " + num(f);
     const auto n = parse_int(tok[0]);
     if (!n || *n < 0)
       src.fail(cur.line(), name + ": the number of corners " + in_quotes(tok[0]) +
                                " is not a non-negative integer");
     if (*n < 3)
-      src.fail(cur.line(), name + " has " + plural(static_cast<std::size_t>(*n), "corner",
-                                                   "corners") +
+      src.fail(cur.line(), name + " has " +
+                               plural(static_cast<std::size_t>(*n), "corner", "corners") +
                                "; a face needs at least 3");
     const auto corners = static_cast<std::size_t>(*n);
     if (tok.size() - 1 < corners)
@@ -374,8 +370,7 @@ Parsed read_off(const Source& src) {
     for (std::size_t k = 1; k <= corners; ++k) {  // anything after the indices is a colour
       const auto v = parse_int(tok[k]);
       if (!v)
-        src.fail(cur.line(), name + ": vertex index " + in_quotes(tok[k]) +
-                                 " is not an integer");
+        src.fail(cur.line(), name + ": vertex index " + in_quotes(tok[k]) + " is not an integer");
       if (*v < 0 || static_cast<unsigned long long>(*v) >= nv)
         src.fail(cur.line(), name + " references vertex " + std::string(tok[k]) +
                                  ", which does not exist (" + numbering(nv, 0) + ")");
@@ -490,15 +485,16 @@ Parsed read_obj(const Source& src) {
   }
   for (const auto& [line, v] : forward)
     if (v > static_cast<long long>(out.vertices.size()))
-      src.fail(line, "a face references vertex " + std::to_string(v) +
-                         ", which does not exist (" +
+      src.fail(line, "a face references vertex " + std::to_string(v) + ", which does not exist (" +
                          numbering(out.vertices.size(), 1) + ")");
   if (out.faces.size() == 0)
     throw InputError(src.file() + ": no triangles: the file has " +
                      plural(out.vertices.size(), "vertex", "vertices") + " and no faces");
   out.tagged = groups;
-  if (groups) out.tag_names = std::move(names);
-  else out.faces.tag.clear();
+  if (groups)
+    out.tag_names = std::move(names);
+  else
+    out.faces.tag.clear();
   return out;
 }
 
@@ -514,8 +510,7 @@ class Welder {
   std::uint32_t add(const Vec<3>& x, std::vector<Vec<3>>& vertices) {
     Key k;
     for (int a = 0; a < 3; ++a) k[a] = std::bit_cast<std::uint64_t>(x[a] == 0 ? 0.0 : x[a]);
-    const auto [it, inserted] =
-        index_.emplace(k, static_cast<std::uint32_t>(vertices.size()));
+    const auto [it, inserted] = index_.emplace(k, static_cast<std::uint32_t>(vertices.size()));
     if (inserted) vertices.push_back(x);
     return it->second;
   }
@@ -587,11 +582,16 @@ Parsed read_stl_ascii(const Source& src) {
   std::vector<int> facet_solid;
   const auto expected = [&]() -> std::string {
     switch (at) {
-      case At::Outside: return "'solid'";
-      case At::Solid: return "'facet normal' or 'endsolid'";
-      case At::Facet: return "'outer loop'";
-      case At::Loop: return corners < 3 ? "'vertex'" : "'endloop'";
-      case At::LoopDone: return "'endfacet'";
+      case At::Outside:
+        return "'solid'";
+      case At::Solid:
+        return "'facet normal' or 'endsolid'";
+      case At::Facet:
+        return "'outer loop'";
+      case At::Loop:
+        return corners < 3 ? "'vertex'" : "'endloop'";
+      case At::LoopDone:
+        return "'endfacet'";
     }
     return "";
   };
@@ -622,8 +622,9 @@ Parsed read_stl_ascii(const Source& src) {
       if (at != At::Loop) unexpected();
       const std::string name = "facet " + num(facet) + ", vertex " + num(corners + 1);
       if (corners == 3)
-        src.fail(line, "facet " + num(facet) + " has more than 3 vertices; STL facets are "
-                       "triangles");
+        src.fail(line, "facet " + num(facet) +
+                           " has more than 3 vertices; STL facets are "
+                           "triangles");
       if (tok.size() != 4)
         src.fail(line, name + ": expected 'vertex x y z', found " +
                            plural(tok.size(), "field", "fields"));
@@ -673,10 +674,9 @@ Parsed read_stl(const Source& src) {
   const bool solid = starts_with_solid(text);
   if (text.size() >= 84) {
     const auto* d = reinterpret_cast<const unsigned char*>(text.data());
-    const std::uint32_t n = static_cast<std::uint32_t>(d[80]) |
-                            static_cast<std::uint32_t>(d[81]) << 8 |
-                            static_cast<std::uint32_t>(d[82]) << 16 |
-                            static_cast<std::uint32_t>(d[83]) << 24;
+    const std::uint32_t n =
+        static_cast<std::uint32_t>(d[80]) | static_cast<std::uint32_t>(d[81]) << 8 |
+        static_cast<std::uint32_t>(d[82]) << 16 | static_cast<std::uint32_t>(d[83]) << 24;
     const std::size_t size = 84 + 50 * std::size_t{n};
     // A binary STL has exactly 84 + 50 n bytes; ASCII starts with "solid" (some binary
     // headers do too, hence the size test first). Bytes after the last facet are ignored.
@@ -701,153 +701,85 @@ using detail::ply_size;
 using detail::ply_type;
 using detail::PlyType;
 
-/// What a property is for us.
-enum class Role { Skip, Coord, Indices, Tag };
-
-struct PlyProperty {
-  std::string name;
-  PlyType type = PlyType::Float32;  // the item type for lists
-  bool list = false;
-  PlyType count_type = PlyType::UInt8;
-  Role role = Role::Skip;
-  int axis = -1;  // Coord: 0, 1, 2
-};
+using detail::PlyElement;
+using detail::PlyFormat;
+using detail::PlyProperty;
+using Role = detail::PlyRole;
 
 enum class PlyKind { Other, Vertex, Face, Strips };
 
-struct PlyElement {
-  std::string name;
-  PlyKind kind = PlyKind::Other;
-  std::size_t count = 0;
-  std::size_t line = 0;
-  std::vector<PlyProperty> props;
-};
+PlyKind kind_of(const PlyElement& e) {
+  if (e.name == "vertex") return PlyKind::Vertex;
+  if (e.name == "face") return PlyKind::Face;
+  if (e.name == "tristrips") return PlyKind::Strips;
+  return PlyKind::Other;
+}
 
-enum class PlyFormat { Ascii, BinaryLE, BinaryBE };
-
-struct PlyHeader {
-  PlyFormat format = PlyFormat::Ascii;
-  std::vector<PlyElement> elements;
-  std::size_t body_offset = 0;  // the first byte after the end_header line
-  std::size_t body_line = 0;    // the end_header line
-  bool tagged = false;          // the face element has a tag property
+/// The shared header (ply_header.h), then ours: one vertex element with scalar x, y, z; one
+/// face and/or tristrips element each with an integer 'vertex_indices' (or 'vertex_index')
+/// list; a face property 'tag', 'region' or 'label' (scalar) becomes the boundary tag.
+struct PlyHeader : detail::PlyHeader {
+  bool tagged = false;  // the face element has a tag property
 };
 
 PlyHeader read_ply_header(const Source& src) {
   PlyHeader h;
-  LineCursor cur(src.text());
-  string_view line;
-  std::vector<string_view> tok;
-  const auto bad = [&](const std::string& what) {
-    src.fail(cur.line(), "bad PLY header: " + what);
-  };
-  if (!cur.next(line) || trim(line) != "ply") bad("the first line must be 'ply'");
-  bool have_format = false, ended = false;
-  while (!ended && cur.next(line)) {
-    split_ws(line, tok);
-    if (tok.empty()) continue;
-    const string_view key = tok[0];
-    if (key == "comment" || key == "obj_info") continue;
-    if (key == "format") {
-      if (tok.size() != 3)
-        bad("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
-      if (tok[1] == "ascii") h.format = PlyFormat::Ascii;
-      else if (tok[1] == "binary_little_endian") h.format = PlyFormat::BinaryLE;
-      else if (tok[1] == "binary_big_endian") h.format = PlyFormat::BinaryBE;
-      else bad("unknown format " + in_quotes(tok[1]));
-      if (tok[2] != "1.0") bad("unsupported PLY version " + in_quotes(tok[2]) + " (expected 1.0)");
-      have_format = true;
-    } else if (key == "element") {
-      if (tok.size() != 3) bad("expected 'element <name> <count>'");
-      PlyElement e;
-      e.name = std::string(tok[1]);
-      e.count = src.count(tok[2], cur.line(), "bad PLY header: element count");
-      e.line = cur.line();
-      if (e.name == "vertex") e.kind = PlyKind::Vertex;
-      else if (e.name == "face") e.kind = PlyKind::Face;
-      else if (e.name == "tristrips") e.kind = PlyKind::Strips;
-      for (const auto& o : h.elements)
-        if (e.kind != PlyKind::Other && o.name == e.name) bad("a second " + e.name + " element");
-      h.elements.push_back(std::move(e));
-    } else if (key == "property") {
-      if (h.elements.empty()) bad("a property before any element");
-      PlyProperty p;
-      if (tok.size() >= 2 && tok[1] == "list") {
-        if (tok.size() != 5) bad("expected 'property list <count type> <item type> <name>'");
-        const auto ct = ply_type(tok[2]);
-        const auto it = ply_type(tok[3]);
-        if (!ct) bad("unknown property type " + in_quotes(tok[2]));
-        if (!it) bad("unknown property type " + in_quotes(tok[3]));
-        if (!ply_integral(*ct))
-          bad("list count type " + in_quotes(tok[2]) + " is not an integer type");
-        p.list = true;
-        p.count_type = *ct;
-        p.type = *it;
-        p.name = std::string(tok[4]);
-      } else {
-        if (tok.size() != 3) bad("expected 'property <type> <name>'");
-        const auto t = ply_type(tok[1]);
-        if (!t) bad("unknown property type " + in_quotes(tok[1]));
-        p.type = *t;
-        p.name = std::string(tok[2]);
-      }
-      PlyElement& e = h.elements.back();
-      for (const auto& q : e.props)
-        if (q.name == p.name) bad("element " + in_quotes(e.name) + " has two properties " +
-                                  in_quotes(p.name));
-      const auto has_role = [&](Role r) {
-        return std::any_of(e.props.begin(), e.props.end(),
-                           [&](const PlyProperty& q) { return q.role == r; });
-      };
-      if (e.kind == PlyKind::Vertex && (p.name == "x" || p.name == "y" || p.name == "z")) {
-        if (p.list) bad("vertex property " + in_quotes(p.name) + " is a list, expected a scalar");
+  static_cast<detail::PlyHeader&>(h) = detail::parse_ply_header(
+      src.text(), [&](std::size_t line, const std::string& m) { src.fail(line, m); });
+  bool have_vertex = false, have_faces = false;
+  for (std::size_t k = 0; k < h.elements.size(); ++k) {
+    PlyElement& e = h.elements[k];
+    const PlyKind kind = kind_of(e);
+    if (kind == PlyKind::Other) continue;
+    for (std::size_t o = 0; o < k; ++o)
+      if (h.elements[o].name == e.name)
+        src.fail(e.line, "bad PLY header: a second " + e.name + " element");
+    const auto has_role = [&](Role r) {
+      return std::any_of(e.props.begin(), e.props.end(),
+                         [&](const PlyProperty& q) { return q.role == r; });
+    };
+    for (auto& p : e.props) {
+      if (kind == PlyKind::Vertex && (p.name == "x" || p.name == "y" || p.name == "z")) {
+        if (p.list)
+          src.fail(p.line, "bad PLY header: vertex property " + in_quotes(p.name) +
+                               " is a list, expected a scalar");
         p.role = Role::Coord;
         p.axis = p.name[0] - 'x';
-      } else if ((e.kind == PlyKind::Face || e.kind == PlyKind::Strips) &&
+      } else if (kind != PlyKind::Vertex &&
                  (p.name == "vertex_indices" || p.name == "vertex_index") &&
                  !has_role(Role::Indices)) {
-        if (!p.list) bad(e.name + " property " + in_quotes(p.name) + " is not a list");
+        if (!p.list)
+          src.fail(p.line, "bad PLY header: " + e.name + " property " + in_quotes(p.name) +
+                               " is not a list");
         if (!ply_integral(p.type))
-          bad(e.name + " property " + in_quotes(p.name) + " has the non-integer item type " +
-              in_quotes(tok[3]));
+          src.fail(p.line, "bad PLY header: " + e.name + " property " + in_quotes(p.name) +
+                               " has the non-integer item type " +
+                               in_quotes(detail::ply_type_name(p.type)));
         p.role = Role::Indices;
-      } else if (e.kind == PlyKind::Face &&
+      } else if (kind == PlyKind::Face &&
                  (p.name == "tag" || p.name == "region" || p.name == "label") &&
                  !has_role(Role::Tag) && !p.list) {
         p.role = Role::Tag;
         h.tagged = true;
       }
-      e.props.push_back(std::move(p));
-    } else if (key == "end_header") {
-      ended = true;
-    } else {
-      bad("unknown keyword " + in_quotes(key));
     }
-  }
-  if (!ended) bad("no end_header line");
-  if (!have_format) src.fail(cur.line(), "bad PLY header: no format line");
-  bool have_vertex = false, have_faces = false;
-  for (const auto& e : h.elements) {
-    if (e.kind == PlyKind::Vertex) {
+    if (kind == PlyKind::Vertex) {
       have_vertex = true;
       bool axis[3] = {false, false, false};
       for (const auto& p : e.props)
         if (p.role == Role::Coord) axis[p.axis] = true;
       if (!axis[0] || !axis[1] || !axis[2])
         src.fail(e.line, "bad PLY header: the vertex element lacks an x, y or z property");
-    } else if (e.kind != PlyKind::Other) {
+    } else {
       have_faces = true;
-      if (std::none_of(e.props.begin(), e.props.end(),
-                       [](const PlyProperty& p) { return p.role == Role::Indices; }))
+      if (!has_role(Role::Indices))
         src.fail(e.line, "bad PLY header: the " + e.name +
                              " element has no 'vertex_indices' list property");
     }
   }
-  if (!have_vertex) src.fail(cur.line(), "bad PLY header: no vertex element");
+  if (!have_vertex) src.fail(h.body_line, "bad PLY header: no vertex element");
   if (!have_faces)
-    src.fail(cur.line(), "bad PLY header: no face (or tristrips) element: not a surface");
-  h.body_offset = cur.pos();
-  h.body_line = cur.line();
+    src.fail(h.body_line, "bad PLY header: no face (or tristrips) element: not a surface");
   return h;
 }
 
@@ -859,11 +791,15 @@ struct PlyInstance {
 };
 
 std::string instance_name(const PlyElement& e, std::size_t i) {
-  switch (e.kind) {
-    case PlyKind::Vertex: return "vertex " + num(i);
-    case PlyKind::Face: return "face " + num(i);
-    case PlyKind::Strips: return "tristrips " + num(i);
-    case PlyKind::Other: break;
+  switch (kind_of(e)) {
+    case PlyKind::Vertex:
+      return "vertex " + num(i);
+    case PlyKind::Face:
+      return "face " + num(i);
+    case PlyKind::Strips:
+      return "tristrips " + num(i);
+    case PlyKind::Other:
+      break;
   }
   return "element " + in_quotes(e.name) + " " + num(i);
 }
@@ -873,14 +809,15 @@ class PlyBuilder {
  public:
   PlyBuilder(const Source& src, const PlyHeader& h) : src_(src), h_(h) {
     for (const auto& e : h.elements)
-      if (e.kind == PlyKind::Vertex) out_.vertices.reserve(src.guess(e.count, 12));
+      if (kind_of(e) == PlyKind::Vertex) out_.vertices.reserve(src.guess(e.count, 12));
     out_.tagged = h.tagged;
   }
 
   /// Instance i of element e, read from `line` (0 in binary data).
   void add(const PlyElement& e, std::size_t i, const PlyInstance& in, std::size_t line) {
-    switch (e.kind) {
-      case PlyKind::Other: return;
+    switch (kind_of(e)) {
+      case PlyKind::Other:
+        return;
       case PlyKind::Vertex:
         if (out_.vertices.size() == kMaxVertices)
           src_.fail(line, "too many vertices (at most " + num(kMaxVertices) + ")");
@@ -894,8 +831,8 @@ class PlyBuilder {
         push_face(in.indices.data(), in.indices.size(), e, i, line);
         if (h_.tagged) {
           if (in.tag != std::floor(in.tag) || in.tag < INT_MIN || in.tag > INT_MAX)
-            src_.fail(line, instance_name(e, i) + ": the tag " + fmt(in.tag) +
-                                " is not an integer");
+            src_.fail(line,
+                      instance_name(e, i) + ": the tag " + fmt(in.tag) + " is not an integer");
           out_.faces.tag.push_back(static_cast<int>(in.tag));
         }
         return;
@@ -977,8 +914,7 @@ Parsed read_ply_ascii(const Source& src, const PlyHeader& h) {
         if (!cur.next(line))
           src.fail(cur.line(), "unexpected end of file: expected " + instance_name(e, i) +
                                    " (the header at line " + num(e.line) + " announces " +
-                                   num(e.count) + " " + e.name + " elements, " + num(i) +
-                                   " read)");
+                                   num(e.count) + " " + e.name + " elements, " + num(i) + " read)");
         split_ws(line, tok);
       } while (tok.empty());
       std::size_t t = 0;
@@ -1018,14 +954,15 @@ Parsed read_ply_ascii(const Source& src, const PlyHeader& h) {
         ++t;
       }
       if (t != tok.size())
-        fail("too many values for the properties in the header (expected " + num(t) +
-             ", found " + num(tok.size()) + ")");
+        fail("too many values for the properties in the header (expected " + num(t) + ", found " +
+             num(tok.size()) + ")");
       b.add(e, i, in, cur.line());
     }
   while (cur.next(line))
     if (!trim(line).empty())
-      src.fail(cur.line(), "unexpected content after the last element (more elements than "
-                           "the header announces?)");
+      src.fail(cur.line(),
+               "unexpected content after the last element (more elements than "
+               "the header announces?)");
   return b.finish();
 }
 
@@ -1040,9 +977,11 @@ Parsed read_ply_binary(const Source& src, const PlyHeader& h) {
     if (e.props.empty()) continue;  // no bytes, whatever the count
     for (std::size_t i = 0; i < e.count; ++i) {
       const auto truncated = [&]() {
-        src.fail(0, "truncated binary data: the file ends in " + instance_name(e, i) + " (the "
-                    "header at line " + num(e.line) + " announces " + num(e.count) + " " +
-                    e.name + " elements; byte " + num(pos) + ")");
+        src.fail(0, "truncated binary data: the file ends in " + instance_name(e, i) +
+                        " (the "
+                        "header at line " +
+                        num(e.line) + " announces " + num(e.count) + " " + e.name +
+                        " elements; byte " + num(pos) + ")");
       };
       in.indices.clear();
       for (const auto& p : e.props) {
@@ -1051,8 +990,8 @@ Parsed read_ply_binary(const Source& src, const PlyHeader& h) {
           if (end - pos < cs) truncated();
           const double n = ply_load(data + pos, p.count_type, big);
           if (n < 0)
-            src.fail(0, instance_name(e, i) + ": negative list length " + fmt(n) +
-                            " in property " + in_quotes(p.name) + " (byte " + num(pos) + ")");
+            src.fail(0, instance_name(e, i) + ": negative list length " + fmt(n) + " in property " +
+                            in_quotes(p.name) + " (byte " + num(pos) + ")");
           pos += cs;
           const std::size_t is = ply_size(p.type);
           const auto items = static_cast<std::size_t>(n);
@@ -1116,10 +1055,14 @@ TriangleSurface finish(Parsed&& p, const std::string& path) {
 TriangleSurface read_surface(const std::string& path) {
   const std::string ext = lower(std::filesystem::path(path).extension().string());
   Parsed (*parse)(const Source&) = nullptr;
-  if (ext == ".off") parse = &read_off;
-  else if (ext == ".obj") parse = &read_obj;
-  else if (ext == ".stl") parse = &read_stl;
-  else if (ext == ".ply") parse = &read_ply;
+  if (ext == ".off")
+    parse = &read_off;
+  else if (ext == ".obj")
+    parse = &read_obj;
+  else if (ext == ".stl")
+    parse = &read_stl;
+  else if (ext == ".ply")
+    parse = &read_ply;
   else
     throw ParameterError("cannot read a surface from " + path + ": unknown extension " +
                          (ext.empty() ? std::string("(none)") : in_quotes(ext)) +

@@ -30,6 +30,12 @@ void split_ws(string_view s, std::vector<string_view>& out) {
   }
 }
 
+string_view trim(string_view s) {
+  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
 std::string in_quotes(string_view s) {
   std::string r;
   r.reserve(s.size() + 2);

@@ -40,6 +40,9 @@ void split_ws(std::string_view s, std::vector<std::string_view>& out);
 /// "'s'", for messages.
 std::string in_quotes(std::string_view s);
 
+/// s without leading and trailing blanks.
+std::string_view trim(std::string_view s);
+
 /// How parse_double treats a real outside double's range (see the file comment).
 enum class OutOfRange { Saturate, Reject };
 /// Whether parse_int accepts a leading '+' (see the file comment).

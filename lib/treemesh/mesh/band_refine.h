@@ -26,9 +26,9 @@
 namespace treemesh::mesh {
 
 struct BandRefineParams {
-  Vec<3> origin{};   ///< the root's lower corner
-  double side = 1;   ///< the root's side
-  int depth = 0;     ///< the finest level
+  Vec<3> origin{};  ///< the root's lower corner
+  double side = 1;  ///< the root's side
+  int depth = 0;    ///< the finest level
   double max_size = 0;
   std::function<double(const Vec<3>&)> size_function;
   std::span<const Vec<3>> refine_points;  ///< points outside the root are ignored

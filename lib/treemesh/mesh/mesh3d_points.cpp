@@ -36,11 +36,13 @@ TriangleSurface enlarged_box_surface(const std::vector<Vec<3>>& points, double m
     const double want = finest_side_for(e / kDefaultCellsAcross);
     if (want == h) break;
     h = want;
-    for (int a = 0; a < 3; ++a) b.lo[a] = std::floor(b.lo[a] / h) * h, b.hi[a] = std::ceil(b.hi[a] / h) * h;
+    for (int a = 0; a < 3; ++a)
+      b.lo[a] = std::floor(b.lo[a] / h) * h, b.hi[a] = std::ceil(b.hi[a] / h) * h;
   }
   TriangleSurface s;
   for (int k = 0; k < 8; ++k)  // corner k: bit a set = the high side of axis a
-    s.vertices.push_back({k & 1 ? b.hi[0] : b.lo[0], k & 2 ? b.hi[1] : b.lo[1], k & 4 ? b.hi[2] : b.lo[2]});
+    s.vertices.push_back(
+        {k & 1 ? b.hi[0] : b.lo[0], k & 2 ? b.hi[1] : b.lo[1], k & 4 ? b.hi[2] : b.lo[2]});
   // Each side as two triangles, outward (right-hand rule).
   const std::uint32_t quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
                                      {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
@@ -59,7 +61,8 @@ TriangleSurface enlarged_box_surface(const std::vector<Vec<3>>& points, double m
 TetMesh mesh_points(const std::vector<Vec<3>>& points, const TriangleSurface* domain,
                     const PointMesh3dParams& params, PointMesh3dStats* stats_out) {
   PointMesh3dStats st;
-  const TriangleSurface box = domain ? TriangleSurface{} : enlarged_box_surface(points, params.margin);
+  const TriangleSurface box =
+      domain ? TriangleSurface{} : enlarged_box_surface(points, params.margin);
   const TriangleSurface& surface = domain ? *domain : box;
   Mesh3dParams mp = params.mesh;
   mp.refine_points = points;

@@ -20,8 +20,8 @@
 namespace treemesh::mesh {
 
 struct PointMesh3dParams {
-  Mesh3dParams mesh;         ///< sizes, preset, progress; refine_points is set to the points
-  double margin = 0.1;       ///< box domain: grown by margin * its larger side on every side
+  Mesh3dParams mesh;    ///< sizes, preset, progress; refine_points is set to the points
+  double margin = 0.1;  ///< box domain: grown by margin * its larger side on every side
   bool points_as_vertices = false;
   PointVertexParams vertices;
 };
@@ -35,8 +35,8 @@ struct PointMesh3dStats {
 /// The box [lo - g, hi + g] of the points' bounding box (g = margin * its larger side), its
 /// sides snapped outward to multiples of the default finest side (so that they lie on lattice
 /// planes and the mesh boundary is the box exactly, at the default size or any finer power of
-/// two), as a closed, outward surface of 12 triangles, tagged by side: 0 xmin, 1 xmax, 2 ymin, 3 ymax,
-/// 4 zmin, 5 zmax (tag_names). @throws InputError for no points or a non-finite coordinate
+/// two), as a closed, outward surface of 12 triangles, tagged by side: 0 xmin, 1 xmax, 2 ymin, 3
+/// ymax, 4 zmin, 5 zmax (tag_names). @throws InputError for no points or a non-finite coordinate
 /// (naming the point), ParameterError for margin <= 0.
 TriangleSurface enlarged_box_surface(const std::vector<Vec<3>>& points, double margin);
 

@@ -69,7 +69,8 @@ bool in_tet(const TetMesh& m, const TetMesh::Cell& c, const Vec<3>& p, double to
 double longest_edge(const TetMesh& m, const TetMesh::Cell& c) {
   double l = 0;
   for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) l = std::max(l, squared_distance<3>(m.vertices[c[i]], m.vertices[c[j]]));
+    for (int j = i + 1; j < 4; ++j)
+      l = std::max(l, squared_distance<3>(m.vertices[c[i]], m.vertices[c[j]]));
   return std::sqrt(l);
 }
 
@@ -115,21 +116,22 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
   constexpr double kOn = 1e-9;
   std::vector<std::uint32_t> holder(pts.size(), kNone);
   std::vector<char> on_boundary(pts.size(), 0);
-  CGAL::box_intersection_d(pboxes.begin(), pboxes.end(), tboxes.begin(), tboxes.end(),
-                           [&](const IBox& pb, const IBox& tb) {
-                             const auto i = pb.info();
-                             const auto& c = m.cells[tb.info()];
-                             double b[4];
-                             if (!barycentric(m, c, pts[i], b)) return;
-                             for (int k = 0; k < 4; ++k)
-                               if (b[k] < -kOn) return;
-                             if (holder[i] == kNone) holder[i] = tb.info();
-                             for (int k = 0; k < 4; ++k) {
-                               if (b[k] > kOn) continue;
-                               const auto f = sorted({c[(k + 1) % 4], c[(k + 2) % 4], c[(k + 3) % 4]});
-                               if (std::binary_search(bfaces.begin(), bfaces.end(), f)) on_boundary[i] = 1;
-                             }
-                           });
+  CGAL::box_intersection_d(
+      pboxes.begin(), pboxes.end(), tboxes.begin(), tboxes.end(),
+      [&](const IBox& pb, const IBox& tb) {
+        const auto i = pb.info();
+        const auto& c = m.cells[tb.info()];
+        double b[4];
+        if (!barycentric(m, c, pts[i], b)) return;
+        for (int k = 0; k < 4; ++k)
+          if (b[k] < -kOn) return;
+        if (holder[i] == kNone) holder[i] = tb.info();
+        for (int k = 0; k < 4; ++k) {
+          if (b[k] > kOn) continue;
+          const auto f = sorted({c[(k + 1) % 4], c[(k + 2) % 4], c[(k + 3) % 4]});
+          if (std::binary_search(bfaces.begin(), bfaces.end(), f)) on_boundary[i] = 1;
+        }
+      });
   std::vector<Vec<3>> inside;
   std::vector<IBox> balls;
   for (std::uint32_t i = 0; i < pts.size(); ++i) {
@@ -171,7 +173,8 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
   for (const auto& f : cav.boundary) {
     std::array<std::uint32_t, 3> tri{};
     for (int k = 0; k < 3; ++k) {
-      auto [it, fresh] = mesh_to_plc.try_emplace(f[k], static_cast<std::uint32_t>(plc_to_mesh.size()));
+      auto [it, fresh] =
+          mesh_to_plc.try_emplace(f[k], static_cast<std::uint32_t>(plc_to_mesh.size()));
       if (fresh) plc_to_mesh.push_back(f[k]), plc.points.push_back(m.vertices[f[k]]);
       tri[k] = it->second;
     }
@@ -200,13 +203,13 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
                            [&](const IBox& c, const IBox& t) {
                              if (fill[c.info()] != kNone) return;
                              const Vec<3> g = centroid(strip, strip.cells[c.info()]);
-                             if (in_tet(m, m.cells[t.info()], g, 1e-12))
-                               fill[c.info()] = t.info();
+                             if (in_tet(m, m.cells[t.info()], g, 1e-12)) fill[c.info()] = t.info();
                            });
 
   // Merge: kept tets, then TetGen's (corner ids mapped back, points and Steiner points new).
   std::map<std::array<std::uint32_t, 3>, int> marker;
-  for (std::size_t k = 0; k < m.boundary.size(); ++k) marker[sorted(m.boundary[k])] = m.boundary_marker[k];
+  for (std::size_t k = 0; k < m.boundary.size(); ++k)
+    marker[sorted(m.boundary[k])] = m.boundary_marker[k];
   std::vector<std::uint32_t> to(strip.vertices.size());
   for (std::size_t i = 0; i < strip.vertices.size(); ++i) {
     if (i < n_corner) {
@@ -217,7 +220,8 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
     }
   }
   std::vector<int> region_of_removed(m.cells.size(), 0);
-  for (std::size_t k = 0; k < cav_tets.size(); ++k) region_of_removed[cav_tets[k]] = m.cell_region[cav_tets[k]];
+  for (std::size_t k = 0; k < cav_tets.size(); ++k)
+    region_of_removed[cav_tets[k]] = m.cell_region[cav_tets[k]];
   std::size_t w = 0;
   for (std::size_t t = 0; t < m.cells.size(); ++t)
     if (!removed[t]) {
