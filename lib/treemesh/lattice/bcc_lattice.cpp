@@ -187,7 +187,10 @@ class Builder {
   /// The face neighbour of the current leaf across (axis, side), queried once per leaf.
   const std::optional<tree::NodeId>& face_nb(tree::NodeId o, int axis, int side) {
     const int k = 2 * axis + (side > 0 ? 1 : 0);
-    if (!face_known_[k]) face_[k] = tree::face_neighbour<3>(t_, o, axis, side), face_known_[k] = true;
+    if (!face_known_[k]) {
+      face_[k] = tree::face_neighbour<3>(t_, o, axis, side);
+      face_known_[k] = true;
+    }
     return face_[k];
   }
 
@@ -195,7 +198,8 @@ class Builder {
   /// Computed once per edge of the current leaf.
   bool edge_midpoint(tree::NodeId o, const Box<3>& b, int axis, int u, int bu, int v, int bv) {
     const int bits_lo = (bu << u) | (bv << v);
-    const int id = 4 * axis + (bits_lo >> (axis == 0 ? 1 : 0) & 1) + 2 * (bits_lo >> (axis == 2 ? 1 : 2) & 1);
+    const int id = 4 * axis + ((bits_lo >> (axis == 0 ? 1 : 0)) & 1) +
+                   2 * ((bits_lo >> (axis == 2 ? 1 : 2)) & 1);
     if (mid_[id] >= 0) return mid_[id] != 0;
     const Vec<3> m = mid(corner(b, bits_lo), corner(b, bits_lo | (1 << axis)));
     const int su = bu ? 1 : -1, sv = bv ? 1 : -1;

@@ -162,7 +162,9 @@ class Stuffer {
     st_.cut_points = cuts_.size();
   }
 
-  double fraction_from(std::uint32_t v, const Cut& e) const { return v == e.a ? e.t_a() : 1 - e.t_a(); }
+  double fraction_from(std::uint32_t v, const Cut& e) const {
+    return v == e.a ? e.t_a() : 1 - e.t_a();
+  }
   double alpha(const Cut& e) const {
     return e.is_long ? params_.preset.alpha_long : params_.preset.alpha_short;
   }
@@ -361,11 +363,11 @@ class Stuffer {
   I3 lo_{}, hi_{};  ///< the lattice's extent in lattice coordinates
   std::vector<std::int8_t> sign_;
   std::vector<Cut> cuts_;
-  lattice::FlatMap64 cut_index_;        ///< edge_key -> cut id
+  lattice::FlatMap64 cut_index_;         ///< edge_key -> cut id
   std::vector<std::uint32_t> warp_cut_;  ///< per lattice vertex: the cut it warped to, or kNone
   mesh::TetMesh m_;
-  std::vector<std::uint32_t> lattice_out_, cut_out_;
-  std::vector<char> inner_;  ///< per output vertex: an inside lattice vertex off the boundary  ///< output vertex ids, kNone unused
+  std::vector<std::uint32_t> lattice_out_, cut_out_;  ///< output vertex ids, kNone unused
+  std::vector<char> inner_;  ///< per output vertex: an inside lattice vertex off the boundary
 };
 
 }  // namespace
