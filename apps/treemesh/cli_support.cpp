@@ -87,6 +87,16 @@ ProgressFn Progress::callback() {
   };
 }
 
+void Progress::stage(const std::string& name, const std::string& what) {
+  if (!enabled_) return;
+  done();
+  stage_ = name;
+  stage_start_ = std::chrono::steady_clock::now();
+  std::fprintf(stderr, "\r[%s] %s   ", name.c_str(), what.c_str());
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
 void Progress::done() {
   if (drawn_) std::fputs("\r\033[K", stderr);
   drawn_ = false;

@@ -35,6 +35,9 @@ class Progress {
   ProgressFn callback();
   /// Clears the line (call when a stage ends).
   void done();
+  /// Starts a stage of the CLI itself (checks, output, ...) and shows it at once, with what it
+  /// works on ("[checks] 1654769 tets"), until the next stage or done().
+  void stage(const std::string& name, const std::string& what);
 
  private:
   bool enabled_;

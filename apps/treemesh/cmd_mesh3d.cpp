@@ -77,15 +77,19 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
   const std::size_t n_template = m.cells.size() - pv.strip_tets;
   double check_s = 0;
   tree::Validation conf;
+  const std::string tets_text = std::to_string(m.cells.size()) + " tets";
   if (!o.no_check) {
+    progress.stage("checks", "is_conforming on " + tets_text);
     Stopwatch sw;
     conf = mesh::is_conforming(m);
     check_s = sw.seconds();
   }
+  progress.stage("quality", tets_text);
   Stopwatch sw_q;
   const mesh::QualityReport q = mesh::quality_report(m);
   const double quality_s = sw_q.seconds();
   const auto& pre = params.stuffing.preset;
+  progress.stage("fidelity", std::to_string(m.boundary.size()) + " boundary triangles");
   Stopwatch sw_fid;
   const mesh::SurfaceDistance fid = mesh::boundary_distance(m, s);
   const double fidelity_s = sw_fid.seconds();
@@ -101,9 +105,11 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
   fem::CurvedBoundaryStats curved;
   std::vector<std::string> outs;
   if (conf.ok) {
+    progress.stage("output", o.output);
     outs = write_mesh_output(m, o, &s, &curved);
   }
   const double write_s = sw_write.seconds();
+  progress.done();
   const double total_s = read_s + mesh_s + check_s + quality_s + fidelity_s + write_s;
   const auto& ss = ms.stuffing;
 

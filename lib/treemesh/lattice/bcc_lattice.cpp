@@ -74,7 +74,8 @@ Vec<3> mid(const Vec<3>& a, const Vec<3>& b) {
 
 class Builder {
  public:
-  Builder(const tree::Octree& t, bool tet_cells) : t_(t), tet_cells_(tet_cells) {
+  Builder(const tree::Octree& t, bool tet_cells, const ProgressFn& progress)
+      : t_(t), tet_cells_(tet_cells), progress_(progress) {
     // Vertices are keyed by their integer coordinates in half finest sides, packed into 64 bits
     // (21 per axis) when the tree is at most 19 levels deep; deeper trees hash the doubles.
     const int depth = t.depth();
@@ -90,7 +91,12 @@ class Builder {
   }
 
   BccLattice run() {
-    t_.for_each_leaf([&](tree::NodeId o) { emit_leaf(o); });
+    const std::uint64_t leaves = t_.leaf_count();
+    std::uint64_t done = 0;
+    t_.for_each_leaf([&](tree::NodeId o) {
+      emit_leaf(o);
+      if (progress_ && (++done & 0x3fff) == 0) progress_({"lattice", done, leaves});
+    });
     return std::move(out_);
   }
 
@@ -325,6 +331,7 @@ class Builder {
 
   const tree::Octree& t_;
   bool tet_cells_;
+  const ProgressFn& progress_;
   BccLattice out_;
   bool packed_ = false;
   double unit_inv_ = 0;        ///< 1 / (half the finest side)
@@ -356,7 +363,7 @@ mesh::TetMesh BccLattice::as_mesh() const {
 }
 
 BccLattice graded_bcc_lattice(const tree::Octree& t, const LatticeParams& params) {
-  return Builder(t, params.tet_cells).run();
+  return Builder(t, params.tet_cells, params.progress).run();
 }
 
 }  // namespace treemesh::lattice

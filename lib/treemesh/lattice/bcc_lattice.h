@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "treemesh/core/progress.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/mesh/simplex_mesh.h"
 #include "treemesh/tree/orthtree.h"
@@ -55,6 +56,7 @@ struct BccLattice {
 
 struct LatticeParams {
   bool tet_cells = false;  ///< fill BccLattice::tet_cell
+  ProgressFn progress;     ///< optional: stage "lattice", done of total = leaves
 };
 
 /// Builds the lattice of `t`. @throws InputError when t is not face+edge balanced (checked

@@ -41,35 +41,42 @@ TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb,
     const double c = 0.5 * (bb.lo[a] + bb.hi[a]);
     origin[a] = std::floor((c - 0.5 * side) / hf) * hf;  // on the finest grid
   }
-  BandRefineParams rp;
-  rp.origin = origin;
-  rp.side = side;
-  rp.depth = depth;
-  rp.max_size = params.max_size;
-  rp.size_function = params.size_function;
-  rp.refine_points = params.refine_points;
-  rp.progress = params.progress;
-  auto t = refine_band(index, rp, &st.point_splits);
-  if (params.progress) params.progress({"balance", 0, 0});
-  tree::balance(t, {.kind = tree::BalanceKind::face_edge, .progress = params.progress});
-  st.leaves = t.leaf_count();
-  st.depth = t.depth();
-  st.finest_side = hf;
-  st.refine_s = seconds_since(t0);
+  // The octree lives only until its lattice is built (about 10 bytes per output tet less at
+  // the peak, which is at the end of stuffing).
+  lattice::BccLattice lat;
+  {
+    BandRefineParams rp;
+    rp.origin = origin;
+    rp.side = side;
+    rp.depth = depth;
+    rp.max_size = params.max_size;
+    rp.size_function = params.size_function;
+    rp.refine_points = params.refine_points;
+    rp.progress = params.progress;
+    auto t = refine_band(index, rp, &st.point_splits);
+    if (params.progress) params.progress({"balance", 0, 0});
+    tree::balance(t, {.kind = tree::BalanceKind::face_edge, .progress = params.progress});
+    st.leaves = t.leaf_count();
+    st.depth = t.depth();
+    st.finest_side = hf;
+    st.refine_s = seconds_since(t0);
 
-  const auto t1 = std::chrono::steady_clock::now();
-  if (params.progress) params.progress({"lattice", 0, 0});
-  const auto lat = lattice::graded_bcc_lattice(t);
-  st.lattice_vertices = lat.vertices.size();
-  st.lattice_tets = lat.tets.size();
-  st.lattice_s = seconds_since(t1);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (params.progress) params.progress({"lattice", 0, 0});
+    lat = lattice::graded_bcc_lattice(t, {.tet_cells = false, .progress = params.progress});
+    st.lattice_vertices = lat.vertices.size();
+    st.lattice_tets = lat.tets.size();
+    st.lattice_s = seconds_since(t1);
+  }
 
   const auto t2 = std::chrono::steady_clock::now();
   if (params.progress) params.progress({"stuffing", 0, 0});
   stuffing::Field field;
   field.value = [&](const Vec<3>& p) { return double(index.side(p)); };
   field.cut = [&](const Vec<3>& in, const Vec<3>& out) { return index.first_crossing(in, out); };
-  TetMesh m = stuffing::stuff(lat, origin, 0.5 * hf, field, params.stuffing, &st.stuffing);
+  stuffing::StuffingParams sp = params.stuffing;
+  if (!sp.progress) sp.progress = params.progress;
+  TetMesh m = stuffing::stuff(lat, origin, 0.5 * hf, field, sp, &st.stuffing);
   st.stuffing_s = seconds_since(t2);
 
   if (m.cells.empty())
@@ -111,6 +118,7 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
   double h_req = params.min_size > 0 ? params.min_size : extent / kDefaultCellsAcross;
   TetMesh m;
   for (int attempt = 0;; ++attempt) {
+    m = TetMesh{};  // the previous attempt's mesh is not kept alive during the next
     m = mesh_once(index, bb, extent, h_req, params, st);
     st.non_manifold_edges = non_manifold_boundary_edges(m).size();
     if (st.non_manifold_edges == 0 || params.min_size > 0 || attempt == 2) break;

@@ -100,9 +100,16 @@ class Stuffer {
     return warp_cut_[v] == kNone ? lat_.vertices[v] : cut_pos(cuts_[warp_cut_[v]]);
   }
 
+  /// Progress: one unit per vertex sign, per tet in cuts and per tet in stencils.
+  void tick() {
+    if (params_.progress && (++done_ & 0xffff) == 0)
+      params_.progress({"stuffing", done_, lat_.vertices.size() + 2 * lat_.tets.size()});
+  }
+
   void signs() {
     sign_.resize(lat_.vertices.size());
     for (std::size_t v = 0; v < lat_.vertices.size(); ++v) {
+      tick();
       const double f = field_.value(lat_.vertices[v]);
       if (!std::isfinite(f))
         throw InputError("the inside/outside function is not finite (" + std::to_string(f) +
@@ -131,6 +138,7 @@ class Stuffer {
   /// (all but the band) cost a sign test only.
   void cuts() {
     for (std::size_t t = 0; t < lat_.tets.size(); ++t) {
+      tick();
       const auto& v = lat_.tets[t];
       bool plus = false, minus = false;
       for (auto x : v) plus |= sign_[x] > 0, minus |= sign_[x] < 0;
@@ -286,6 +294,7 @@ class Stuffer {
     lattice_out_.assign(lat_.vertices.size(), kNone);
     cut_out_.assign(cuts_.size(), kNone);
     for (std::size_t t = 0; t < lat_.tets.size(); ++t) {
+      tick();
       const auto& v = lat_.tets[t];
       std::uint32_t in[4], zero[4], out[4];
       int ni = 0, nz = 0, no = 0;
@@ -368,6 +377,7 @@ class Stuffer {
   mesh::TetMesh m_;
   std::vector<std::uint32_t> lattice_out_, cut_out_;  ///< output vertex ids, kNone unused
   std::vector<char> inner_;  ///< per output vertex: an inside lattice vertex off the boundary
+  std::uint64_t done_ = 0;   ///< progress units
 };
 
 }  // namespace

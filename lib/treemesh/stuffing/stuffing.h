@@ -19,6 +19,7 @@
 #include <functional>
 #include <string>
 
+#include "treemesh/core/progress.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/lattice/bcc_lattice.h"
 #include "treemesh/mesh/simplex_mesh.h"
@@ -48,6 +49,8 @@ struct Field {
 
 struct StuffingParams {
   Preset preset = kMinDihedralSafe;
+  /// Optional: stage "stuffing", done of total = #vertices (signs) + 2 #tets (cuts, stencils).
+  ProgressFn progress;
 };
 
 struct StuffingStats {
