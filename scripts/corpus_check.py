@@ -45,6 +45,19 @@ def run(cmd, timeout=600):
     return p, time.time() - t0
 
 
+def check_tet_mesh(checker, vtu, why, lo="9.3171", hi="161.6432", need_output=True):
+    """check_mesh.py on a tet mesh .vtu, dihedral angles in [lo, hi]; appends what failed to why
+    (a missing file only when need_output)."""
+    if not vtu.exists():
+        if need_output:
+            why.append("no output")
+        return
+    chk = subprocess.run([sys.executable, str(checker), str(vtu), "--json", "--min-angle", lo,
+                          "--max-angle", hi], capture_output=True, text=True, timeout=900)
+    if chk.returncode != 0:
+        why.append("check_mesh.py failed: " + chk.stdout[-300:].replace("\n", " "))
+
+
 def stage_tree(cli, corpus, out):
     files = sorted(p for d in ("points2d", "points3d") for p in (corpus / d).glob("*") if p.is_file())
     failures = 0
@@ -175,14 +188,7 @@ def stage_mesh3d(cli, corpus, out):
         fid, side = s.get("fidelity", {}), s.get("finest_side", 0)
         if p.returncode == 0 and not (side > 0 and fid.get("mesh_to_input", 1e300) <= side):
             why.append(f"mesh boundary farther than a cell from the input ({fid.get('mesh_to_input')})")
-        if vtu.exists():
-            chk = subprocess.run([sys.executable, str(checker), str(vtu), "--json", "--min-angle",
-                                  "9.3171", "--max-angle", "161.6432"],
-                                 capture_output=True, text=True, timeout=900)
-            if chk.returncode != 0:
-                why.append("check_mesh.py failed: " + chk.stdout[-300:].replace("\n", " "))
-        elif p.returncode == 0:
-            why.append("no output")
+        check_tet_mesh(checker, vtu, why, need_output=p.returncode == 0)
         ok = not why
         print(f"  {'ok  ' if ok else 'FAIL'} {f.parent.name}/{f.name}: {s.get('tetrahedra', '?')} tets,"
               f" dihedral [{q.get('min_angle', 0):.3f}, {q.get('max_angle', 0):.3f}],"
@@ -222,13 +228,7 @@ def stage_points3d(cli, corpus, out):
             if vertices and ps.get("inserted", -1) + ps.get("duplicates", 0) != ps.get("points"):
                 why.append(f"{ps.get('outside')} points not inserted")
             lo, hi = ("9.3171", "161.6432") if not vertices else ("0.01", "179.99")
-            if vtu.exists():
-                chk = subprocess.run([sys.executable, str(checker), str(vtu), "--json", "--min-angle", lo,
-                                      "--max-angle", hi], capture_output=True, text=True, timeout=900)
-                if chk.returncode != 0:
-                    why.append("check_mesh.py failed: " + chk.stdout[-300:].replace("\n", " "))
-            else:
-                why.append("no output")
+            check_tet_mesh(checker, vtu, why, lo, hi)
             ok = not why
             q = s.get("quality", {})
             extra = (f", {ps.get('inserted')} inserted, cavity {ps.get('cavity_mesh_tets')} TetGen tets"
@@ -268,13 +268,7 @@ def stage_smooth3d(cli, corpus, out):
             why.append("the maximum rose")
         if not fid.get("mesh_to_input", 1e300) <= s.get("finest_side", 0):
             why.append("mesh boundary farther than a cell from the input")
-        if vtu.exists():
-            chk = subprocess.run([sys.executable, str(checker), str(vtu), "--json", "--min-angle", "9.3171",
-                                  "--max-angle", "161.6432"], capture_output=True, text=True, timeout=900)
-            if chk.returncode != 0:
-                why.append("check_mesh.py failed: " + chk.stdout[-300:].replace("\n", " "))
-        else:
-            why.append("no output")
+        check_tet_mesh(checker, vtu, why)
         ok = not why
         print(f"  {'ok  ' if ok else 'FAIL'} surfaces/{name} --smooth: {s.get('tetrahedra', '?')} tets, dihedral"
               f" [{sm.get('min_dihedral_before', 0):.2f}, {sm.get('max_dihedral_before', 0):.2f}] ->"
