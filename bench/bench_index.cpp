@@ -21,7 +21,7 @@
 //    diagonal); truly visible = the triangle clipped by the six planes is not empty.
 // 3. "index/FILE" Build time and query throughput of tree::TriangleIndex (loose octree, k = 2)
 //    against CGAL::AABB_tree over the same triangles (Epick kernel, AABB_triangle_primitive on a
-//    triangle vector: what mesh/surface_index.h builds, minus the Surface_mesh). Build: ours =
+//    triangle vector: what surface/surface_index.h builds, minus the Surface_mesh). Build: ours =
 //    the TriangleIndex constructor; CGAL = tree construction + build() + the kd-tree of
 //    accelerate_distance_queries() (which nearest queries need), reported separately too.
 //    Queries (1M each, --quick 20k): segments from a uniform point in the bounding box grown by

@@ -27,10 +27,10 @@
 #include <vector>
 
 #include "treemesh/io/poly_reader.h"
-#include "treemesh/mesh/input_domain.h"
-#include "treemesh/mesh/mesh2d.h"
-#include "treemesh/mesh/pslg_build.h"
-#include "treemesh/mesh/quality.h"
+#include "treemesh/pslg/input_domain.h"
+#include "treemesh/mesh2d/mesh2d.h"
+#include "treemesh/pslg/pslg_build.h"
+#include "treemesh/check/quality.h"
 
 namespace {
 

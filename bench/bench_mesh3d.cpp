@@ -34,9 +34,9 @@
 #include <vector>
 
 #include "treemesh/io/surface_reader.h"
-#include "treemesh/mesh/mesh3d.h"
-#include "treemesh/mesh/quality.h"
-#include "treemesh/mesh/surface_check.h"
+#include "treemesh/mesh3d/mesh3d.h"
+#include "treemesh/check/quality.h"
+#include "treemesh/surface/surface_check.h"
 #include "treemesh/peers/tetgen_peer.h"
 
 namespace {

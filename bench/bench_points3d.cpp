@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "treemesh/io/point_reader.h"
-#include "treemesh/mesh/mesh3d_points.h"
-#include "treemesh/mesh/quality.h"
+#include "treemesh/mesh3d/mesh3d_points.h"
+#include "treemesh/check/quality.h"
 #include "treemesh/peers/tetgen_peer.h"
 #include "treemesh/tree/orthtree.h"
 #include "treemesh/tree/query.h"
@@ -102,6 +102,7 @@ int run_points3d_bench(bool /*quick*/, int /*repeats*/, const std::vector<std::s
     std::fprintf(stderr, "treemesh-bench: points3d/%s: cavity\n", name.c_str());
     mesh::PointMesh3dParams pp;
     pp.points_as_vertices = true;
+    pp.vertices.cavity_mesher = treemesh::peers::tetgen_cavity_mesher();
     mesh::PointMesh3dStats cs;
     double t0 = now_s();
     const mesh::TetMesh cavity = mesh::mesh_points(ps.points, &box, pp, &cs);

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <utility>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,14 +18,36 @@
 
 namespace treemesh::cli {
 
+std::string with_flags(const std::string& message) {
+  // The library's parameter names and the options that set them (docs/cli.md).
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"min_size", "--min-size"},   {"max_size", "--max-size"},       {"min_angle", "--min-angle"},
+      {"max_depth", "--max-depth"}, {"capacity", "--capacity"},       {"convex_hull", "--convex-hull"},
+      {"margin", "--margin"}};
+  const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  std::string out = message;
+  for (const auto& [name, flag] : kFlags) {
+    const std::string n = name;
+    for (std::size_t p = out.find(n); p != std::string::npos; p = out.find(n, p + 1)) {
+      const std::size_t e = p + n.size();
+      if ((p > 0 && word(out[p - 1])) || (e < out.size() && word(out[e]))) continue;
+      const std::string add = std::string(" (") + flag + ")";
+      if (out.compare(e, add.size(), add) == 0) continue;
+      out.insert(e, add);
+      p = e + add.size() - 1;
+    }
+  }
+  return out;
+}
+
 int run_guarded(const std::function<int()>& f) {
   try {
     return f();
   } catch (const ParameterError& e) {
-    std::cerr << "treemesh: error: " << e.what() << "\n";
+    std::cerr << "treemesh: error: " << with_flags(e.what()) << "\n";
     return kUsage;
   } catch (const InputError& e) {
-    std::cerr << "treemesh: error: invalid input: " << e.what() << "\n";
+    std::cerr << "treemesh: error: invalid input: " << with_flags(e.what()) << "\n";
     return kInvalidInput;
   } catch (const IoError& e) {
     std::cerr << "treemesh: error: " << e.what() << "\n";

@@ -23,6 +23,11 @@ enum ExitCode : int {
 };
 
 /// Runs f, maps treemesh exceptions to messages on stderr ("treemesh: error: ...") and exit codes.
+/// `message` with the CLI option after each library parameter name it mentions
+/// ("lower min_size" -> "lower min_size (--min-size)"): the library names its parameters, the
+/// CLI adds its flags.
+std::string with_flags(const std::string& message);
+
 int run_guarded(const std::function<int()>& f);
 
 /// Progress line on stderr for stages running longer than about a second; silent when quiet or

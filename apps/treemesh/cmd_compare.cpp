@@ -13,12 +13,12 @@
 #include "quality_summary.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/histogram_png.h"
-#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/mesh_file.h"
 #include "treemesh/io/surface_reader.h"
-#include "treemesh/mesh/mesh3d.h"
-#include "treemesh/mesh/quality.h"
-#include "treemesh/mesh/surface_check.h"
-#include "treemesh/mesh/tet_boundary.h"
+#include "treemesh/mesh3d/mesh3d.h"
+#include "treemesh/check/quality.h"
+#include "treemesh/surface/surface_check.h"
+#include "treemesh/geometry/tet_boundary.h"
 #include "treemesh/peers/tetgen_peer.h"
 
 namespace treemesh::cli {

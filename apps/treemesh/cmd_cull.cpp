@@ -17,7 +17,7 @@
 #include "cli_support.h"
 #include "commands.h"
 #include "treemesh/core/error.h"
-#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/mesh_file.h"
 #include "treemesh/tree/frustum.h"
 #include "treemesh/tree/loose_orthtree.h"
 #include "treemesh/tree/object_orthtree.h"

@@ -11,14 +11,15 @@
 #include "mesh_options.h"
 #include "quality_summary.h"
 #include "treemesh/core/error.h"
-#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/mesh_file.h"
 #include "treemesh/io/surface_reader.h"
-#include "treemesh/mesh/conformity.h"
-#include "treemesh/mesh/mesh3d.h"
-#include "treemesh/mesh/mesh3d_points.h"
-#include "treemesh/mesh/quality.h"
-#include "treemesh/mesh/surface_check.h"
-#include "treemesh/mesh/surface_distance.h"
+#include "treemesh/check/conformity.h"
+#include "treemesh/mesh3d/mesh3d.h"
+#include "treemesh/mesh3d/mesh3d_points.h"
+#include "treemesh/peers/tetgen_peer.h"
+#include "treemesh/check/quality.h"
+#include "treemesh/surface/surface_check.h"
+#include "treemesh/check/surface_distance.h"
 
 namespace treemesh::cli {
 
@@ -63,7 +64,7 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
     mesh::PointMesh3dParams pp;
     pp.mesh = params;
     pp.points_as_vertices = o.points_as_vertices;
-    pp.vertices.tetgen_switches = o.cavity_tetgen;
+    pp.vertices.cavity_mesher = peers::tetgen_cavity_mesher(o.cavity_tetgen);
     m = mesh::mesh_points(points->points, &s, pp, &ps);
     ms = ps.mesh;
   } else {

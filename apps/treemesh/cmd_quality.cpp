@@ -9,9 +9,9 @@
 #include "commands.h"
 #include "quality_summary.h"
 #include "treemesh/fem/jacobian_condition.h"
-#include "treemesh/io/mesh_writer.h"
-#include "treemesh/mesh/conformity.h"
-#include "treemesh/mesh/quality.h"
+#include "treemesh/io/mesh_file.h"
+#include "treemesh/check/conformity.h"
+#include "treemesh/check/quality.h"
 
 namespace treemesh::cli {
 

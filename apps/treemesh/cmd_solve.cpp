@@ -17,7 +17,7 @@
 #include "treemesh/fem/manufactured.h"
 #include "treemesh/fem/poisson.h"
 #include "treemesh/fem/stiffness_condition.h"
-#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/mesh_file.h"
 #include "treemesh/io/quadratic_mesh_writer.h"
 #include "treemesh/io/solution_writer.h"
 

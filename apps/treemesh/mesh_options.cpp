@@ -8,7 +8,7 @@
 #include "cli_support.h"
 #include "treemesh/core/error.h"
 #include "treemesh/fem/dof_map.h"
-#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/mesh_file.h"
 #include "treemesh/io/quadratic_mesh_writer.h"
 
 namespace treemesh::cli {

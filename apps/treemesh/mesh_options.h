@@ -7,8 +7,8 @@
 
 #include "treemesh/fem/curved_boundary.h"
 #include "treemesh/io/point_reader.h"
-#include "treemesh/mesh/simplex_mesh.h"
-#include "treemesh/mesh/surface.h"
+#include "treemesh/geometry/simplex_mesh.h"
+#include "treemesh/geometry/surface.h"
 
 namespace treemesh::cli {
 

@@ -6,8 +6,8 @@
 #include <limits>
 
 #include "cli_support.h"
-#include "treemesh/mesh/quality.h"
-#include "treemesh/mesh/surface_distance.h"
+#include "treemesh/check/quality.h"
+#include "treemesh/check/surface_distance.h"
 
 namespace treemesh::cli {
 

@@ -96,7 +96,7 @@ def main():
             assert "gmsh:physical" in m.cell_data, m.cell_data.keys()
             tris, phys = blocks(m, "triangle", "gmsh:physical")
             edges, phys_e = blocks(m, "line", "gmsh:physical")
-            region, marker = phys - 1, phys_e - 1  # physical tag = id + 1 (mesh_writer.h)
+            region, marker = phys - 1, phys_e - 1  # physical tag = id + 1 (mesh_file.h)
             pts = m.points[:, :2]
         elif ext == ".node":
             pts, tris, region, edges, marker = triangle_files(out)

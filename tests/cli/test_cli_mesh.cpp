@@ -21,7 +21,7 @@
 
 #include "support/cli_run.h"
 #include "support/temp_dir_test.h"
-#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/mesh_file.h"
 
 namespace {
 
@@ -591,6 +591,10 @@ const std::vector<BadCase> kBadCases = {
     {"negative_max_size", "", kGoodSquare, "--max-size -1", 2, {"--max-size"}},
     {"nan_max_size", "", kGoodSquare, "--max-size nan", 2, {"--max-size"}},
     {"min_angle_too_large", "", kGoodSquare, "--min-angle 50", 2, {"--min-angle"}},
+    // The library names its parameter (min_size), the CLI adds the option.
+    {"surface_smaller_than_a_cell", "tiny.off",
+     "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n", "--min-size 10",
+     3, {"lower min_size (--min-size)"}},
     {"nan_margin", "pts.xyz", "0 0\n1 1\n0 1\n", "--margin nan", 2, {"--margin"}},
     {"domain_for_a_poly", "", kGoodSquare, "--domain DIR/sq.poly", 2, {"--domain"}},
     {"no_output", "", kGoodSquare, "NOOUT", 2, {"--output"}},

@@ -12,7 +12,7 @@
 
 #include "support/cli_run.h"
 #include "support/temp_dir_test.h"
-#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/mesh_file.h"
 #include "treemesh/tree/frustum.h"
 #include "treemesh/tree/object_bounds.h"
 

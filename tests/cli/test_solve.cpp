@@ -13,7 +13,7 @@
 
 #include "support/cli_run.h"
 #include "support/temp_dir_test.h"
-#include "treemesh/io/mesh_writer.h"
+#include "treemesh/io/mesh_file.h"
 
 namespace {
 

@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "treemesh/mesh/mesh2d.h"
-#include "treemesh/mesh/mesh3d.h"
-#include "treemesh/mesh/pslg_build.h"
-#include "treemesh/mesh/surface.h"
+#include "treemesh/mesh2d/mesh2d.h"
+#include "treemesh/mesh3d/mesh3d.h"
+#include "treemesh/pslg/pslg_build.h"
+#include "treemesh/geometry/surface.h"
 
 namespace treemesh::fem::testing {
 

@@ -11,7 +11,7 @@
 #include "treemesh/fem/dof_map.h"
 #include "treemesh/fem/lagrange_element.h"
 #include "treemesh/fem/quadrature.h"
-#include "treemesh/mesh/mesh3d.h"
+#include "treemesh/mesh3d/mesh3d.h"
 
 namespace treemesh::fem {
 namespace {

@@ -12,7 +12,7 @@
 #include "support/temp_dir_test.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/poly_reader.h"
-#include "treemesh/mesh/pslg.h"
+#include "treemesh/geometry/pslg.h"
 
 namespace {
 

@@ -24,8 +24,8 @@
 #include "support/temp_dir_test.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/surface_reader.h"
-#include "treemesh/mesh/surface.h"
-#include "treemesh/mesh/surface_check.h"
+#include "treemesh/geometry/surface.h"
+#include "treemesh/surface/surface_check.h"
 
 namespace {
 

@@ -13,8 +13,8 @@
 #include "support/point_sets.h"
 #include "treemesh/core/error.h"
 #include "treemesh/lattice/bcc_lattice.h"
-#include "treemesh/mesh/conformity.h"
-#include "treemesh/mesh/quality.h"
+#include "treemesh/check/conformity.h"
+#include "treemesh/check/quality.h"
 #include "treemesh/tree/balance.h"
 #include "treemesh/tree/validate.h"
 

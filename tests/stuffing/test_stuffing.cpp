@@ -17,8 +17,8 @@
 
 #include "treemesh/core/error.h"
 #include "treemesh/lattice/bcc_lattice.h"
-#include "treemesh/mesh/conformity.h"
-#include "treemesh/mesh/quality.h"
+#include "treemesh/check/conformity.h"
+#include "treemesh/check/quality.h"
 #include "treemesh/stuffing/stuffing.h"
 #include "treemesh/tree/balance.h"
 

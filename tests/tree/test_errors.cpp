@@ -37,21 +37,21 @@ TEST(TreeErrors, nan_and_inf_coordinates_name_the_point) {
 TEST(TreeErrors, zero_capacity) {
   expect_error<ParameterError>(
       [] { Quadtree::build(std::vector<Vec<2>>{{0, 0}, {1, 1}}, {.capacity = 0}); },
-      "bucket capacity k must be at least 1 (got 0)");
+      "capacity must be at least 1 (got 0)");
 }
 
 TEST(TreeErrors, unrepresentable_and_negative_depth) {
   // Root [0,1]: planes below depth 53 are not exact doubles.
   expect_error<ParameterError>(
       [] { Quadtree::build(std::vector<Vec<2>>{{0, 0}, {1, 1}}, {.max_depth = 60}); },
-      "maximum depth 60 cannot be represented");
+      "max_depth 60 cannot be represented");
   // Far from the origin far fewer levels are exact.
   expect_error<ParameterError>(
       [] { Octree::build(std::vector<Vec<3>>{{1e12, 0, 0}, {1e12 + 1, 1, 1}}, {.max_depth = 40}); },
       "below depth 13");
   expect_error<ParameterError>(
       [] { Quadtree::build(std::vector<Vec<2>>{{0, 0}, {1, 1}}, {.max_depth = -1}); },
-      "maximum depth must be >= 0");
+      "max_depth must be >= 0");
   EXPECT_EQ(Quadtree::max_representable_depth({0, 0}, 1.0), 53);
 }
 

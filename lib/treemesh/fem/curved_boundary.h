@@ -14,8 +14,8 @@
 #include <cstddef>
 
 #include "treemesh/fem/dof_map.h"
-#include "treemesh/mesh/simplex_mesh.h"
-#include "treemesh/mesh/surface.h"
+#include "treemesh/geometry/simplex_mesh.h"
+#include "treemesh/geometry/surface.h"
 
 namespace treemesh::fem {
 

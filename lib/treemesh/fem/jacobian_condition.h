@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "treemesh/core/vec.h"
-#include "treemesh/mesh/simplex_mesh.h"
+#include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::fem {
 

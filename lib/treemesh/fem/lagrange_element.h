@@ -21,7 +21,7 @@
 
 #include "treemesh/core/vec.h"
 #include "treemesh/fem/quadrature.h"
-#include "treemesh/mesh/simplex_mesh.h"
+#include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::fem {
 

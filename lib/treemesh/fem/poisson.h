@@ -18,7 +18,7 @@
 
 #include "treemesh/core/vec.h"
 #include "treemesh/fem/dof_map.h"
-#include "treemesh/mesh/simplex_mesh.h"
+#include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::fem {
 

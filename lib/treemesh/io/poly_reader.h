@@ -28,7 +28,7 @@
 
 #include <string>
 
-#include "treemesh/mesh/pslg.h"
+#include "treemesh/geometry/pslg.h"
 
 namespace treemesh::io {
 

@@ -27,7 +27,7 @@
 #include <string>
 
 #include "treemesh/fem/dof_map.h"
-#include "treemesh/mesh/simplex_mesh.h"
+#include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::io {
 

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "treemesh/fem/dof_map.h"
-#include "treemesh/mesh/simplex_mesh.h"
+#include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::io {
 

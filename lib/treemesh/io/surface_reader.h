@@ -58,7 +58,7 @@
 
 #include <string>
 
-#include "treemesh/mesh/surface.h"
+#include "treemesh/geometry/surface.h"
 
 namespace treemesh::io {
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file text_tokens.h
 /// Internal: the text helpers shared by the file readers (point_reader.cpp, poly_reader.cpp and
-/// the mesh readers in mesh_writer.cpp): reading a whole file, walking it line by line,
+/// the mesh readers of io/detail/token_reader.h): reading a whole file, walking it line by line,
 /// stripping '#' comments, splitting into blank-separated fields and parsing whole fields as
 /// numbers. Not part of the public API.
 ///

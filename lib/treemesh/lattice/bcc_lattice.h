@@ -1,7 +1,7 @@
 #pragma once
 /// @file bcc_lattice.h
 /// The graded body-centred cubic lattice of a face+edge balanced octree (Labelle and Shewchuk,
-/// "Isosurface Stuffing", SIGGRAPH 2007; algorithms.md section 5): the tetrahedral mesh that
+/// "Isosurface Stuffing", SIGGRAPH 2007; docs/mesh3d.md): the tetrahedral mesh that
 /// isosurface stuffing later cuts by a surface.
 ///
 /// Vertices: the leaves' corners ("black"), their centres ("red"), and, where the lattice needs
@@ -31,7 +31,7 @@
 
 #include "treemesh/core/progress.h"
 #include "treemesh/core/vec.h"
-#include "treemesh/mesh/simplex_mesh.h"
+#include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/tree/orthtree.h"
 
 namespace treemesh::lattice {

@@ -3,6 +3,7 @@
 
 #include <tetgen.h>
 
+#include <cctype>
 #include <chrono>
 #include <string>
 #include <vector>
@@ -20,11 +21,29 @@ mesh::TetMesh tetgen_mesh(const mesh::TriangleSurface& s, const std::string& swi
   return tetgen_mesh(plc, switches, stats);
 }
 
-mesh::TetMesh tetgen_mesh(const TetgenPlc& s, const std::string& switches, TetgenStats* stats) {
+namespace {
+
+void check_switches(const std::string& switches) {
   for (char c : switches)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '/' || c == '-' || c == '+'))
       throw ParameterError("TetGen switches may hold letters, digits and . / - + only (got '" +
                            switches + "')");
+}
+
+}  // namespace
+
+mesh::CavityMesher tetgen_cavity_mesher(const std::string& switches) {
+  check_switches(switches);
+  return [sw = switches + "Y"](const mesh::CavityPlc& cavity) {
+    TetgenPlc plc;
+    plc.points = cavity.points;
+    plc.triangles = cavity.triangles;
+    return tetgen_mesh(plc, sw);
+  };
+}
+
+mesh::TetMesh tetgen_mesh(const TetgenPlc& s, const std::string& switches, TetgenStats* stats) {
+  check_switches(switches);
   tetgenio in, out;
   in.firstnumber = 0;
   in.numberofpoints = static_cast<int>(s.points.size());

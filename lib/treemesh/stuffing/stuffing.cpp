@@ -1,9 +1,9 @@
-// Isosurface stuffing on the graded BCC lattice (stuffing.h; ../shared/design/stuffing.md
-// sections 3-6: cut points, any-order warping, the stencils of 5.3 with rules A and B of 5.2,
-// integer orientation of 5.4, quadruple-zero tets discarded as in 6.1).
+// Isosurface stuffing on the graded BCC lattice (stuffing.h; docs/mesh3d.md "Stuffing"): cut
+// points, any-order warping, the paper's stencils with the quad-diagonal rules A and B, integer
+// orientation, tets whose four vertices are all zero discarded.
 #include "treemesh/stuffing/stuffing.h"
 
-#include "treemesh/mesh/tet_boundary.h"
+#include "treemesh/geometry/tet_boundary.h"
 
 #include <algorithm>
 #include <array>
@@ -183,7 +183,7 @@ class Stuffer {
                      (p[2] - q[2]) * (p[2] - q[2]));
   }
 
-  /// Any-order warping in ascending vertex id (stuffing.md 4.3): only endpoints of cut edges
+  /// Any-order warping in ascending vertex id (docs/mesh3d.md, "Stuffing"): only endpoints of cut edges
   /// can be violated, so the pass runs over the (vertex, cut) incidences sorted by vertex, each
   /// vertex's cuts in ascending cut id (the tie-break among equally near violators).
   void warp() {
@@ -238,7 +238,7 @@ class Stuffer {
       throw Error("stuffing: a stencil needs a cut point that does not exist (a bug)");
     return {0, c};
   }
-  /// Reference coordinates in units of unit/2 (stuffing.md 5.4).
+  /// Reference coordinates in units of unit/2 (the integer orientation of docs/mesh3d.md, "Stuffing").
   I3 ref(const Item& i) const {
     if (i.edge == 0xffffffffu) {
       const I3 l = L(i.v);

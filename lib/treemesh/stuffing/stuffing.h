@@ -1,7 +1,7 @@
 #pragma once
 /// @file stuffing.h
 /// Isosurface stuffing (Labelle and Shewchuk, SIGGRAPH 2007) on the graded BCC lattice, as
-/// specified in ../shared/design/stuffing.md: signs at lattice vertices, cut points on lattice
+/// docs/mesh3d.md ("Stuffing") describes it: signs at lattice vertices, cut points on lattice
 /// edges whose ends have strictly opposite signs, warping of violated vertices onto cut points
 /// (any order, ascending vertex id), then one of the paper's stencils per BCC tet, with the
 /// quad diagonal rules A (truncated long edge) and B (the parity rule, in integers).
@@ -22,11 +22,11 @@
 #include "treemesh/core/progress.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/lattice/bcc_lattice.h"
-#include "treemesh/mesh/simplex_mesh.h"
+#include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::stuffing {
 
-/// The dihedral rows of the paper's Table 1 (stuffing.md 4.2) that need no ordered warping.
+/// The dihedral rows of the paper's Table 1 (docs/mesh3d.md, "Stuffing") that need no ordered warping.
 struct Preset {
   const char* name;
   double alpha_long, alpha_short;

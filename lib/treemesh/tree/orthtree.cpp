@@ -111,17 +111,17 @@ int Orthtree<Dim>::max_representable_depth(const Point& origin, double side) {
 template <int Dim>
 void Orthtree<Dim>::init_root(const Point& origin, double side, const OrthtreeParams& params) {
   if (params.capacity == 0)
-    throw ParameterError("bucket capacity k must be at least 1 (got 0)");
+    throw ParameterError("capacity must be at least 1 (got 0)");
   if (params.max_depth < 0)
-    throw ParameterError("maximum depth must be >= 0 (got " + std::to_string(params.max_depth) +
+    throw ParameterError("max_depth must be >= 0 (got " + std::to_string(params.max_depth) +
                          ")");
   const int rep = max_representable_depth(origin, side);
   if (params.max_depth > rep)
-    throw ParameterError("maximum depth " + std::to_string(params.max_depth) +
+    throw ParameterError("max_depth " + std::to_string(params.max_depth) +
                          " cannot be represented: for the root cube at " + to_string<Dim>(origin) +
                          " with side " + to_string<1>({side}) +
                          ", split planes below depth " + std::to_string(rep) +
-                         " are not exact doubles (use --max-depth " + std::to_string(rep) +
+                         " are not exact doubles (use max_depth " + std::to_string(rep) +
                          " or less)");
   origin_ = origin;
   side_ = side;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file triangle_index.h
 /// A loose octree (loose_orthtree.h, k = 2) over the triangles of a surface, with the three
-/// queries the 3D mesher asks of its surface index (mesh/surface_index.h, CGAL's AABB tree
+/// queries the 3D mesher asks of its surface index (surface/surface_index.h, CGAL's AABB tree
 /// today): the first crossing of a segment, does a box meet a triangle, the nearest triangle.
 /// The inside test (ray parity with exact predicates) is not here: it stays with CGAL.
 ///

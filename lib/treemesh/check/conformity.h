@@ -1,0 +1,69 @@
+#pragma once
+/// @file conformity.h
+/// Public validators of a simplex mesh's conformity (the invariants of simplex_mesh.h), written
+/// independently of the meshers so that tests mean something. Geometric decisions are exact
+/// (CGAL's Exact_predicates_inexact_constructions_kernel); floating-point coordinates are taken
+/// as the exact values they are.
+///
+/// Checks, in this order; the first violation is reported, naming the cells, vertices and
+/// coordinates involved:
+///
+///  1. array sizes: #cell_region == #cells, #boundary_marker == #boundary;
+///  2. every vertex coordinate is finite;
+///  3. every cell's vertex indices exist and are distinct;
+///  4. every cell is positively oriented with nonzero area / volume (orientation_2 / _3):
+///     triangles counter-clockwise, tetrahedra with det[b - a, c - a, d - a] > 0;
+///  5. every facet (2D: edge, 3D: triangle) is shared by at most two cells, and two cells that
+///     share it use it in opposite orientations;
+///  6. no two used vertices have the same coordinates;
+///  7. no used vertex lies in the relative interior of an edge (2D and 3D) or of a face (3D) of
+///     the mesh: hanging nodes / T-junctions. The candidates are the vertices in each edge's or
+///     face's bounding box, found by CGAL's box_intersection_d (O(n log^Dim n + k), graded or
+///     not, instead of #facets x #V);
+///  8. 3D only: the boundary surface (faces of exactly one tetrahedron) is closed and consistently
+///     oriented: every edge of it is used by exactly two boundary faces, in opposite directions
+///     (fails at non-manifold edges, where tetrahedra meet along an edge only);
+///  9. every vertex is used by a cell (unless `allow_unreferenced_vertices`);
+/// 10. every facet in `boundary` has valid, distinct indices, is listed once, and is a facet of
+///     the mesh; when it belongs to exactly one cell it has that cell's orientation (2D: the
+///     domain on its left; 3D: the outward normal by the right-hand rule); when it belongs to two
+///     it is an interior constraint (an error unless `allow_interior_facets`);
+/// 11. when `boundary` is not empty (and `require_complete_boundary`), every facet of exactly
+///     one cell is listed in it.
+///
+/// Tetrahedron faces, with outward orientation for a positive tetrahedron (a, b, c, d) =
+/// (v0, v1, v2, v3), numbered by the opposite vertex:
+///
+///   face 0: (v1, v2, v3)   face 1: (v0, v3, v2)   face 2: (v0, v1, v3)   face 3: (v0, v2, v1)
+///
+/// Not checked: vertices inside a cell's interior, and overlaps of cells that share no facet.
+///
+/// Complexity: O(F log F) for the facet sort (F = (Dim + 1) #C) plus the grid queries of check 7.
+
+#include "treemesh/geometry/simplex_mesh.h"
+#include "treemesh/tree/validate.h"
+
+namespace treemesh::mesh {
+
+/// A validator's verdict (shared with the tree validators): ok, or the first violation in words.
+using tree::Validation;
+
+/// What `is_conforming` tolerates.
+struct ConformityParams {
+  /// Vertices used by no cell are allowed (default: they are a violation, check 9).
+  bool allow_unreferenced_vertices = false;
+  /// Facets in `boundary` that two cells share (interior constraints, simplex_mesh.h) are
+  /// allowed (default true).
+  bool allow_interior_facets = true;
+  /// When `boundary` is not empty, every boundary facet of the mesh must be listed in it
+  /// (default true; an empty `boundary`, as read from a foreign file, is never incomplete).
+  bool require_complete_boundary = true;
+};
+
+/// Checks the conformity of a triangle mesh (checks 1-7 and 9-11 above).
+Validation is_conforming(const SimplexMesh<2>& m, const ConformityParams& params = {});
+
+/// Checks the conformity of a tetrahedral mesh (checks 1-11 above).
+Validation is_conforming(const SimplexMesh<3>& m, const ConformityParams& params = {});
+
+}  // namespace treemesh::mesh

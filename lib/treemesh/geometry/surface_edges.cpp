@@ -1,0 +1,99 @@
+// Half-edges grouped by undirected edge, components (surface_edges.h).
+#include "treemesh/geometry/surface_edges.h"
+
+#include <algorithm>
+#include <numeric>
+#include <string>
+#include <utility>
+
+#include "treemesh/core/error.h"
+
+namespace treemesh::mesh {
+
+SurfaceEdges::SurfaceEdges(const TriangleSurface& s) {
+  const std::size_t nt = s.triangles.size();
+  edges_.reserve(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::uint8_t k = 0; k < 3; ++k) {
+      const std::uint32_t a = s.triangles[t][k], b = s.triangles[t][(k + 1) % 3];
+      edges_.push_back({std::min(a, b), std::max(a, b), static_cast<std::uint32_t>(t), k,
+                        a < b});
+    }
+  std::sort(edges_.begin(), edges_.end(), [](const HalfEdge& x, const HalfEdge& y) {
+    if (x.lo != y.lo) return x.lo < y.lo;
+    if (x.hi != y.hi) return x.hi < y.hi;
+    if (x.tri != y.tri) return x.tri < y.tri;
+    return x.slot < y.slot;
+  });
+  group_of_.assign(3 * nt, 0);
+  for (std::size_t i = 0; i < edges_.size();) {
+    std::size_t j = i + 1;
+    while (j < edges_.size() && edges_[j].lo == edges_[i].lo && edges_[j].hi == edges_[i].hi)
+      ++j;
+    const auto g = static_cast<std::uint32_t>(begin_.size());
+    begin_.push_back(static_cast<std::uint32_t>(i));
+    for (std::size_t k = i; k < j; ++k) group_of_[3 * edges_[k].tri + edges_[k].slot] = g;
+    i = j;
+  }
+  begin_.push_back(static_cast<std::uint32_t>(edges_.size()));
+}
+
+namespace {
+
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n) : parent_(n) {
+    std::iota(parent_.begin(), parent_.end(), std::uint32_t{0});
+  }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];
+      x = parent_[x];
+    }
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (b < a) std::swap(a, b);
+    parent_[b] = a;  // the root is the smallest triangle of the set
+  }
+
+ private:
+  std::vector<std::uint32_t> parent_;
+};
+
+std::vector<int> components_of(const TriangleSurface& s, const SurfaceEdges& edges) {
+  const std::size_t nt = s.triangles.size();
+  UnionFind uf(nt);
+  for (std::uint32_t g = 0; g < edges.groups(); ++g)
+    for (std::size_t k = 1; k < edges.size(g); ++k)
+      uf.unite(edges.at(g, 0).tri, edges.at(g, k).tri);
+  std::vector<int> label(nt, -1), comp(nt);
+  int next = 0;
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const std::uint32_t r = uf.find(t);
+    if (label[r] < 0) label[r] = next++;
+    comp[t] = label[r];
+  }
+  return comp;
+}
+
+}  // namespace
+
+std::vector<int> components(const TriangleSurface& s) {
+  const std::size_t nv = s.vertices.size();
+  for (std::size_t t = 0; t < s.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (s.triangles[t][k] >= nv)
+        throw InputError((s.source.empty() ? std::string() : s.source + ": ") + "triangle " +
+                         std::to_string(t) + " references vertex " +
+                         std::to_string(s.triangles[t][k]) + ", which does not exist (" +
+                         (nv == 0 ? std::string("there are no vertices")
+                                  : "vertices are numbered 0.." + std::to_string(nv - 1)) +
+                         ")");
+  return components_of(s, SurfaceEdges(s));
+}
+
+}  // namespace treemesh::mesh

@@ -1,0 +1,79 @@
+// The 3D mesher's band refinement (band_refine.h).
+#include "treemesh/mesh3d/band_refine.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace treemesh::mesh {
+
+tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
+                         std::size_t* point_splits) {
+  const double hf = std::ldexp(p.side, -p.depth);
+  std::size_t splits = 0;
+  auto t = tree::Octree::build(std::vector<Vec<3>>{}, p.origin, p.side,
+                               {.capacity = 1, .max_depth = p.depth});
+  if (p.progress) p.progress({"tree", 0, 0});
+  // Refinement, depth first; each stack entry carries the range of its cell's refine points in
+  // `pts` (partitioned by octant on every split, as the point octree does).
+  std::vector<Vec<3>> pts;
+  for (const auto& q : p.refine_points) {
+    bool in = true;
+    for (int a = 0; a < 3; ++a) in = in && q[a] >= p.origin[a] && q[a] <= p.origin[a] + p.side;
+    if (in) pts.push_back(q);
+  }
+  struct Entry {
+    tree::NodeId node;
+    std::size_t begin, end;
+  };
+  std::vector<Entry> stack{{t.root(), 0, pts.size()}};
+  std::size_t done = 0;
+  while (!stack.empty()) {
+    const Entry e = stack.back();
+    stack.pop_back();
+    if (p.progress && (++done & 0xffff) == 0) p.progress({"tree", t.leaf_count(), 0});
+    if (t.node(e.node).level >= p.depth) continue;
+    const Box<3> b = t.cell(e.node);
+    const double h = b.hi[0] - b.lo[0];
+    bool split = p.max_size > 0 && h > p.max_size;
+    bool near = false;
+    if (!split) {
+      Box<3> g = b;
+      for (int a = 0; a < 3; ++a) g.lo[a] -= 2 * hf, g.hi[a] += 2 * hf;
+      near = index.meets(g);
+      split = near;
+    }
+    if (!split && e.end - e.begin >= 2) {
+      split = true;
+      ++splits;
+    }
+    if (!split && p.size_function) {
+      Vec<3> c;
+      for (int a = 0; a < 3; ++a) c[a] = 0.5 * (b.lo[a] + b.hi[a]);
+      const double want = p.size_function(c);
+      split = std::isfinite(want) && want > 0 && h > want && (near || index.side(c) > 0);
+    }
+    if (!split) continue;
+    const auto first = t.split(e.node);
+    // Partition the points by slot (bit a set: the high side of axis a; the tie p[a] == mid
+    // goes low, as in orthtree.h): by z into halves, by y into quarters, by x into eighths.
+    std::array<std::size_t, 9> bound{};
+    bound[0] = e.begin;
+    bound[8] = e.end;
+    for (int a = 2, step = 8; a >= 0; --a, step /= 2) {
+      const double mid = 0.5 * (b.lo[a] + b.hi[a]);
+      for (int k = 0; k < 8; k += step) {
+        const auto lo = pts.begin() + static_cast<std::ptrdiff_t>(bound[k]);
+        const auto hi = pts.begin() + static_cast<std::ptrdiff_t>(bound[k + step]);
+        bound[k + step / 2] = static_cast<std::size_t>(
+            std::partition(lo, hi, [&](const Vec<3>& q) { return q[a] <= mid; }) - pts.begin());
+      }
+    }
+    for (int k = 0; k < 8; ++k) stack.push_back({first + k, bound[k], bound[k + 1]});
+  }
+  if (point_splits) *point_splits = splits;
+  return t;
+}
+
+}  // namespace treemesh::mesh

@@ -1,0 +1,156 @@
+// The 3D mesher (mesh3d.h): band refinement, balance, graded lattice, stuffing, boundary tags.
+#include "treemesh/mesh3d/mesh3d.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "treemesh/core/error.h"
+#include "treemesh/core/format.h"
+#include "treemesh/lattice/bcc_lattice.h"
+#include "treemesh/mesh3d/band_refine.h"
+#include "treemesh/mesh3d/manifold_repair.h"
+#include "treemesh/surface/surface_index.h"
+#include "treemesh/mesh3d/tet_regions.h"
+#include "treemesh/tree/balance.h"
+
+namespace treemesh::mesh {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+/// One run at finest side bound h_req.
+TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb,
+                  double extent, double h_req, const Mesh3dParams& params, Mesh3dStats& st) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // Finest side: the largest power of two <= h_req (the tree's split planes must be exact); the
+  // root: hf * 2^depth covering the box with a margin of 3 finest cells on every side.
+  const double hf = finest_side_for(h_req);
+  int depth = 0;
+  double side = hf;
+  while (side < extent + 6 * hf) side *= 2, ++depth;
+  if (depth > params.max_depth)
+    throw ParameterError("min_size " + std::to_string(h_req) + " needs an octree of depth " +
+                         std::to_string(depth) + " for this surface (limit " +
+                         std::to_string(params.max_depth) + ")");
+  Vec<3> origin;
+  for (int a = 0; a < 3; ++a) {
+    const double c = 0.5 * (bb.lo[a] + bb.hi[a]);
+    origin[a] = std::floor((c - 0.5 * side) / hf) * hf;  // on the finest grid
+  }
+  // The octree lives only until its lattice is built (about 10 bytes per output tet less at
+  // the peak, which is at the end of stuffing).
+  lattice::BccLattice lat;
+  {
+    BandRefineParams rp;
+    rp.origin = origin;
+    rp.side = side;
+    rp.depth = depth;
+    rp.max_size = params.max_size;
+    rp.size_function = params.size_function;
+    rp.refine_points = params.refine_points;
+    rp.progress = params.progress;
+    auto t = refine_band(index, rp, &st.point_splits);
+    if (params.progress) params.progress({"balance", 0, 0});
+    tree::balance(t, {.kind = tree::BalanceKind::face_edge, .progress = params.progress});
+    st.leaves = t.leaf_count();
+    st.depth = t.depth();
+    st.finest_side = hf;
+    st.refine_s = seconds_since(t0);
+
+    const auto t1 = std::chrono::steady_clock::now();
+    if (params.progress) params.progress({"lattice", 0, 0});
+    lat = lattice::graded_bcc_lattice(t, {.tet_cells = false, .progress = params.progress});
+    st.lattice_vertices = lat.vertices.size();
+    st.lattice_tets = lat.tets.size();
+    st.lattice_s = seconds_since(t1);
+  }
+
+  const auto t2 = std::chrono::steady_clock::now();
+  if (params.progress) params.progress({"stuffing", 0, 0});
+  stuffing::Field field;
+  field.value = [&](const Vec<3>& p) { return double(index.side(p)); };
+  field.cut = [&](const Vec<3>& in, const Vec<3>& out) { return index.first_crossing(in, out); };
+  stuffing::StuffingParams sp = params.stuffing;
+  if (!sp.progress) sp.progress = params.progress;
+  TetMesh m = stuffing::stuff(lat, origin, 0.5 * hf, field, sp, &st.stuffing);
+  st.stuffing_s = seconds_since(t2);
+
+  if (m.cells.empty())
+    throw InputError("the surface encloses no lattice tet at cell size " + std::to_string(hf) +
+                     ": lower min_size");
+  return m;
+}
+
+/// Boundary tags: the tag of the input triangle nearest to each boundary face's centroid.
+void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index) {
+  for (std::size_t k = 0; k < m.boundary.size(); ++k) {
+    Vec<3> g{0, 0, 0};
+    for (auto v : m.boundary[k])
+      for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
+    const std::size_t tri = index.nearest_triangle(g);
+    m.boundary_marker[k] = tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
+  }
+}
+
+}  // namespace
+
+double finest_side_for(double h) { return std::ldexp(1.0, static_cast<int>(std::floor(std::log2(h)))); }
+
+TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
+  if (s.triangles.empty()) throw InputError("the surface has no triangles: nothing to mesh");
+  if (!(params.max_depth >= 1 && params.max_depth <= 30))
+    throw ParameterError("maximum octree depth must be in [1, 30]");
+  Mesh3dStats st;
+  if (params.progress) params.progress({"index", 0, 0});
+  const SurfaceIndex index(s);
+  const Box<3> bb = index.bbox();
+  double extent = 0;
+  for (int a = 0; a < 3; ++a) extent = std::max(extent, bb.hi[a] - bb.lo[a]);
+  if (!(extent > 0)) throw InputError("the surface is flat or a point: nothing to mesh");
+  // Where two parts of the surface come closer than a cell, stuffing can join them along an edge
+  // only (a non-manifold boundary). With the default size, halve it (at most twice) while that
+  // happens; then remove the tets of the smaller fans at the remaining bad edges
+  // (manifold_repair.h: material thinner than a cell, within a cell of the surface).
+  double h_req = params.min_size > 0 ? params.min_size : extent / kDefaultCellsAcross;
+  TetMesh m;
+  for (int attempt = 0;; ++attempt) {
+    m = TetMesh{};  // the previous attempt's mesh is not kept alive during the next
+    m = mesh_once(index, bb, extent, h_req, params, st);
+    st.non_manifold_edges = non_manifold_boundary_edges(m).size();
+    if (st.non_manifold_edges == 0 || params.min_size > 0 || attempt == 2) break;
+    h_req = 0.5 * st.finest_side;
+    ++st.refinements;
+  }
+  if (st.non_manifold_edges > 0) {
+    if (!params.repair_non_manifold)
+      throw InputError("the surface is under-resolved at cell size " + std::to_string(st.finest_side) +
+                       ": two parts of it closer than a cell make the mesh boundary non-manifold at " +
+                       std::to_string(st.non_manifold_edges) + " edges; lower min_size");
+    if (params.progress) params.progress({"repair", 0, 0});
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!repair_non_manifold_edges(m, &st.repair))
+      throw Error("the non-manifold repair did not converge (a bug; please report)");
+    st.repair_s = seconds_since(t0);
+    if (m.cells.empty())
+      throw InputError("the surface is thinner than a cell everywhere at cell size " +
+                       std::to_string(st.finest_side) + ": lower min_size");
+  }
+  const auto t3 = std::chrono::steady_clock::now();
+  if (params.progress) params.progress({"tags", 0, 0});
+  tag_boundary(m, s, index);
+  st.regions = label_tet_regions(m);
+  st.tags_s = seconds_since(t3);
+  if (params.smooth) {
+    TetSmoothParams sp = params.smoothing;
+    if (!sp.progress) sp.progress = params.progress;
+    smooth_tets(m, &s, &index, sp, &st.smooth);
+  }
+  if (stats_out) *stats_out = st;
+  return m;
+}
+
+}  // namespace treemesh::mesh

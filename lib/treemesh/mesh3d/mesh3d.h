@@ -1,0 +1,91 @@
+#pragma once
+/// @file mesh3d.h
+/// The 3D mesher: closed triangle surface -> octree refined to its finest level in a band around
+/// the surface, graded away from it as fast as the 2:1 balance allows -> face+edge balance ->
+/// graded BCC lattice -> isosurface stuffing -> tetrahedral mesh (docs/mesh3d.md).
+///
+///   refine (band_refine.h): split a cell while its box, grown by 2 finest cell sides, meets the
+///           surface (and the cell is above the finest level), while its side exceeds max_size or
+///           the size function, or while it holds two or more refine_points
+///   the root cube contains the surface's bounding box with at least 3 finest cells of margin
+///   balance face+edge; lattice (bcc_lattice.h); stuffing (stuffing.h) with the inside test and
+///   the exact segment crossings of surface_index.h
+///
+/// Why warping never touches a graded tet: a cell whose grown box misses the surface is at least
+/// 2 finest sides away from it; its coarser tets lie inside it (and its same-size neighbour), so
+/// no cut edge and no warped vertex belongs to them (docs/mesh3d.md).
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "treemesh/core/progress.h"
+#include "treemesh/mesh3d/manifold_repair.h"
+#include "treemesh/geometry/simplex_mesh.h"
+#include "treemesh/geometry/surface.h"
+#include "treemesh/mesh3d/tet_smoothing.h"
+#include "treemesh/stuffing/stuffing.h"
+
+namespace treemesh::mesh {
+
+struct Mesh3dParams {
+  /// Bound on the side of the finest cells (the band around the surface), model units; the
+  /// side used is the largest power of two not above it. <= 0 (default): the larger
+  /// bounding-box extent / 32, halved (at most twice) while the mesh boundary comes out
+  /// non-manifold (parts of the surface closer than a cell).
+  double min_size = 0;
+  /// Largest cell side anywhere, model units. <= 0: no bound (default).
+  double max_size = 0;
+  /// Optional local size bound (model units) at a point, combined with max_size (the smaller):
+  /// a cell is split while its side exceeds size_function(its centre), where the centre is
+  /// inside the surface or the cell is within 2 finest sides of it. Non-finite or <= 0 values
+  /// are ignored; the finest level stays the band's.
+  std::function<double(const Vec<3>&)> size_function;
+  /// Optional points to refine around (a 3D point set; mesh3d_points.h): a cell above the finest
+  /// level is split while it holds two or more of them (the point octree with bucket capacity 1,
+  /// depth-limited by the finest side), so the mesh grades with the points' spacing. Points
+  /// outside the root cube are ignored.
+  std::vector<Vec<3>> refine_points;
+  /// Stuffing parameters (preset). Default: min dihedral, safe: [9.3171, 161.6432] degrees.
+  stuffing::StuffingParams stuffing;
+  /// Depth limit of the octree. Default 20; a min_size needing more is a ParameterError.
+  int max_depth = 20;
+  /// Where the boundary is still non-manifold after the default size's halvings (or at a given
+  /// min_size), remove the tets of the smaller fans at each bad edge (manifold_repair.h).
+  /// false: an InputError instead.
+  bool repair_non_manifold = true;
+  /// Run the optional smoothing pass (tet_smoothing.h) at the end: the minimum dihedral only
+  /// rises, the maximum never rises, boundary vertices stay on the surface. Default off.
+  bool smooth = false;
+  TetSmoothParams smoothing;  ///< its progress defaults to `progress`
+  ProgressFn progress;
+};
+
+struct Mesh3dStats {
+  std::size_t leaves = 0, lattice_vertices = 0, lattice_tets = 0;
+  int depth = 0;
+  double finest_side = 0;
+  int refinements = 0;
+  std::size_t point_splits = 0;  ///< cells split because they held two or more refine_points  ///< default size halved because the boundary came out non-manifold
+  std::size_t non_manifold_edges = 0;  ///< bad boundary edges of the final stuffing, before repair
+  ManifoldRepairStats repair;          ///< tets removed to make the boundary manifold
+  std::size_t regions = 0;             ///< face-connected components (region ids 0..regions-1)
+  stuffing::StuffingStats stuffing;
+  TetSmoothStats smooth;               ///< smooth only
+  double refine_s = 0, lattice_s = 0, stuffing_s = 0, repair_s = 0, tags_s = 0;
+};
+
+/// The default finest side is the larger bounding-box extent over this.
+inline constexpr double kDefaultCellsAcross = 32;
+
+/// The finest side used for a bound h > 0: the largest power of two not above h.
+double finest_side_for(double h);
+
+/// Meshes the inside of a closed surface (even-odd rule for nested components). Tets positively
+/// oriented, region id = face-connected component by decreasing volume (tet_regions.h); boundary
+/// triangles outward with the tag of the nearest input triangle.
+/// Precondition: check_closed_surface(s). @throws ParameterError, InputError.
+TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params = {},
+                     Mesh3dStats* stats = nullptr);
+
+}  // namespace treemesh::mesh

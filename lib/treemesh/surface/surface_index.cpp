@@ -1,0 +1,103 @@
+// Spatial queries on the input surface (surface_index.h): one CGAL AABB tree over a Surface_mesh
+// built from the triangle soup, shared by the inside test, box and segment queries.
+#include "treemesh/surface/surface_index.h"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <limits>
+#include <vector>
+
+#include "treemesh/core/error.h"
+
+namespace treemesh::mesh {
+
+namespace {
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using SM = CGAL::Surface_mesh<K::Point_3>;
+using Primitive = CGAL::AABB_face_graph_triangle_primitive<SM>;
+using Traits = CGAL::AABB_traits<K, Primitive>;
+using Tree = CGAL::AABB_tree<Traits>;
+using Side = CGAL::Side_of_triangle_mesh<SM, K, CGAL::Default, Tree>;
+K::Point_3 pt(const Vec<3>& p) { return {p[0], p[1], p[2]}; }
+}  // namespace
+
+struct SurfaceIndex::Impl {
+  SM mesh;
+  std::vector<std::size_t> face_to_triangle;
+  Tree tree;
+  std::unique_ptr<Side> side;
+};
+
+SurfaceIndex::~SurfaceIndex() = default;
+SurfaceIndex::SurfaceIndex(SurfaceIndex&&) noexcept = default;
+
+SurfaceIndex::SurfaceIndex(const TriangleSurface& s) : impl_(std::make_unique<Impl>()) {
+  std::vector<K::Point_3> points;
+  points.reserve(s.vertices.size());
+  for (const auto& v : s.vertices) points.push_back(pt(v));
+  std::vector<std::vector<std::size_t>> polys;
+  polys.reserve(s.triangles.size());
+  for (const auto& t : s.triangles) polys.push_back({t[0], t[1], t[2]});
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polys))
+    throw InputError((s.source.empty() ? std::string("surface") : s.source) +
+                     ": the triangles do not form an oriented manifold surface (non-manifold or "
+                     "inconsistently oriented edges)");
+  PMP::polygon_soup_to_polygon_mesh(points, polys, impl_->mesh);
+  // Surface_mesh faces are created in soup order.
+  impl_->tree.insert(faces(impl_->mesh).first, faces(impl_->mesh).second, impl_->mesh);
+  impl_->tree.build();
+  impl_->tree.accelerate_distance_queries();
+  impl_->side = std::make_unique<Side>(impl_->tree);
+}
+
+int SurfaceIndex::side(const Vec<3>& p) const {
+  const CGAL::Bounded_side b = (*impl_->side)(pt(p));
+  return b == CGAL::ON_BOUNDED_SIDE ? 1 : b == CGAL::ON_UNBOUNDED_SIDE ? -1 : 0;
+}
+
+bool SurfaceIndex::meets(const Box<3>& b) const {
+  return impl_->tree.do_intersect(
+      K::Iso_cuboid_3(pt(b.lo), pt(b.hi)));
+}
+
+double SurfaceIndex::first_crossing(const Vec<3>& in, const Vec<3>& out) const {
+  const K::Segment_3 seg(pt(in), pt(out));
+  std::vector<Tree::Intersection_and_primitive_id<K::Segment_3>::Type> hits;
+  impl_->tree.all_intersections(seg, std::back_inserter(hits));
+  const double len2 = CGAL::to_double(seg.squared_length());
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& h : hits) {
+    K::Point_3 q;
+    if (const auto* p = boost::get<K::Point_3>(&h.first)) {
+      q = *p;
+    } else if (const auto* s2 = boost::get<K::Segment_3>(&h.first)) {
+      // Coplanar overlap: its end nearer to `in`.
+      q = CGAL::squared_distance(pt(in), s2->source()) < CGAL::squared_distance(pt(in), s2->target())
+              ? s2->source()
+              : s2->target();
+    } else {
+      continue;
+    }
+    best = std::min(best, std::sqrt(CGAL::to_double(CGAL::squared_distance(pt(in), q)) / len2));
+  }
+  return std::isfinite(best) ? best : 0.5;
+}
+
+std::size_t SurfaceIndex::nearest_triangle(const Vec<3>& p) const {
+  const auto r = impl_->tree.closest_point_and_primitive(pt(p));
+  return static_cast<std::size_t>(r.second.idx());
+}
+
+Box<3> SurfaceIndex::bbox() const {
+  const auto b = impl_->tree.bbox();
+  return {{b.xmin(), b.ymin(), b.zmin()}, {b.xmax(), b.ymax(), b.zmax()}};
+}
+
+}  // namespace treemesh::mesh
