@@ -22,8 +22,22 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }
 
 bool is_surface_file(const std::string& path) {
-  for (const char* ext : {".off", ".obj", ".stl"})
+  for (const char* ext : {".off", ".obj", ".stl", ".smesh", ".msh"})
     if (ends_with(path, ext)) return true;
+  if (ends_with(path, ".poly")) {
+    // TetGen's 3D .poly: the node header "<#points> <dim> ..." says 3 (Triangle's says 2).
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+      std::istringstream words(line);
+      long long n = 0, dim = 0;
+      if (!(words >> n)) continue;
+      return (words >> dim) && dim == 3;
+    }
+    return false;
+  }
   if (!ends_with(path, ".ply")) return false;
   // A .ply is a surface when its header declares faces ("element face N", N > 0).
   std::ifstream in(path, std::ios::binary);

@@ -29,8 +29,8 @@ struct MeshOptions {
 /// Case-insensitive suffix test (suffix in lower case).
 bool ends_with(const std::string& s, const std::string& suffix);
 
-/// Is INPUT a closed-surface file for the 3D mesher (.off .obj .stl, or a .ply with faces or
-/// triangle strips)?
+/// Is INPUT a closed-surface file for the 3D mesher (.off .obj .stl .smesh .msh, a .ply with
+/// faces or triangle strips, or a .poly whose node header says dimension 3: TetGen's)?
 bool is_surface_file(const std::string& path);
 
 /// The files write_mesh (order 1) or write_quadratic_mesh (order 2) writes for `path` in

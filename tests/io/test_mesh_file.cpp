@@ -325,6 +325,52 @@ TYPED_TEST(MeshIoBothDims, every_format_reads_back_exactly) {
   EXPECT_EQ(this->files(), expected);
 }
 
+TYPED_TEST(MeshIoBothDims, names_of_regions_and_markers_travel_to_every_format) {
+  constexpr int D = TypeParam::value;
+  auto m = sample<D>();
+  m.region_names = {{0, "solid"}, {1, "fluid \"hot\""}};
+  m.marker_names = {{1, "bottom"}, {3, "top lid"}};
+  // .vtu: the names ('"' -> '_'), back from FieldData.
+  write_mesh(m, this->path("n.vtu"));
+  const auto v = read_mesh<D>(this->path("n.vtu"));
+  EXPECT_EQ(v.region_names, (std::map<int, std::string>{{0, "solid"}, {1, "fluid _hot_"}}));
+  EXPECT_EQ(v.marker_names, m.marker_names);
+  // .msh: every tag is a physical group; the named ones keep their names ('"' -> '_'), the
+  // others get region_r / marker_k.
+  write_mesh(m, this->path("n.msh"));
+  const auto g = read_mesh<D>(this->path("n.msh"));
+  EXPECT_EQ(g.region_names, (std::map<int, std::string>{{0, "solid"}, {1, "fluid _hot_"}}));
+  std::map<int, std::string> markers;
+  for (int k : m.boundary_marker) markers[k] = mesh::marker_name(m, k);
+  markers[1] = "bottom";
+  markers[3] = "top lid";
+  EXPECT_EQ(g.marker_names, markers);
+  // .node and .mesh: the comment name table (for people; not read back).
+  write_mesh(m, this->path("n.node"));
+  write_mesh(m, this->path("n.mesh"));
+  const auto text = [&](const std::string& name) {
+    std::ifstream f(this->path(name));
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  const std::string facets = text(D == 2 ? "n.edge" : "n.face"), ele = text("n.ele");
+  const std::string medit = text("n.mesh");
+  EXPECT_NE(facets.find("# marker 1 \"bottom\"\n# marker 3 \"top lid\"\n"), std::string::npos);
+  EXPECT_NE(ele.find("# region 0 \"solid\"\n# region 1 \"fluid _hot_\"\n"), std::string::npos);
+  EXPECT_NE(medit.find("# region 1 \"fluid _hot_\"\n# marker 1 \"bottom\""), std::string::npos);
+  expect_same_mesh(read_mesh<D>(this->path("n.node")), m, "named .node");
+  expect_same_mesh(read_mesh<D>(this->path("n.mesh")), m, "named .mesh");
+  if (!have_meshio()) return;
+  // meshio: the .msh names as field data; the .vtu with its string FieldData still reads.
+  const MeshioMesh r = meshio_read(this->dir(), this->path("n.msh"));
+  EXPECT_EQ(r.field.at("bottom"), (std::vector<int>{2, D - 1}));
+  const MeshioMesh rv = meshio_read(this->dir(), this->path("n.vtu"));
+  expect_points(rv, m);
+  EXPECT_EQ(rv.field.at("bottom"), (std::vector<int>{1, D - 1}));  // the same names in .vtu
+  EXPECT_EQ(rv.field.at("solid"), (std::vector<int>{0, D}));
+}
+
 TYPED_TEST(MeshIoBothDims, each_format_writes_its_files_and_no_temporaries) {
   constexpr int D = TypeParam::value;
   const auto m = sample<D>();

@@ -325,7 +325,7 @@ TEST_F(SurfaceReader, obj_corner_forms_negative_indices_and_ignored_statements) 
   const Shape t = tetrahedron();
   expect_indexed("forms.obj",
                  "mtllib x.mtl\nv 0 0 0\nv 1 0 0 1.0\nv 0 1 0 0.5 0.5 0.5\nv 0 0 1\n"
-                 "vt 0 0\nvn 0 0 1\ns off\nusemtl red\n"
+                 "vt 0 0\nvn 0 0 1\ns off\n"
                  "f 1/1 3/1 2/1\nf 1//1 2//1 4//1\nf 1/1/1 4/1/1 3/1/1\nf -3 -2 -1\n"
                  "l 1 2\np 3\n",
                  t);
@@ -580,7 +580,7 @@ TEST_F(SurfaceReader, unknown_extension_is_a_parameter_error_before_opening) {
   } catch (const ParameterError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("unknown extension '.xyz'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find(".off, .obj, .stl or .ply"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(".off, .obj, .stl, .ply, .smesh, .poly or .msh"), std::string::npos) << msg;
   }
   EXPECT_THROW(read_surface(path("noextension")), ParameterError);
 }

@@ -11,6 +11,8 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "treemesh/core/vec.h"
@@ -28,7 +30,29 @@ struct SimplexMesh {
   std::vector<int> cell_region;       ///< #C, region id (0 = default region)
   std::vector<Facet> boundary;        ///< #B boundary facets (and interior constrained ones)
   std::vector<int> boundary_marker;   ///< #B marker (segment marker in 2D, surface tag in 3D)
+  /// Names of regions and markers, when the input named them: region_names[r] names region r,
+  /// marker_names[k] marker k (absent or "": unnamed; the writers then say "region_r",
+  /// "marker_k"). E.g. the boundary groups of a surface (OBJ groups, STL solids, .msh physical
+  /// names) become marker names.
+  std::map<int, std::string> region_names;
+  std::map<int, std::string> marker_names;
 };
+
+/// The name of region r of m: region_names[r] when set, else "region_r".
+template <int Dim>
+std::string region_name(const SimplexMesh<Dim>& m, int r) {
+  const auto it = m.region_names.find(r);
+  return it != m.region_names.end() && !it->second.empty() ? it->second
+                                                           : "region_" + std::to_string(r);
+}
+
+/// The name of marker k of m: marker_names[k] when set, else "marker_k".
+template <int Dim>
+std::string marker_name(const SimplexMesh<Dim>& m, int k) {
+  const auto it = m.marker_names.find(k);
+  return it != m.marker_names.end() && !it->second.empty() ? it->second
+                                                           : "marker_" + std::to_string(k);
+}
 
 /// Removes the vertices no cell uses, keeping the order of the others (so vertices that came
 /// first, e.g. the input's, keep their relative order) and renumbering cells and facets.

@@ -96,4 +96,39 @@ std::vector<int> components(const TriangleSurface& s) {
   return components_of(s, SurfaceEdges(s));
 }
 
+std::size_t orient_consistently(TriangleSurface& s) {
+  const std::size_t nt = s.triangles.size();
+  const SurfaceEdges edges(s);
+  // flip[t]: 1 when t must be flipped, 0 when kept, -1 not reached yet.
+  std::vector<signed char> flip(nt, -1);
+  std::vector<std::uint32_t> stack;
+  for (std::uint32_t seed = 0; seed < nt; ++seed) {
+    if (flip[seed] >= 0) continue;
+    flip[seed] = 0;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const std::uint32_t t = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t g = edges.group(t, k);
+        if (edges.size(g) != 2) continue;
+        const HalfEdge& a = edges.at(g, 0);
+        const HalfEdge& b = edges.at(g, 1);
+        if (a.lo == a.hi) continue;  // a repeated index: the checker's business
+        const HalfEdge& mine = a.tri == t ? a : b;
+        const HalfEdge& other = a.tri == t ? b : a;
+        if (other.tri == t || flip[other.tri] >= 0) continue;
+        // Opposite directions after flipping: (mine.forward ^ flip[t]) != (other.forward ^ f).
+        const bool mine_dir = mine.forward != (flip[t] == 1);
+        flip[other.tri] = static_cast<signed char>(other.forward == mine_dir ? 1 : 0);
+        stack.push_back(other.tri);
+      }
+    }
+  }
+  std::size_t flipped = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+    if (flip[t] == 1) std::swap(s.triangles[t][1], s.triangles[t][2]), ++flipped;
+  return flipped;
+}
+
 }  // namespace treemesh::mesh

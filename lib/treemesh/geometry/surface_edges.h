@@ -48,4 +48,11 @@ class SurfaceEdges {
 /// Complexity: O(T log T).
 std::vector<int> components(const TriangleSurface& s);
 
+/// Orients every triangle the way of its component's first triangle (by index): across every
+/// edge with exactly two triangles, the two traverse it in opposite directions afterwards where
+/// the component is orientable. Flips triangles by swapping their last two corners; returns how
+/// many were flipped. A non-orientable component, or edges with one or more than two triangles,
+/// are left for surface/surface_check.h to report. Indices must be valid. O(T log T).
+std::size_t orient_consistently(TriangleSurface& s);
+
 }  // namespace treemesh::mesh

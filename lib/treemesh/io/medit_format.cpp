@@ -19,7 +19,9 @@ template <int Dim>
 void write_medit(const SimplexMesh<Dim>& m, const std::string& path) {
   OutputTransaction tx;
   TextOut out(tx.add(path), path);
-  out.put("MeshVersionFormatted 2\n\nDimension ").num(Dim).put("\n\nVertices\n");
+  out.put("MeshVersionFormatted 2\n\nDimension ").num(Dim).put("\n\n");
+  put_name_table(out, m, true, true);
+  out.put("Vertices\n");
   out.num(m.vertices.size()).put('\n');
   for (const auto& p : m.vertices) {
     for (int a = 0; a < Dim; ++a) out.num(p[a]).put(' ');

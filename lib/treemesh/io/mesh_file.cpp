@@ -127,6 +127,8 @@ SimplexMesh<Dim> to_mesh(const std::string& path, RawMesh&& raw) {
     m.cell_region = std::move(raw.triangles.tag);
     m.boundary = std::move(raw.lines.v);
     m.boundary_marker = std::move(raw.lines.tag);
+    m.region_names = std::move(raw.tag_names[2]);
+    m.marker_names = std::move(raw.tag_names[1]);
   } else {
     if (raw.tetrahedra.v.empty() && !raw.triangles.v.empty())
       throw InputError(path + " has no tetrahedra, only " +
@@ -137,6 +139,8 @@ SimplexMesh<Dim> to_mesh(const std::string& path, RawMesh&& raw) {
     m.cell_region = std::move(raw.tetrahedra.tag);
     m.boundary = std::move(raw.triangles.v);
     m.boundary_marker = std::move(raw.triangles.tag);
+    m.region_names = std::move(raw.tag_names[3]);
+    m.marker_names = std::move(raw.tag_names[2]);
   }
   return m;
 }

@@ -19,14 +19,19 @@
 ///   0 = degenerate: quality.h) when quality_data. OUT.boundary.vtu has all the vertices (same
 ///   numbering as OUT.vtu) and the boundary facets as VTK_LINE (3) / VTK_TRIANGLE (5) cells in
 ///   `boundary` order with Int32 CellData `marker`. Binary appended data, zlib-compressed.
+///   Named tags: one Int32 FieldData array per name, called by the name, holding (tag, dim):
+///   dim = Dim for a region, Dim - 1 for a marker (what meshio calls field_data for Gmsh's
+///   physical groups; a name used by a region and a marker gets " (marker)" the second time).
+///   The boundary file carries the markers' arrays.
 /// - .msh (MSH 4.1, ASCII, `$MeshFormat 4.1 0 8`): the tag scheme, chosen so that meshio (and
 ///   Gmsh) keep both tags as `gmsh:physical` and `gmsh:geometrical`:
 ///
 ///     what                      entity (dim, tag)          physical group (dim, tag)  name
-///     cells of region r         (Dim, r + 1)               (Dim, r + 1)               "region_r"
-///     facets of marker k        (Dim - 1, k + 1)           (Dim - 1, k + 1)           "marker_k"
+///     cells of region r         (Dim, r + 1)               (Dim, r + 1)               name or "region_r"
+///     facets of marker k        (Dim - 1, k + 1)           (Dim - 1, k + 1)           name or "marker_k"
 ///
-///   so regions and markers must be >= 0 (tags are positive). Nodes: one block on the first
+///   so regions and markers must be >= 0 (tags are positive). The name is the mesh's
+///   region_names / marker_names entry (simplex_mesh.h). Nodes: one block on the first
 ///   region's entity, node tag = vertex index + 1. Elements: one block per region (type 2
 ///   triangle / 4 tetrahedron), then one per marker (type 1 line / 2 triangle); element tag =
 ///   cell index + 1 for cells, #C + facet index + 1 for facets (the blocks group by tag, the
@@ -34,10 +39,15 @@
 /// - .node/.ele/.edge/.face: Triangle's and TetGen's formats, numbered from 1 (Triangle's
 ///   default). BASE.node "V Dim 0 0" then "i x y [z]"; BASE.ele "C Dim+1 1" then
 ///   "i v0 .. vDim region" (the region is the one regional attribute); BASE.edge / BASE.face
-///   "B 1" then "i v0 .. v(Dim-1) marker". A first line "# ..." says what the file is.
+///   "B 1" then "i v0 .. v(Dim-1) marker". A first line "# ..." says what the file is; then
+///   the name table: a comment line `# region R "NAME"` (in .ele) / `# marker K "NAME"` (in
+///   .edge / .face) per named tag.
 /// - .mesh (Medit, `MeshVersionFormatted 2`, numbered from 1): Dimension, Vertices (ref 0),
 ///   Triangles (2D) / Tetrahedra (3D) with ref = region, Edges (2D) / Triangles (3D) for the
-///   boundary with ref = marker, End. Empty sections are left out.
+///   boundary with ref = marker, End. Empty sections are left out. The name table, as for
+///   .node, follows Dimension: `# region R "NAME"` and `# marker K "NAME"` comment lines.
+///
+/// Names in every format: '"', '<', '>', '&' and control characters become '_'.
 ///
 /// Coordinates in the text formats are the shortest decimal strings that read back to the same
 /// doubles (std::to_chars), so every format round-trips coordinates exactly.
@@ -55,6 +65,9 @@
 ///             (0 without); the numbering (0 or 1) is that of the first vertex of .node;
 ///             BASE.edge / BASE.face are read when they exist
 ///     .mesh   ref
+///
+/// Names: .msh $PhysicalNames and the .vtu FieldData above are read back into region_names /
+/// marker_names; the comment tables of .node and .mesh are not (they are for people).
 ///
 /// Elements of other kinds (points, quadrilaterals, hexahedra, quadratic elements, ...) are
 /// skipped unless they have the mesh's dimension, which is an InputError.

@@ -44,9 +44,9 @@ void write_msh(const SimplexMesh<Dim>& m, const std::string& path) {
   out.put("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
   out.put("$PhysicalNames\n").num(regions.size() + markers.size()).put('\n');
   for (const auto& [r, cells] : regions)
-    out.num(Dim).put(' ').num(r + 1).put(" \"region_").num(r).put("\"\n");
+    out.num(Dim).put(' ').num(r + 1).put(" \"").put(safe_name(region_name(m, r))).put("\"\n");
   for (const auto& [k, facets] : markers)
-    out.num(Dim - 1).put(' ').num(k + 1).put(" \"marker_").num(k).put("\"\n");
+    out.num(Dim - 1).put(' ').num(k + 1).put(" \"").put(safe_name(marker_name(m, k))).put("\"\n");
   out.put("$EndPhysicalNames\n");
 
   // $Entities: numPoints numCurves numSurfaces numVolumes, then each entity by dimension:
@@ -182,6 +182,20 @@ void add_msh_element(TokenReader& in, RawMesh& raw,
   }
 }
 
+/// $PhysicalNames (the same in MSH 2.2 and 4.1): "dim tag \"name\"" lines; the names land on the
+/// tags the elements get (physical tag - 1).
+void read_physical_names(TokenReader& in, RawMesh& raw) {
+  const std::uint64_t n = in.count("a number of physical names");
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const int dim = in.int_value("a physical dimension");
+    if (dim < 0 || dim > 3) in.fail("physical dimension " + std::to_string(dim) + " is not 0..3");
+    const int tag = in.int_value("a physical tag");
+    if (tag <= 0) in.fail("physical tag " + std::to_string(tag) + " is not positive");
+    raw.tag_names[dim][tag - 1] = in.quoted("a physical name");
+  }
+  in.skip_to("$EndPhysicalNames");
+}
+
 void read_msh41(TokenReader& in, RawMesh& raw) {
   // (dim, entity tag) -> first physical tag (0: none).
   std::array<std::unordered_map<int, int>, 4> physical;
@@ -190,7 +204,9 @@ void read_msh41(TokenReader& in, RawMesh& raw) {
   while (!in.at_end()) {
     const std::string section(in.token("a section"));
     if (section.empty() || section[0] != '$') in.fail("expected a $Section, got '" + section + "'");
-    if (section == "$Entities") {
+    if (section == "$PhysicalNames") {
+      read_physical_names(in, raw);
+    } else if (section == "$Entities") {
       std::array<std::uint64_t, 4> n;
       for (auto& x : n) x = in.count("an entity count");
       for (int d = 0; d < 4; ++d)
@@ -272,7 +288,9 @@ void read_msh22(TokenReader& in, RawMesh& raw) {
   while (!in.at_end()) {
     const std::string section(in.token("a section"));
     if (section.empty() || section[0] != '$') in.fail("expected a $Section, got '" + section + "'");
-    if (section == "$Nodes") {
+    if (section == "$PhysicalNames") {
+      read_physical_names(in, raw);
+    } else if (section == "$Nodes") {
       const std::uint64_t n = in.count("a number of nodes");
       raw.points.reserve(n);
       for (std::uint64_t i = 0; i < n; ++i) {

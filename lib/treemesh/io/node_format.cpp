@@ -42,6 +42,7 @@ void write_node(const SimplexMesh<Dim>& m, const std::string& path, const MeshWr
     TextOut out(ele_tmp, ele);
     out.put(Dim == 2 ? "# treemesh triangles" : "# treemesh tetrahedra");
     out.put(", numbered from 1; the attribute is the region\n");
+    put_name_table(out, m, true, false);
     out.num(m.cells.size()).put(' ').num(Dim + 1).put(" 1\n");
     for (std::size_t c = 0; c < m.cells.size(); ++c) {
       out.num(c + 1);
@@ -54,6 +55,7 @@ void write_node(const SimplexMesh<Dim>& m, const std::string& path, const MeshWr
     TextOut out(facet_tmp, facet);
     out.put(Dim == 2 ? "# treemesh boundary edges" : "# treemesh boundary faces");
     out.put(", numbered from 1, with their markers\n");
+    put_name_table(out, m, false, true);
     out.num(m.boundary.size()).put(" 1\n");
     for (std::size_t b = 0; b < m.boundary.size(); ++b) {
       out.num(b + 1);

@@ -24,6 +24,7 @@
 
 #include "treemesh/core/error.h"
 #include "treemesh/geometry/surface_edges.h"
+#include "treemesh/io/detail/mesh_formats.h"
 #include "treemesh/io/detail/surface_parse.h"
 
 namespace treemesh::io {
@@ -43,6 +44,7 @@ TriangleSurface finish(Parsed&& p, const std::string& path) {
     triangulate(s.vertices, p.faces.corners.data() + b, p.faces.begin[f + 1] - b, s.triangles);
     if (p.tagged) s.triangle_tag.resize(s.triangles.size(), p.faces.tag[f]);
   }
+  if (p.orient) mesh::orient_consistently(s);
   if (p.tagged) {
     s.tag_names = std::move(p.tag_names);
   } else {
@@ -51,10 +53,41 @@ TriangleSurface finish(Parsed&& p, const std::string& path) {
   return s;
 }
 
+/// A Gmsh .msh surface mesh: its triangles, tagged by physical group (else by elementary
+/// entity), named by $PhysicalNames.
+Parsed read_msh_surface(const std::string& path) {
+  RawMesh raw = read_msh(path);
+  if (raw.triangles.v.empty())
+    throw InputError(path + ": no triangles" +
+                     (raw.tetrahedra.v.empty() ? std::string()
+                                               : " (a volume mesh without its boundary triangles)") +
+                     ": a surface mesh is needed");
+  Parsed p;
+  p.vertices = std::move(raw.points);
+  p.orient = true;
+  p.tagged = true;
+  for (std::size_t t = 0; t < raw.triangles.v.size(); ++t) {
+    for (auto v : raw.triangles.v[t]) p.faces.corners.push_back(v);
+    p.faces.close();
+    p.faces.tag.push_back(raw.triangles.tag[t]);
+  }
+  constexpr int kMaxNamedTag = 1 << 20;
+  for (const auto& [tag, name] : raw.tag_names[2]) {
+    if (tag < 0 || tag >= kMaxNamedTag)
+      throw InputError(path + ": physical surface " + std::to_string(tag + 1) + " (\"" + name +
+                       "\") has a tag above " + std::to_string(kMaxNamedTag) +
+                       ", the largest a named surface group may have");
+    if (p.tag_names.size() <= static_cast<std::size_t>(tag)) p.tag_names.resize(tag + 1);
+    p.tag_names[static_cast<std::size_t>(tag)] = name;
+  }
+  return p;
+}
+
 }  // namespace
 
 TriangleSurface read_surface(const std::string& path) {
   const std::string ext = lower(std::filesystem::path(path).extension().string());
+  if (ext == ".msh") return finish(read_msh_surface(path), path);
   Parsed (*parse)(const Source&) = nullptr;
   if (ext == ".off")
     parse = &read_off;
@@ -64,10 +97,14 @@ TriangleSurface read_surface(const std::string& path) {
     parse = &read_stl;
   else if (ext == ".ply")
     parse = &read_ply;
+  else if (ext == ".smesh")
+    parse = [](const Source& src) { return read_tetgen_plc(src, false); };
+  else if (ext == ".poly")
+    parse = [](const Source& src) { return read_tetgen_plc(src, true); };
   else
     throw ParameterError("cannot read a surface from " + path + ": unknown extension " +
                          (ext.empty() ? std::string("(none)") : in_quotes(ext)) +
-                         " (expected .off, .obj, .stl or .ply)");
+                         " (expected .off, .obj, .stl, .ply, .smesh, .poly or .msh)");
   const Source src(path, detail::read_text_file(path));
   const std::string& text = src.text();
   if (std::all_of(text.begin(), text.end(), [](char c) { return is_blank(c) || c == '\n'; }))

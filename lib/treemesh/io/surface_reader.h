@@ -10,14 +10,21 @@
 /// |           | the counts may follow it on the same line; `#` comments; one vertex or face   |
 /// |           | per line; vertices numbered from 0. Not supported: binary OFF, 4OFF, nOFF     |
 /// | .obj      | Wavefront OBJ: `v x y z [...]`, `f` with `v`, `v/vt`, `v//vn`, `v/vt/vn`      |
-/// |           | corners, numbered from 1 or negative (relative); `g`/`o` groups; `\` joins    |
-/// |           | lines; other statements (vt, vn, l, p, s, usemtl, mtllib, ...) are ignored    |
+/// |           | corners, numbered from 1 or negative (relative); `g`/`o` and `usemtl` groups; |
+/// |           | `\` joins lines; other statements (vt, vn, l, p, s, mtllib, ...) are ignored  |
 /// | .stl      | STL, binary or ASCII (one or more `solid NAME ... endsolid` blocks)           |
 /// | .ply      | PLY 1.0, ascii / binary_little_endian / binary_big_endian: the `vertex`       |
 /// |           | element's x, y, z (any numeric type), the `face` element's `vertex_indices`   |
 /// |           | (or `vertex_index`) list and optional `tag` / `region` / `label` property,    |
 /// |           | and `tristrips` (strips separated by -1); other elements and properties are   |
 /// |           | skipped. In ascii data each element instance is one line.                     |
+/// | .smesh    | TetGen surface mesh: part 1 nodes ("<#points> 3 <#attr> <markers>", indices   |
+/// |           | from 0 or 1 in sequence; 0 points: from BASE.node), part 2 facets "<#corners> |
+/// |           | c1 .. ck [marker]"; parts 3-4 (holes, regions) are not read                   |
+/// | .poly     | TetGen 3D PLC: as .smesh, but each facet is "<#polygons> [#holes] [marker]"   |
+/// |           | followed by its polygons; polygons of 1 or 2 corners (points, segments in a   |
+/// |           | facet) add nothing; facet holes are refused (ParseError)                      |
+/// | .msh      | Gmsh MSH 4.1 / 2.2 ASCII surface mesh: its triangles (other elements skipped) |
 ///
 /// What the result holds (mesh::TriangleSurface):
 ///
@@ -46,12 +53,20 @@
 ///     and `tag_names[tag]` is the name. The file has groups when it has a `g` or `o` statement.
 ///   - STL: with two or more solids, the tag is the solid's number (0, 1, ... in file order) and
 ///     `tag_names` the names after `solid` (possibly empty). A single solid is no group.
+///     Without `g`/`o`, `usemtl` statements name the groups the same way.
 ///   - PLY: the face property `tag`, `region` or `label` (the first of those in the header),
 ///     used as it is (an integer value; `tag_names` stays empty). Strips get tag 0.
+///   - .smesh / .poly with facet markers (the facet header's second field 1): the marker (0
+///     when a facet line has none); `tag_names` stays empty.
+///   - .msh: the physical tag - 1 (the elementary entity tag - 1 without one); `tag_names` from
+///     $PhysicalNames of dimension 2 (named tags up to 2^20).
 ///
-///   Otherwise (OFF, binary STL, single-solid STL, PLY without such a property) the tag is the
-///   connected component (mesh::components: triangles sharing an edge, numbered from the
-///   component of the first triangle) and `tag_names` is empty.
+///   Otherwise (OFF, binary STL, single-solid STL, PLY without such a property, .smesh / .poly
+///   without markers) the tag is the connected component (mesh::components: triangles sharing
+///   an edge, numbered from the component of the first triangle) and `tag_names` is empty.
+/// - Orientation: as in the file, except for .smesh, .poly and .msh, whose triangles are
+///   oriented consistently per component (mesh::orient_consistently, the first triangle's way):
+///   TetGen's facets have no orientation, and Gmsh's surfaces need not agree.
 /// - `source`: `path`.
 ///
 /// Coordinates must be finite. Numbers follow text_tokens.h (from_chars, nan/inf rejected here).

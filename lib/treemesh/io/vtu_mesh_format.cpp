@@ -5,6 +5,7 @@
 #include <vtkCellTypes.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkGenericCell.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
@@ -20,6 +21,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <string>
 
 #include "treemesh/check/quality.h"
 #include "treemesh/core/error.h"
@@ -78,6 +81,38 @@ vtkNew<vtkCellArray> vtk_cells(const std::vector<std::array<std::uint32_t, N>>& 
   return out;
 }
 
+/// FieldData naming integer tags the way meshio names Gmsh's physical groups (field_data):
+/// one Int32 array per named tag, called by the name, holding (tag, dimension): dimension Dim
+/// for regions, Dim - 1 for markers. A name used twice gets " (marker)" on its second use.
+void add_tag_names(vtkUnstructuredGrid* grid, const std::map<int, std::string>& names, int dim,
+                   const char* kind) {
+  for (const auto& [tag, name] : names) {
+    if (name.empty()) continue;
+    std::string key = safe_name(name);
+    if (grid->GetFieldData()->GetAbstractArray(key.c_str())) key += std::string(" (") + kind + ")";
+    vtkNew<vtkIntArray> a;
+    a->SetName(key.c_str());
+    a->InsertNextValue(tag);
+    a->InsertNextValue(dim);
+    grid->GetFieldData()->AddArray(a);
+  }
+}
+
+/// The names of add_tag_names read back: every two-value integer FieldData array whose
+/// dimension is `dim` names tag value 0.
+void read_tag_names(vtkUnstructuredGrid* grid, int dim, std::map<int, std::string>& names) {
+  vtkFieldData* fd = grid->GetFieldData();
+  if (!fd) return;
+  for (int i = 0; i < fd->GetNumberOfArrays(); ++i) {
+    vtkDataArray* a = fd->GetArray(i);
+    if (!a || !a->GetName() || !vtkIntArray::SafeDownCast(a) || a->GetNumberOfComponents() != 1 ||
+        a->GetNumberOfTuples() != 2 || a->GetTuple1(1) != dim)
+      continue;
+    const double tag = a->GetTuple1(0);
+    if (std::abs(tag) <= 2e9) names[static_cast<int>(tag)] = a->GetName();
+  }
+}
+
 vtkNew<vtkIntArray> vtk_ints(const char* name, const std::vector<int>& values) {
   vtkNew<vtkIntArray> a;
   a->SetName(name);
@@ -100,6 +135,8 @@ void write_vtu(const SimplexMesh<Dim>& m, const std::string& path, const MeshWri
   grid->SetPoints(pts);
   grid->SetCells(Dim == 2 ? VTK_TRIANGLE : VTK_TETRA, vtk_cells(m.cells));
   grid->GetCellData()->AddArray(vtk_ints("region", m.cell_region));
+  add_tag_names(grid, m.region_names, Dim, "region");
+  add_tag_names(grid, m.marker_names, Dim - 1, "marker");
   if (opt.quality_data) {
     vtkNew<vtkDoubleArray> min_angle, max_angle, quality;
     min_angle->SetName("min_angle");
@@ -125,6 +162,7 @@ void write_vtu(const SimplexMesh<Dim>& m, const std::string& path, const MeshWri
     bgrid->SetPoints(pts);
     bgrid->SetCells(Dim == 2 ? VTK_LINE : VTK_TRIANGLE, vtk_cells(m.boundary));
     bgrid->GetCellData()->AddArray(vtk_ints("marker", m.boundary_marker));
+    add_tag_names(bgrid, m.marker_names, Dim - 1, "marker");
     write_grid(bgrid, btmp, bpath);
   }
   tx.commit();
@@ -218,6 +256,10 @@ void read_vtu_into(const std::string& path, RawMesh& raw, bool facets_only) {
                     std::string(vtkCellTypes::GetClassNameFromTypeId(type)) + " cells");
     }
   }
+  // Tag names: regions name the cells (tetrahedra, else triangles), markers the facets.
+  const int cell_dim = raw.tetrahedra.v.empty() ? 2 : 3;
+  if (!facets_only) read_tag_names(g, cell_dim, raw.tag_names[cell_dim]);
+  read_tag_names(g, cell_dim - 1, raw.tag_names[cell_dim - 1]);
 }
 
 }  // namespace

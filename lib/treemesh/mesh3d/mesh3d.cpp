@@ -103,7 +103,7 @@ double finest_side_for(double h) { return std::ldexp(1.0, static_cast<int>(std::
 TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
   if (s.triangles.empty()) throw InputError("the surface has no triangles: nothing to mesh");
   if (!(params.max_depth >= 1 && params.max_depth <= 30))
-    throw ParameterError("maximum octree depth must be in [1, 30]");
+    throw ParameterError("max_depth must be in [1, 30]");
   Mesh3dStats st;
   if (params.progress) params.progress({"index", 0, 0});
   const SurfaceIndex index(s);
@@ -142,6 +142,8 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
   const auto t3 = std::chrono::steady_clock::now();
   if (params.progress) params.progress({"tags", 0, 0});
   tag_boundary(m, s, index);
+  for (std::size_t t = 0; t < s.tag_names.size(); ++t)
+    if (!s.tag_names[t].empty()) m.marker_names[static_cast<int>(t)] = s.tag_names[t];
   st.regions = label_tet_regions(m);
   st.tags_s = seconds_since(t3);
   if (params.smooth) {

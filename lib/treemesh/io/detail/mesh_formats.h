@@ -10,12 +10,14 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <map>
 #include <numeric>
 #include <string>
 #include <vector>
 
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/simplex_mesh.h"
+#include "treemesh/io/detail/text_out.h"
 #include "treemesh/io/mesh_file.h"
 
 namespace treemesh::io::detail {
@@ -63,11 +65,38 @@ struct RawMesh {
   Elements<4> tetrahedra;
   std::array<std::size_t, 4> other{0, 0, 0, 0};  // non-simplex elements by dimension
   std::array<std::string, 4> other_kind;         // the first such kind per dimension
+  /// Names of the tags per dimension of the elements they tag (tag -> name), where the file
+  /// names them (.msh $PhysicalNames, .vtu FieldData region_names / marker_names).
+  std::array<std::map<int, std::string>, 4> tag_names;
   void add_other(int dim, std::string kind) {
     if (dim < 0 || dim > 3) return;
     if (other[dim]++ == 0) other_kind[dim] = std::move(kind);
   }
 };
+
+/// A region or marker name as every format can hold it: '"', '<', '>', '&' and control
+/// characters become '_' (.msh quotes names; VTK writes them into XML attributes unescaped).
+inline std::string safe_name(std::string name) {
+  for (char& c : name)
+    if (c == '"' || c == '<' || c == '>' || c == '&' || static_cast<unsigned char>(c) < 0x20)
+      c = '_';
+  return name;
+}
+
+/// The name table of the text formats without a place for names (Medit, TetGen/Triangle): one
+/// comment line per named tag, `# region R "NAME"` / `# marker K "NAME"` (docs/cli.md).
+template <int Dim>
+void put_name_table(TextOut& out, const mesh::SimplexMesh<Dim>& m, bool regions, bool markers) {
+  const auto table = [&](const char* what, const std::map<int, std::string>& names) {
+    for (const auto& [tag, name] : names) {
+      if (name.empty()) continue;
+      const std::string clean = safe_name(name);
+      out.put("# ").put(what).put(' ').num(tag).put(" \"").put(clean).put("\"\n");
+    }
+  };
+  if (regions) table("region", m.region_names);
+  if (markers) table("marker", m.marker_names);
+}
 
 template <int Dim>
 void write_vtu(const mesh::SimplexMesh<Dim>& m, const std::string& path,

@@ -78,6 +78,7 @@ struct Parsed {
   Faces faces;
   bool tagged = false;
   std::vector<std::string> tag_names;
+  bool orient = false;  // the format does not orient faces: orient them consistently
 };
 
 class Source {
@@ -135,5 +136,7 @@ Parsed read_off(const Source& src);
 Parsed read_obj(const Source& src);
 Parsed read_stl(const Source& src);
 Parsed read_ply(const Source& src);
+/// TetGen .smesh (poly = false) or 3D .poly (poly = true).
+Parsed read_tetgen_plc(const Source& src, bool poly);
 
 }  // namespace treemesh::io::detail

@@ -68,6 +68,18 @@ class TokenReader {
     if (!std::isfinite(*x)) fail(std::string(what) + " is not finite: " + detail::in_quotes(t));
     return *x;
   }
+  /// A double-quoted string on one line ("inlet pipe": blanks allowed), without the quotes.
+  std::string quoted(const char* what) {
+    skip_space();
+    if (pos_ >= data_.size()) fail(std::string("unexpected end of file, expected ") + what);
+    tok_line_ = line_;
+    if (data_[pos_] != '"') fail(std::string("expected ") + what + " in double quotes");
+    const std::size_t b = ++pos_;
+    while (pos_ < data_.size() && data_[pos_] != '"' && data_[pos_] != '\n') ++pos_;
+    if (pos_ >= data_.size() || data_[pos_] != '"')
+      fail(std::string(what) + ": the closing double quote is missing");
+    return data_.substr(b, pos_++ - b);
+  }
   /// Skips the rest of the current line (the line of the last token).
   void skip_line() {
     if (line_ > tok_line_) return;  // already past it
