@@ -55,6 +55,191 @@ mesh::Pslg load_input(const MeshOptions& o, const io::PointSet* ps) {
   return p;
 }
 
+/// What one 2D run produced and measured: the mesh and its stats, the checks, the quality away
+/// from the input's small angles, the outputs and the times of the stages.
+struct Mesh2dRun {
+  mesh::Mesh2dStats ms;
+  mesh::TriMesh m;
+  tree::Validation conf, resp;
+  bool ok = false;  // both checks passed (or were skipped)
+  mesh::QualityReport q;
+  std::vector<mesh::InputWedge> wedges;  // input angles below 60 degrees
+  std::size_t near_count = 0;            // triangles near them
+  AngleRange away;                       // angles of the other triangles
+  double smallest_wedge = 0;
+  std::vector<std::string> outs;
+  double read_s = 0, mesh_s = 0, check_s = 0, quality_s = 0, write_s = 0, total_s = 0;
+};
+
+/// Rejects the options that are not for 2D inputs, and unusable outputs.
+void check_mesh2d_options(const MeshOptions& o) {
+  if (o.points_as_vertices)
+    throw ParameterError("--points-as-vertices is for 3D point sets (2D points are always vertices)");
+  if (o.smooth) throw ParameterError("--smooth is for 3D meshes");
+  check_outputs(o, 2);
+}
+
+/// The quadtree mesher on the PSLG.
+void mesh_input(const MeshOptions& o, const mesh::Pslg& pslg, Progress& progress, Mesh2dRun& r) {
+  mesh::Mesh2dParams params;
+  params.max_size = o.max_size;
+  params.min_angle = o.min_angle;
+  params.convex_hull = o.convex_hull;
+  params.progress = progress.callback();
+  Stopwatch sw_mesh;
+  r.m = mesh::mesh_pslg(pslg, params, &r.ms);
+  r.mesh_s = sw_mesh.seconds();
+  progress.done();
+}
+
+/// The validators (unless --no-check): is_conforming, then respects_input.
+void check_mesh(const MeshOptions& o, const mesh::Pslg& pslg, Mesh2dRun& r) {
+  if (!o.no_check) {
+    Stopwatch sw;
+    r.conf = mesh::is_conforming(r.m);
+    if (r.conf.ok) r.resp = mesh::respects_input(r.m, pslg);
+    r.check_s = sw.seconds();
+  }
+  r.ok = r.conf.ok && r.resp.ok;
+}
+
+/// Quality, overall and away from the input's small angles (input_angles.h).
+void measure_quality(const MeshOptions& o, const mesh::Pslg& pslg, Mesh2dRun& r) {
+  Stopwatch sw_q;
+  r.q = mesh::quality_report(r.m);
+  // With -c the hull edges are segments to the mesher (mesh2d.cpp), so their corners count.
+  const mesh::Pslg hulled = o.convex_hull ? mesh::close_with_convex_hull(pslg) : mesh::Pslg{};
+  const mesh::Pslg& features = o.convex_hull ? hulled : pslg;
+  const mesh::InputDomain domain(features, o.convex_hull);
+  r.wedges = mesh::small_input_wedges(features, domain, 60.0);
+  const auto& wedges = r.wedges;
+  const auto near = mesh::near_small_wedges(r.m, features, wedges);
+  const auto cq = mesh::cell_qualities(r.m);
+  for (std::size_t c = 0; c < cq.size(); ++c) {
+    if (near[c]) {
+      ++r.near_count;
+      continue;
+    }
+    r.away.add(cq[c].min_angle, cq[c].max_angle);
+  }
+  if (!wedges.empty())
+    r.smallest_wedge = std::min_element(wedges.begin(), wedges.end(), [](auto& a, auto& b) {
+                         return a.angle < b.angle;
+                       })->angle;
+  r.quality_s = sw_q.seconds();
+}
+
+/// The mesh files, when the mesh passed its checks; then the total time.
+void write_outputs(const MeshOptions& o, Mesh2dRun& r) {
+  Stopwatch sw_write;
+  if (r.ok) {
+    r.outs = write_mesh_output(r.m, o);
+  }
+  r.write_s = sw_write.seconds();
+  r.total_s = r.read_s + r.mesh_s + r.check_s + r.quality_s + r.write_s;
+}
+
+/// The --stats JSON of the run.
+Json stats_json(const MeshOptions& o, const mesh::Pslg& pslg, const Mesh2dRun& r) {
+  const auto& ms = r.ms;
+  const auto& m = r.m;
+  Json sec;
+  sec.add("read", r.read_s)
+      .add("refine", ms.refine_s)
+      .add("strip", ms.strip_s)
+      .add("assemble", ms.assemble_s)
+      .add("mesh", r.mesh_s)
+      .add("check", r.check_s)
+      .add("quality", r.quality_s)
+      .add("write", r.write_s)
+      .add("total", r.total_s);
+  Json in;
+  in.add("vertices", pslg.vertices.size())
+      .add("segments", pslg.segments.size())
+      .add("holes", pslg.holes.size())
+      .add("regions", pslg.regions.size());
+  Json small;
+  small.add("count", r.wedges.size())
+      .add("smallest", r.smallest_wedge)
+      .add("triangles_near", r.near_count)
+      .add("min_angle_elsewhere", r.away.min_or_zero())
+      .add("max_angle_elsewhere", r.away.max);
+  Json j;
+  j.add("command", "mesh")
+      .add("input", o.input)
+      .add("dim", 2)
+      .add("input_pslg", in)
+      .add("max_size", o.max_size)
+      .add("min_angle_target", o.min_angle)
+      .add("exact", ms.exact)
+      .add("leaves", ms.leaves)
+      .add("depth", ms.depth)
+      .add("kept_leaves", ms.kept_leaves)
+      .add("template_triangles", ms.template_triangles)
+      .add("strip_triangles", ms.strip_triangles)
+      .add("rounds", ms.rounds)
+      .add("dropped_leaves", ms.dropped_leaves)
+      .add("vertices", m.vertices.size())
+      .add("triangles", m.cells.size())
+      .add("boundary_edges", m.boundary.size())
+      .add("checked", !o.no_check)
+      .add("is_conforming", r.conf.ok)
+      .add("respects_input", r.resp.ok)
+      .add("quality", quality_json(r.q))
+      .add("small_input_angles", small);
+  if (!r.conf.ok) j.add("is_conforming_message", r.conf.message);
+  if (!r.resp.ok) j.add("respects_input_message", r.resp.message);
+  j.add("outputs", r.outs).add("seconds", sec);
+  return j;
+}
+
+/// Writes the --stats file; when it cannot be written the mesh files go too.
+void write_stats(const MeshOptions& o, const mesh::Pslg& pslg, const Mesh2dRun& r) {
+  const Json j = stats_json(o, pslg, r);
+  try {
+    write_text_file(o.stats, j.str() + "\n");
+  } catch (...) {
+    for (const auto& f : r.outs) std::remove(f.c_str());  // all or nothing: no mesh without stats
+    throw;
+  }
+}
+
+/// The summary on stdout.
+void print_summary(const MeshOptions& o, const mesh::Pslg& pslg, const Mesh2dRun& r) {
+  const auto& ms = r.ms;
+  const auto& m = r.m;
+  std::printf("treemesh mesh: %s (2D, %zu vertices, %zu segments, %zu holes, %zu regions)\n",
+              o.input.c_str(), pslg.vertices.size(), pslg.segments.size(), pslg.holes.size(),
+              pslg.regions.size());
+  std::printf("  %-8s %8.3f s  %zu leaves, depth %d, %zu kept (%zu template triangles)\n", "tree",
+              ms.refine_s, ms.leaves, ms.depth, ms.kept_leaves, ms.template_triangles);
+  if (ms.exact)
+    std::printf("  %-8s %8s    octilinear integer input: de Berg templates only (exact)\n", "exact",
+                "");
+  else
+    std::printf("  %-8s %8.3f s  %zu triangles, %d round(s), %zu leaves dropped\n", "strip",
+                ms.strip_s, ms.strip_triangles, ms.rounds, ms.dropped_leaves);
+  std::printf("  %-8s %8s    %zu vertices, %zu triangles, %zu boundary edges\n", "mesh", "",
+              m.vertices.size(), m.cells.size(), m.boundary.size());
+  if (!o.no_check)
+    std::printf("  %-8s %8.3f s  is_conforming %s, respects_input %s\n", "checks", r.check_s,
+                r.conf.ok ? "ok" : "FAILED", r.conf.ok ? (r.resp.ok ? "ok" : "FAILED") : "-");
+  print_quality(r.q);
+  if (!r.wedges.empty()) {
+    std::printf("  %zu input angle(s) below 60 deg (smallest %.2f); %zu triangles near them;",
+                r.wedges.size(), r.smallest_wedge, r.near_count);
+    if (r.away.cells)
+      std::printf(" elsewhere min %.2f, max %.2f deg\n", r.away.min, r.away.max);
+    else
+      std::printf(" none elsewhere\n");
+  }
+  if (r.ok) {
+    std::printf("  %-8s %8.3f s ", "output", r.write_s);
+    for (const auto& f : r.outs) std::printf(" %s", f.c_str());
+    std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", r.total_s, o.output.c_str());
+  }
+}
+
 int run_mesh(const MeshOptions& o) {
   if (is_surface_file(o.input)) return run_mesh3d(o, nullptr, 0);
   Stopwatch sw_read;
@@ -63,140 +248,23 @@ int run_mesh(const MeshOptions& o) {
     points = io::read_points(o.input);
     if (points->dim == 3) return run_mesh3d(o, &*points, sw_read.seconds());
   }
-  if (o.points_as_vertices)
-    throw ParameterError("--points-as-vertices is for 3D point sets (2D points are always vertices)");
-  if (o.smooth) throw ParameterError("--smooth is for 3D meshes");
-  check_outputs(o, 2);
+  check_mesh2d_options(o);
   Progress progress(o.quiet);
   const mesh::Pslg pslg = load_input(o, points ? &*points : nullptr);
   mesh::check_pslg(pslg);
-  const double read_s = sw_read.seconds();
-
-  mesh::Mesh2dParams params;
-  params.max_size = o.max_size;
-  params.min_angle = o.min_angle;
-  params.convex_hull = o.convex_hull;
-  params.progress = progress.callback();
-  mesh::Mesh2dStats ms;
-  Stopwatch sw_mesh;
-  const mesh::TriMesh m = mesh::mesh_pslg(pslg, params, &ms);
-  const double mesh_s = sw_mesh.seconds();
-  progress.done();
-
-  double check_s = 0;
-  tree::Validation conf, resp;
-  if (!o.no_check) {
-    Stopwatch sw;
-    conf = mesh::is_conforming(m);
-    if (conf.ok) resp = mesh::respects_input(m, pslg);
-    check_s = sw.seconds();
-  }
-  const bool ok = conf.ok && resp.ok;
-
-  // Quality, overall and away from the input's small angles (input_angles.h).
-  Stopwatch sw_q;
-  const mesh::QualityReport q = mesh::quality_report(m);
-  // With -c the hull edges are segments to the mesher (mesh2d.cpp), so their corners count.
-  const mesh::Pslg hulled = o.convex_hull ? mesh::close_with_convex_hull(pslg) : mesh::Pslg{};
-  const mesh::Pslg& features = o.convex_hull ? hulled : pslg;
-  const mesh::InputDomain domain(features, o.convex_hull);
-  const auto wedges = mesh::small_input_wedges(features, domain, 60.0);
-  const auto near = mesh::near_small_wedges(m, features, wedges);
-  const auto cq = mesh::cell_qualities(m);
-  AngleRange away;
-  std::size_t near_count = 0;
-  for (std::size_t c = 0; c < cq.size(); ++c) {
-    if (near[c]) {
-      ++near_count;
-      continue;
-    }
-    away.add(cq[c].min_angle, cq[c].max_angle);
-  }
-  double smallest_wedge = 0;
-  if (!wedges.empty())
-    smallest_wedge = std::min_element(wedges.begin(), wedges.end(), [](auto& a, auto& b) {
-                       return a.angle < b.angle;
-                     })->angle;
-  const double quality_s = sw_q.seconds();
-
-  Stopwatch sw_write;
-  std::vector<std::string> outs;
-  if (ok) {
-    outs = write_mesh_output(m, o);
-  }
-  const double write_s = sw_write.seconds();
-  const double total_s = read_s + mesh_s + check_s + quality_s + write_s;
-
+  Mesh2dRun r;
+  r.read_s = sw_read.seconds();
+  mesh_input(o, pslg, progress, r);
+  check_mesh(o, pslg, r);
+  measure_quality(o, pslg, r);
+  write_outputs(o, r);
   // The stats before the summary: when they cannot be written the mesh files go too, and the
   // summary must not have named them.
-  if (!o.stats.empty()) {
-    Json sec;
-    sec.add("read", read_s).add("refine", ms.refine_s).add("strip", ms.strip_s)
-        .add("assemble", ms.assemble_s).add("mesh", mesh_s).add("check", check_s)
-        .add("quality", quality_s).add("write", write_s).add("total", total_s);
-    Json in;
-    in.add("vertices", pslg.vertices.size()).add("segments", pslg.segments.size())
-        .add("holes", pslg.holes.size()).add("regions", pslg.regions.size());
-    Json small;
-    small.add("count", wedges.size()).add("smallest", smallest_wedge)
-        .add("triangles_near", near_count).add("min_angle_elsewhere", away.min_or_zero())
-        .add("max_angle_elsewhere", away.max);
-    Json j;
-    j.add("command", "mesh").add("input", o.input).add("dim", 2).add("input_pslg", in)
-        .add("max_size", o.max_size).add("min_angle_target", o.min_angle)
-        .add("exact", ms.exact).add("leaves", ms.leaves).add("depth", ms.depth).add("kept_leaves", ms.kept_leaves)
-        .add("template_triangles", ms.template_triangles)
-        .add("strip_triangles", ms.strip_triangles).add("rounds", ms.rounds)
-        .add("dropped_leaves", ms.dropped_leaves).add("vertices", m.vertices.size())
-        .add("triangles", m.cells.size()).add("boundary_edges", m.boundary.size())
-        .add("checked", !o.no_check).add("is_conforming", conf.ok)
-        .add("respects_input", resp.ok).add("quality", quality_json(q))
-        .add("small_input_angles", small);
-    if (!conf.ok) j.add("is_conforming_message", conf.message);
-    if (!resp.ok) j.add("respects_input_message", resp.message);
-    j.add("outputs", outs).add("seconds", sec);
-    try {
-      write_text_file(o.stats, j.str() + "\n");
-    } catch (...) {
-      for (const auto& f : outs) std::remove(f.c_str());  // all or nothing: no mesh without stats
-      throw;
-    }
-  }
-  if (!o.quiet) {
-    std::printf("treemesh mesh: %s (2D, %zu vertices, %zu segments, %zu holes, %zu regions)\n",
-                o.input.c_str(), pslg.vertices.size(), pslg.segments.size(), pslg.holes.size(),
-                pslg.regions.size());
-    std::printf("  %-8s %8.3f s  %zu leaves, depth %d, %zu kept (%zu template triangles)\n",
-                "tree", ms.refine_s, ms.leaves, ms.depth, ms.kept_leaves, ms.template_triangles);
-    if (ms.exact)
-      std::printf("  %-8s %8s    octilinear integer input: de Berg templates only (exact)\n",
-                  "exact", "");
-    else
-      std::printf("  %-8s %8.3f s  %zu triangles, %d round(s), %zu leaves dropped\n", "strip",
-                  ms.strip_s, ms.strip_triangles, ms.rounds, ms.dropped_leaves);
-    std::printf("  %-8s %8s    %zu vertices, %zu triangles, %zu boundary edges\n", "mesh", "",
-                m.vertices.size(), m.cells.size(), m.boundary.size());
-    if (!o.no_check)
-      std::printf("  %-8s %8.3f s  is_conforming %s, respects_input %s\n", "checks", check_s,
-                  conf.ok ? "ok" : "FAILED", conf.ok ? (resp.ok ? "ok" : "FAILED") : "-");
-    print_quality(q);
-    if (!wedges.empty()) {
-      std::printf("  %zu input angle(s) below 60 deg (smallest %.2f); %zu triangles near them;",
-                  wedges.size(), smallest_wedge, near_count);
-      if (away.cells)
-        std::printf(" elsewhere min %.2f, max %.2f deg\n", away.min, away.max);
-      else
-        std::printf(" none elsewhere\n");
-    }
-    if (ok) {
-      std::printf("  %-8s %8.3f s ", "output", write_s);
-      for (const auto& f : outs) std::printf(" %s", f.c_str());
-      std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", total_s, o.output.c_str());
-    }
-  }
-  if (!ok) {
+  if (!o.stats.empty()) write_stats(o, pslg, r);
+  if (!o.quiet) print_summary(o, pslg, r);
+  if (!r.ok) {
     std::cerr << "treemesh: internal check failed (no output written): "
-              << (conf.ok ? resp.message : conf.message) << "\n";
+              << (r.conf.ok ? r.resp.message : r.conf.message) << "\n";
     return kCheckFailed;
   }
   return kOk;

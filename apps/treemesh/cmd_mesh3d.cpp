@@ -30,17 +30,37 @@ stuffing::Preset preset_named(const std::string& name) {
     if (name == p.name) return p;
   throw ParameterError("unknown --preset '" + name + "'");
 }
-}  // namespace
 
-int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) {
+/// What one 3D run produced and measured: the domain surface, the mesh and its stats, the
+/// checks, the outputs and the times of the stages (the summary and the --stats JSON read it).
+struct Mesh3dRun {
+  mesh::TriangleSurface s;
+  mesh::Mesh3dParams params;
+  mesh::Mesh3dStats ms;
+  mesh::PointMesh3dStats ps;
+  mesh::TetMesh m;
+  tree::Validation conf;
+  mesh::QualityReport q;
+  mesh::SurfaceDistance fid;
+  AngleRange tmpl, cavity;  // dihedral angles of the template tets and of the cavity tets
+  bool in_range = false;    // the template tets within the preset's proven range
+  fem::CurvedBoundaryStats curved;
+  std::vector<std::string> outs;
+  double read_s = 0, mesh_s = 0, check_s = 0, quality_s = 0, fidelity_s = 0, write_s = 0;
+  double total_s = 0;
+};
+
+/// Rejects the options that are not for this input, and unusable outputs.
+void check_mesh3d_options(const MeshOptions& o, const io::PointSet* points) {
   if (!points && !o.domain.empty()) throw ParameterError("--domain is for point sets");
   if (!points && o.points_as_vertices)
     throw ParameterError("--points-as-vertices is for 3D point sets");
   if (o.convex_hull) throw ParameterError("--convex-hull is for 2D inputs");
   check_outputs(o, 3);
-  Progress progress(o.quiet);
-  Stopwatch sw_read;
-  // The surface: the input, or the domain of the point set (--domain, or the enlarged box).
+}
+
+/// The surface: the input, or the domain of the point set (--domain, or the enlarged box).
+mesh::TriangleSurface domain_surface(const MeshOptions& o, const io::PointSet* points) {
   mesh::TriangleSurface s;
   if (!points || !o.domain.empty()) {
     s = io::read_surface(points ? o.domain : o.input);
@@ -48,250 +68,318 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
   } else {
     s = mesh::enlarged_box_surface(points->points, o.margin);
   }
-  read_s += sw_read.seconds();
+  return s;
+}
 
-  mesh::Mesh3dParams params;
+/// The mesher on the surface (a point set: mesh_points, with TetGen for the cavity).
+void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& progress,
+                 Mesh3dRun& r) {
+  mesh::Mesh3dParams& params = r.params;
   params.min_size = o.min_size;
   params.max_size = o.max_size;
   params.stuffing.preset = preset_named(o.preset);
   params.progress = progress.callback();
   params.smooth = o.smooth;
-  mesh::Mesh3dStats ms;
-  mesh::PointMesh3dStats ps;
   Stopwatch sw_mesh;
-  mesh::TetMesh m;
   if (points) {
     mesh::PointMesh3dParams pp;
     pp.mesh = params;
     pp.points_as_vertices = o.points_as_vertices;
     pp.vertices.cavity_mesher = peers::tetgen_cavity_mesher(o.cavity_tetgen);
-    m = mesh::mesh_points(points->points, &s, pp, &ps);
-    ms = ps.mesh;
+    r.m = mesh::mesh_points(points->points, &r.s, pp, &r.ps);
+    r.ms = r.ps.mesh;
   } else {
-    m = mesh::mesh_surface(s, params, &ms);
+    r.m = mesh::mesh_surface(r.s, params, &r.ms);
   }
-  const double mesh_s = sw_mesh.seconds();
+  r.mesh_s = sw_mesh.seconds();
   progress.done();
-  const auto& pv = ps.vertices;
+}
+
+/// The CLI's stages on the mesh: is_conforming (unless --no-check), quality, fidelity, and the
+/// dihedral ranges of the template and cavity tets.
+void evaluate_mesh(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
+  const mesh::TetMesh& m = r.m;
   // With --points-as-vertices TetGen's cavity tets come last (point_vertices.h): the template
   // tets keep the proven range, the cavity tets are reported apart.
-  const std::size_t n_template = m.cells.size() - pv.strip_tets;
-  double check_s = 0;
-  tree::Validation conf;
+  const std::size_t n_template = m.cells.size() - r.ps.vertices.strip_tets;
   const std::string tets_text = std::to_string(m.cells.size()) + " tets";
   if (!o.no_check) {
     progress.stage("checks", "is_conforming on " + tets_text);
     Stopwatch sw;
-    conf = mesh::is_conforming(m);
-    check_s = sw.seconds();
+    r.conf = mesh::is_conforming(m);
+    r.check_s = sw.seconds();
   }
   progress.stage("quality", tets_text);
   Stopwatch sw_q;
-  const mesh::QualityReport q = mesh::quality_report(m);
-  const double quality_s = sw_q.seconds();
-  const auto& pre = params.stuffing.preset;
+  r.q = mesh::quality_report(m);
+  r.quality_s = sw_q.seconds();
+  const auto& pre = r.params.stuffing.preset;
   progress.stage("fidelity", std::to_string(m.boundary.size()) + " boundary triangles");
   Stopwatch sw_fid;
-  const mesh::SurfaceDistance fid = mesh::boundary_distance(m, s);
-  const double fidelity_s = sw_fid.seconds();
-  AngleRange tmpl, cavity;
+  r.fid = mesh::boundary_distance(m, r.s);
+  r.fidelity_s = sw_fid.seconds();
   {
     const auto cq = mesh::cell_qualities(m);
     for (std::size_t c = 0; c < cq.size(); ++c)
-      (c < n_template ? tmpl : cavity).add(cq[c].min_angle, cq[c].max_angle);
+      (c < n_template ? r.tmpl : r.cavity).add(cq[c].min_angle, cq[c].max_angle);
   }
-  const bool in_range = tmpl.min >= pre.min_dihedral - 1e-9 && tmpl.max <= pre.max_dihedral + 1e-9;
+  r.in_range = r.tmpl.min >= pre.min_dihedral - 1e-9 && r.tmpl.max <= pre.max_dihedral + 1e-9;
+}
 
+/// The mesh files, when the mesh passed its checks; then the total time.
+void write_outputs(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
   Stopwatch sw_write;
-  fem::CurvedBoundaryStats curved;
-  std::vector<std::string> outs;
-  if (conf.ok) {
+  if (r.conf.ok) {
     progress.stage("output", o.output);
-    outs = write_mesh_output(m, o, &s, &curved);
+    r.outs = write_mesh_output(r.m, o, &r.s, &r.curved);
   }
-  const double write_s = sw_write.seconds();
+  r.write_s = sw_write.seconds();
   progress.done();
-  const double total_s = read_s + mesh_s + check_s + quality_s + fidelity_s + write_s;
-  const auto& ss = ms.stuffing;
+  r.total_s = r.read_s + r.mesh_s + r.check_s + r.quality_s + r.fidelity_s + r.write_s;
+}
 
-  if (!o.stats.empty()) {
-    Json sec;
-    sec.add("read", read_s)
-        .add("refine", ms.refine_s)
-        .add("lattice", ms.lattice_s)
-        .add("stuffing", ms.stuffing_s)
-        .add("repair", ms.repair_s)
-        .add("tags", ms.tags_s)
-        .add("mesh", mesh_s)
-        .add("check", check_s)
-        .add("quality", quality_s)
-        .add("fidelity", fidelity_s)
-        .add("write", write_s)
-        .add("total", total_s);
-    Json in;
-    in.add("vertices", s.vertices.size()).add("triangles", s.triangles.size());
-    if (points) in.add("points", points->points.size());
-    Json stuff;
-    stuff.add("lattice_vertices", ss.lattice_vertices)
-        .add("lattice_tets", ss.lattice_tets)
-        .add("cut_points", ss.cut_points)
-        .add("warped", ss.warped)
-        .add("kept_whole", ss.kept_whole)
-        .add("stencil_tets", ss.stencil_tets)
-        .add("quadruple_zero_discarded", ss.quadruple_zero_discarded)
-        .add("inverted_bcc", ss.inverted_bcc);
-    Json j;
-    j.add("command", "mesh")
-        .add("input", o.input)
-        .add("dim", 3)
-        .add("input_surface", in)
-        .add("preset", pre.name)
-        .add("proven_min_dihedral", pre.min_dihedral)
-        .add("proven_max_dihedral", pre.max_dihedral)
-        .add("min_size", o.min_size)
-        .add("max_size", o.max_size)
-        .add("finest_side", ms.finest_side)
-        .add("leaves", ms.leaves)
-        .add("depth", ms.depth)
-        .add("refinements", ms.refinements)
-        .add("stuffing", stuff)
-        .add("non_manifold_edges", ms.non_manifold_edges)
-        .add("repair_removed_tets", ms.repair.removed_tets)
-        .add("repair_removed_volume", ms.repair.removed_volume)
-        .add("regions", ms.regions)
-        .add("vertices", m.vertices.size())
-        .add("tetrahedra", m.cells.size())
-        .add("boundary_triangles", m.boundary.size())
-        .add("checked", !o.no_check)
-        .add("is_conforming", conf.ok)
-        .add("within_proven_range", in_range)
-        .add("quality", quality_json(q))
-        .add("fidelity", distance_json(fid, ms.finest_side))
-        .add("order", o.order);
-    if (o.smooth) {
-      const auto& sm = ms.smooth;
-      Json sj;
-      sj.add("min_dihedral_before", sm.min_dihedral_before)
-          .add("min_dihedral_after", sm.min_dihedral_after)
-          .add("max_dihedral_before", sm.max_dihedral_before)
-          .add("max_dihedral_after", sm.max_dihedral_after)
-          .add("moved", sm.moved)
-          .add("boundary_moved", sm.boundary_moved)
-          .add("fixed_vertices", sm.fixed_vertices)
-          .add("max_surface_distance", sm.max_surface_distance)
-          .add("seconds", sm.seconds);
-      j.add("smoothing", sj);
-    }
-    if (points) {
-      Json pj;
-      pj.add("domain", o.domain.empty() ? std::string("enlarged bounding box") : o.domain)
-          .add("margin", o.margin)
-          .add("points", points->points.size())
-          .add("point_splits", ms.point_splits)
-          .add("points_as_vertices", o.points_as_vertices);
-      if (o.points_as_vertices)
-        pj.add("duplicates", pv.duplicates)
-            .add("outside", pv.outside)
-            .add("inserted", pv.inserted)
-            .add("cavity_tets", pv.cavity_tets)
-            .add("cavity_components", pv.cavity_components)
-            .add("cavity_boundary_triangles", pv.cavity_boundary_triangles)
-            .add("cavity_mesh_tets", pv.strip_tets)
-            .add("steiner_points", pv.steiner_points)
-            .add("template_min_dihedral", tmpl.min_or_zero())
-            .add("template_max_dihedral", tmpl.max)
-            .add("cavity_min_dihedral", cavity.min_or_zero())
-            .add("cavity_max_dihedral", cavity.max)
-            .add("seconds", ps.vertices_s);
-      j.add("point_set", pj);
-    }
-    if (o.order == 2) {
-      Json cj;
-      cj.add("boundary_midpoints", curved.boundary_midpoints)
-          .add("moved", curved.moved)
-          .add("kept_straight", curved.kept_straight)
-          .add("max_shift", curved.max_shift)
-          .add("min_relative_jacobian", curved.min_jacobian);
-      j.add("curved_boundary", cj);
-    }
-    if (!conf.ok) j.add("is_conforming_message", conf.message);
-    j.add("outputs", outs).add("seconds", sec);
-    try {
-      write_text_file(o.stats, j.str() + "\n");
-    } catch (...) {
-      for (const auto& f : outs) std::remove(f.c_str());
-      throw;
-    }
+/// The "seconds" object of the stats: each stage's time.
+Json seconds_json(const Mesh3dRun& r) {
+  const auto& ms = r.ms;
+  Json sec;
+  sec.add("read", r.read_s)
+      .add("refine", ms.refine_s)
+      .add("lattice", ms.lattice_s)
+      .add("stuffing", ms.stuffing_s)
+      .add("repair", ms.repair_s)
+      .add("tags", ms.tags_s)
+      .add("mesh", r.mesh_s)
+      .add("check", r.check_s)
+      .add("quality", r.quality_s)
+      .add("fidelity", r.fidelity_s)
+      .add("write", r.write_s)
+      .add("total", r.total_s);
+  return sec;
+}
+
+/// The "stuffing" object of the stats: lattice and cut counts.
+Json stuffing_json(const Mesh3dRun& r) {
+  const auto& ss = r.ms.stuffing;
+  Json stuff;
+  stuff.add("lattice_vertices", ss.lattice_vertices)
+      .add("lattice_tets", ss.lattice_tets)
+      .add("cut_points", ss.cut_points)
+      .add("warped", ss.warped)
+      .add("kept_whole", ss.kept_whole)
+      .add("stencil_tets", ss.stencil_tets)
+      .add("quadruple_zero_discarded", ss.quadruple_zero_discarded)
+      .add("inverted_bcc", ss.inverted_bcc);
+  return stuff;
+}
+
+/// The "smoothing" object of the stats (--smooth).
+Json smoothing_json(const Mesh3dRun& r) {
+  const auto& sm = r.ms.smooth;
+  Json sj;
+  sj.add("min_dihedral_before", sm.min_dihedral_before)
+      .add("min_dihedral_after", sm.min_dihedral_after)
+      .add("max_dihedral_before", sm.max_dihedral_before)
+      .add("max_dihedral_after", sm.max_dihedral_after)
+      .add("moved", sm.moved)
+      .add("boundary_moved", sm.boundary_moved)
+      .add("fixed_vertices", sm.fixed_vertices)
+      .add("max_surface_distance", sm.max_surface_distance)
+      .add("seconds", sm.seconds);
+  return sj;
+}
+
+/// The "point_set" object of the stats (a point-set input).
+Json point_set_json(const MeshOptions& o, const io::PointSet& points, const Mesh3dRun& r) {
+  const auto& pv = r.ps.vertices;
+  Json pj;
+  pj.add("domain", o.domain.empty() ? std::string("enlarged bounding box") : o.domain)
+      .add("margin", o.margin)
+      .add("points", points.points.size())
+      .add("point_splits", r.ms.point_splits)
+      .add("points_as_vertices", o.points_as_vertices);
+  if (o.points_as_vertices)
+    pj.add("duplicates", pv.duplicates)
+        .add("outside", pv.outside)
+        .add("inserted", pv.inserted)
+        .add("cavity_tets", pv.cavity_tets)
+        .add("cavity_components", pv.cavity_components)
+        .add("cavity_boundary_triangles", pv.cavity_boundary_triangles)
+        .add("cavity_mesh_tets", pv.strip_tets)
+        .add("steiner_points", pv.steiner_points)
+        .add("template_min_dihedral", r.tmpl.min_or_zero())
+        .add("template_max_dihedral", r.tmpl.max)
+        .add("cavity_min_dihedral", r.cavity.min_or_zero())
+        .add("cavity_max_dihedral", r.cavity.max)
+        .add("seconds", r.ps.vertices_s);
+  return pj;
+}
+
+/// The "curved_boundary" object of the stats (--order 2).
+Json curved_json(const Mesh3dRun& r) {
+  const auto& curved = r.curved;
+  Json cj;
+  cj.add("boundary_midpoints", curved.boundary_midpoints)
+      .add("moved", curved.moved)
+      .add("kept_straight", curved.kept_straight)
+      .add("max_shift", curved.max_shift)
+      .add("min_relative_jacobian", curved.min_jacobian);
+  return cj;
+}
+
+/// The --stats JSON of the run.
+Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRun& r) {
+  const auto& ms = r.ms;
+  const auto& m = r.m;
+  const auto& pre = r.params.stuffing.preset;
+  Json in;
+  in.add("vertices", r.s.vertices.size()).add("triangles", r.s.triangles.size());
+  if (points) in.add("points", points->points.size());
+  Json j;
+  j.add("command", "mesh")
+      .add("input", o.input)
+      .add("dim", 3)
+      .add("input_surface", in)
+      .add("preset", pre.name)
+      .add("proven_min_dihedral", pre.min_dihedral)
+      .add("proven_max_dihedral", pre.max_dihedral)
+      .add("min_size", o.min_size)
+      .add("max_size", o.max_size)
+      .add("finest_side", ms.finest_side)
+      .add("leaves", ms.leaves)
+      .add("depth", ms.depth)
+      .add("refinements", ms.refinements)
+      .add("stuffing", stuffing_json(r))
+      .add("non_manifold_edges", ms.non_manifold_edges)
+      .add("repair_removed_tets", ms.repair.removed_tets)
+      .add("repair_removed_volume", ms.repair.removed_volume)
+      .add("regions", ms.regions)
+      .add("vertices", m.vertices.size())
+      .add("tetrahedra", m.cells.size())
+      .add("boundary_triangles", m.boundary.size())
+      .add("checked", !o.no_check)
+      .add("is_conforming", r.conf.ok)
+      .add("within_proven_range", r.in_range)
+      .add("quality", quality_json(r.q))
+      .add("fidelity", distance_json(r.fid, ms.finest_side))
+      .add("order", o.order);
+  if (o.smooth) j.add("smoothing", smoothing_json(r));
+  if (points) j.add("point_set", point_set_json(o, *points, r));
+  if (o.order == 2) j.add("curved_boundary", curved_json(r));
+  if (!r.conf.ok) j.add("is_conforming_message", r.conf.message);
+  j.add("outputs", r.outs).add("seconds", seconds_json(r));
+  return j;
+}
+
+/// Writes the --stats file; when it cannot be written the mesh files go too.
+void write_stats(const MeshOptions& o, const io::PointSet* points, const Mesh3dRun& r) {
+  const Json j = stats_json(o, points, r);
+  try {
+    write_text_file(o.stats, j.str() + "\n");
+  } catch (...) {
+    for (const auto& f : r.outs) std::remove(f.c_str());
+    throw;
   }
+}
+
+/// The summary's lines on the input and the mesher's stages (tree to mesh).
+void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, const Mesh3dRun& r) {
+  const auto& ms = r.ms;
+  const auto& ss = ms.stuffing;
+  const auto& pv = r.ps.vertices;
+  const auto& pre = r.params.stuffing.preset;
+  if (points)
+    std::printf("treemesh mesh: %s (3D, %zu points; domain: %s)\n", o.input.c_str(),
+                points->points.size(),
+                o.domain.empty() ? "the enlarged bounding box" : o.domain.c_str());
+  else
+    std::printf("treemesh mesh: %s (3D, %zu vertices, %zu triangles)\n", o.input.c_str(),
+                r.s.vertices.size(), r.s.triangles.size());
+  std::printf("  %-8s %8.3f s  %zu leaves, depth %d, finest side %g", "tree", ms.refine_s,
+              ms.leaves, ms.depth, ms.finest_side);
+  if (points) std::printf(", %zu splits around the points", ms.point_splits);
+  std::printf("\n");
+  std::printf("  %-8s %8.3f s  %zu vertices, %zu tets (graded BCC)\n", "lattice", ms.lattice_s,
+              ss.lattice_vertices, ss.lattice_tets);
+  std::printf("  %-8s %8.3f s  %zu cut points, %zu warped, %zu whole + %zu stencil tets (%s)\n",
+              "stuffing", ms.stuffing_s, ss.cut_points, ss.warped, ss.kept_whole, ss.stencil_tets,
+              pre.name);
+  if (ms.non_manifold_edges > 0)
+    std::printf(
+        "  %-8s %8.3f s  %zu non-manifold boundary edges (parts thinner than a cell): "
+        "removed %zu tets, volume %g; lower --min-size to keep them\n",
+        "repair", ms.repair_s, ms.non_manifold_edges, ms.repair.removed_tets,
+        ms.repair.removed_volume);
+  if (o.points_as_vertices)
+    std::printf(
+        "  %-8s %8.3f s  %zu inserted (%zu duplicates, %zu outside or on the boundary "
+        "skipped); cavity %zu tets in %zu parts -> TetGen %zu tets, %zu Steiner points\n",
+        "points", r.ps.vertices_s, pv.inserted, pv.duplicates, pv.outside, pv.cavity_tets,
+        pv.cavity_components, pv.strip_tets, pv.steiner_points);
+  if (o.smooth)
+    std::printf(
+        "  %-8s %8.3f s  %zu vertices moved (%zu on the surface): dihedral [%.2f, %.2f] -> "
+        "[%.2f, %.2f] deg\n",
+        "smooth", ms.smooth.seconds, ms.smooth.moved, ms.smooth.boundary_moved,
+        ms.smooth.min_dihedral_before, ms.smooth.max_dihedral_before, ms.smooth.min_dihedral_after,
+        ms.smooth.max_dihedral_after);
+  std::printf("  %-8s %8s    %zu vertices, %zu tetrahedra, %zu boundary triangles, %zu region%s\n",
+              "mesh", "", r.m.vertices.size(), r.m.cells.size(), r.m.boundary.size(), ms.regions,
+              ms.regions == 1 ? "" : "s");
+}
+
+/// The summary's lines on the CLI's stages (checks to output).
+void print_check_summary(const MeshOptions& o, const Mesh3dRun& r) {
+  const auto& pv = r.ps.vertices;
+  const auto& pre = r.params.stuffing.preset;
+  const auto& fid = r.fid;
+  const auto& curved = r.curved;
+  if (!o.no_check)
+    std::printf("  %-8s %8.3f s  is_conforming %s\n", "checks", r.check_s,
+                r.conf.ok ? "ok" : "FAILED");
+  print_quality(r.q);
+  std::printf(
+      "  fidelity %7.3f s  Hausdorff distance %g (%.2f finest cells): mesh -> input %g, "
+      "input -> mesh %g (sampled)\n",
+      r.fidelity_s, fid.hausdorff(), fid.hausdorff() / r.ms.finest_side, fid.mesh_to_input,
+      fid.input_to_mesh);
+  std::printf("  proven range of %s: [%.4f, %.4f] deg: %s%s\n", pre.name, pre.min_dihedral,
+              pre.max_dihedral, r.in_range ? "held" : "NOT HELD",
+              pv.strip_tets ? " by the template tets" : "");
+  if (pv.strip_tets)
+    std::printf("  cavity tets (TetGen, no bound): %zu, dihedral angles [%.2f, %.2f] deg\n",
+                pv.strip_tets, r.cavity.min_or_zero(), r.cavity.max);
+  if (r.conf.ok && o.order == 2)
+    std::printf(
+        "  %-8s %8s    10-node tets; %zu of %zu boundary midpoints on the input surface "
+        "(moved up to %g), %zu kept straight for validity; min relative Jacobian %.3f\n",
+        "order 2", "", curved.moved, curved.boundary_midpoints, curved.max_shift,
+        curved.kept_straight, curved.min_jacobian);
+  if (r.conf.ok) {
+    std::printf("  %-8s %8.3f s ", "output", r.write_s);
+    for (const auto& f : r.outs) std::printf(" %s", f.c_str());
+    std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", r.total_s, o.output.c_str());
+  }
+}
+
+}  // namespace
+
+int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) {
+  check_mesh3d_options(o, points);
+  Progress progress(o.quiet);
+  Mesh3dRun r;
+  Stopwatch sw_read;
+  r.s = domain_surface(o, points);
+  r.read_s = read_s + sw_read.seconds();
+  mesh_domain(o, points, progress, r);
+  evaluate_mesh(o, progress, r);
+  write_outputs(o, progress, r);
+  if (!o.stats.empty()) write_stats(o, points, r);
   if (!o.quiet) {
-    if (points)
-      std::printf("treemesh mesh: %s (3D, %zu points; domain: %s)\n", o.input.c_str(),
-                  points->points.size(),
-                  o.domain.empty() ? "the enlarged bounding box" : o.domain.c_str());
-    else
-      std::printf("treemesh mesh: %s (3D, %zu vertices, %zu triangles)\n", o.input.c_str(),
-                  s.vertices.size(), s.triangles.size());
-    std::printf("  %-8s %8.3f s  %zu leaves, depth %d, finest side %g", "tree", ms.refine_s,
-                ms.leaves, ms.depth, ms.finest_side);
-    if (points) std::printf(", %zu splits around the points", ms.point_splits);
-    std::printf("\n");
-    std::printf("  %-8s %8.3f s  %zu vertices, %zu tets (graded BCC)\n", "lattice", ms.lattice_s,
-                ss.lattice_vertices, ss.lattice_tets);
-    std::printf("  %-8s %8.3f s  %zu cut points, %zu warped, %zu whole + %zu stencil tets (%s)\n",
-                "stuffing", ms.stuffing_s, ss.cut_points, ss.warped, ss.kept_whole, ss.stencil_tets,
-                pre.name);
-    if (ms.non_manifold_edges > 0)
-      std::printf(
-          "  %-8s %8.3f s  %zu non-manifold boundary edges (parts thinner than a cell): "
-          "removed %zu tets, volume %g; lower --min-size to keep them\n",
-          "repair", ms.repair_s, ms.non_manifold_edges, ms.repair.removed_tets,
-          ms.repair.removed_volume);
-    if (o.points_as_vertices)
-      std::printf(
-          "  %-8s %8.3f s  %zu inserted (%zu duplicates, %zu outside or on the boundary "
-          "skipped); cavity %zu tets in %zu parts -> TetGen %zu tets, %zu Steiner points\n",
-          "points", ps.vertices_s, pv.inserted, pv.duplicates, pv.outside, pv.cavity_tets,
-          pv.cavity_components, pv.strip_tets, pv.steiner_points);
-    if (o.smooth)
-      std::printf(
-          "  %-8s %8.3f s  %zu vertices moved (%zu on the surface): dihedral [%.2f, %.2f] -> "
-          "[%.2f, %.2f] deg\n",
-          "smooth", ms.smooth.seconds, ms.smooth.moved, ms.smooth.boundary_moved,
-          ms.smooth.min_dihedral_before, ms.smooth.max_dihedral_before,
-          ms.smooth.min_dihedral_after, ms.smooth.max_dihedral_after);
-    std::printf(
-        "  %-8s %8s    %zu vertices, %zu tetrahedra, %zu boundary triangles, %zu region%s\n",
-        "mesh", "", m.vertices.size(), m.cells.size(), m.boundary.size(), ms.regions,
-        ms.regions == 1 ? "" : "s");
-    if (!o.no_check)
-      std::printf("  %-8s %8.3f s  is_conforming %s\n", "checks", check_s,
-                  conf.ok ? "ok" : "FAILED");
-    print_quality(q);
-    std::printf(
-        "  fidelity %7.3f s  Hausdorff distance %g (%.2f finest cells): mesh -> input %g, "
-        "input -> mesh %g (sampled)\n",
-        fidelity_s, fid.hausdorff(), fid.hausdorff() / ms.finest_side, fid.mesh_to_input,
-        fid.input_to_mesh);
-    std::printf("  proven range of %s: [%.4f, %.4f] deg: %s%s\n", pre.name, pre.min_dihedral,
-                pre.max_dihedral, in_range ? "held" : "NOT HELD",
-                pv.strip_tets ? " by the template tets" : "");
-    if (pv.strip_tets)
-      std::printf("  cavity tets (TetGen, no bound): %zu, dihedral angles [%.2f, %.2f] deg\n",
-                  pv.strip_tets, cavity.min_or_zero(), cavity.max);
-    if (conf.ok && o.order == 2)
-      std::printf(
-          "  %-8s %8s    10-node tets; %zu of %zu boundary midpoints on the input surface "
-          "(moved up to %g), %zu kept straight for validity; min relative Jacobian %.3f\n",
-          "order 2", "", curved.moved, curved.boundary_midpoints, curved.max_shift,
-          curved.kept_straight, curved.min_jacobian);
-    if (conf.ok) {
-      std::printf("  %-8s %8.3f s ", "output", write_s);
-      for (const auto& f : outs) std::printf(" %s", f.c_str());
-      std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", total_s, o.output.c_str());
-    }
+    print_mesher_summary(o, points, r);
+    print_check_summary(o, r);
   }
-  if (!conf.ok) {
-    std::cerr << "treemesh: internal check failed (no output written): " << conf.message << "\n";
+  if (!r.conf.ok) {
+    std::cerr << "treemesh: internal check failed (no output written): " << r.conf.message << "\n";
     return kCheckFailed;
   }
   return kOk;

@@ -216,28 +216,77 @@ struct CoordHash {
   }
 };
 
+/// The cells' facets sorted by key and grouped by equal keys: the table checks 5, 7, 8, 10 and
+/// 11 read.
 template <int Dim>
-Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
+struct FacetTable {
   using Facet = std::array<std::uint32_t, Dim>;
-  const Describe<Dim> d{m};
-  const std::size_t nv = m.vertices.size(), nc = m.cells.size();
-  const char* cname = cell_name<Dim>();
-  const char* cnames = cells_name<Dim>();
-  const char* fname = facet_name<Dim>();
+  static constexpr auto kLocal = local_facets<Dim>();
 
-  // 1. Sizes.
+  const SimplexMesh<Dim>& m;
+  std::vector<FacetRec<Dim>> facets;
+  std::vector<std::size_t> group_start;  // start of each group of equal keys, plus the end
+
+  explicit FacetTable(const SimplexMesh<Dim>& mesh) : m(mesh) {
+    const std::size_t nc = m.cells.size();
+    facets.reserve((Dim + 1) * nc);
+    for (std::size_t c = 0; c < nc; ++c)
+      for (int f = 0; f <= Dim; ++f) {
+        FacetRec<Dim> r;
+        for (int i = 0; i < Dim; ++i) r.key[i] = m.cells[c][kLocal[f][i]];
+        r.odd = sort_with_parity(r.key);
+        r.cell = static_cast<std::uint32_t>(c);
+        r.local = static_cast<std::uint8_t>(f);
+        facets.push_back(r);
+      }
+    std::sort(facets.begin(), facets.end());
+    for (std::size_t i = 0; i < facets.size(); ++i)
+      if (i == 0 || facets[i].key != facets[i - 1].key) group_start.push_back(i);
+    group_start.push_back(facets.size());
+  }
+  /// The facet as its cell orients it.
+  Facet oriented(const FacetRec<Dim>& r) const {
+    Facet f;
+    for (int i = 0; i < Dim; ++i) f[i] = m.cells[r.cell][kLocal[r.local][i]];
+    return f;
+  }
+  /// The group number of a sorted key, or npos.
+  std::size_t find_group(const Facet& key) const {
+    auto it = std::lower_bound(group_start.begin(), group_start.end() - 1, key,
+                               [&](std::size_t s, const Facet& k) { return facets[s].key < k; });
+    if (it == group_start.end() - 1 || facets[*it].key != key) return std::size_t(-1);
+    return static_cast<std::size_t>(it - group_start.begin());
+  }
+};
+
+/// Check 1: the per-cell and per-facet arrays have one entry each.
+template <int Dim>
+Validation check_sizes(const SimplexMesh<Dim>& m) {
+  const std::size_t nc = m.cells.size();
   if (m.cell_region.size() != nc)
     return fail("cell_region has " + std::to_string(m.cell_region.size()) + " entries for " +
                 std::to_string(nc) + " cells");
   if (m.boundary_marker.size() != m.boundary.size())
     return fail("boundary_marker has " + std::to_string(m.boundary_marker.size()) +
                 " entries for " + std::to_string(m.boundary.size()) + " boundary facets");
-  // 2. Finite coordinates.
-  for (std::size_t v = 0; v < nv; ++v)
+  return {};
+}
+
+/// Check 2: every coordinate is finite.
+template <int Dim>
+Validation check_finite(const SimplexMesh<Dim>& m, const Describe<Dim>& d) {
+  for (std::size_t v = 0; v < m.vertices.size(); ++v)
     if (!is_finite<Dim>(m.vertices[v]))
       return fail(d.vertex(static_cast<std::uint32_t>(v)) + " is not finite");
-  // 3. Indices.
-  std::vector<char> used(nv, 0);
+  return {};
+}
+
+/// Check 3: cells name existing, distinct vertices; marks the vertices used in `used`.
+template <int Dim>
+Validation check_indices(const SimplexMesh<Dim>& m, const Describe<Dim>& d,
+                         std::vector<char>& used) {
+  const std::size_t nv = m.vertices.size(), nc = m.cells.size();
+  used.assign(nv, 0);
   for (std::size_t c = 0; c < nc; ++c)
     for (int i = 0; i <= Dim; ++i) {
       const auto v = m.cells[c][i];
@@ -248,8 +297,13 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
         if (m.cells[c][j] == v) return fail(d.cell(c) + " uses vertex " + std::to_string(v) + " twice");
       used[v] = 1;
     }
-  // 4. Orientation.
-  for (std::size_t c = 0; c < nc; ++c) {
+  return {};
+}
+
+/// Check 4: every cell is non-degenerate and positively oriented.
+template <int Dim>
+Validation check_orientation(const SimplexMesh<Dim>& m, const Describe<Dim>& d) {
+  for (std::size_t c = 0; c < m.cells.size(); ++c) {
     const auto& t = m.cells[c];
     CGAL::Orientation o;
     if constexpr (Dim == 2)
@@ -265,29 +319,16 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
       return fail(d.cell(c) + " is negatively oriented (" +
                   (Dim == 2 ? "clockwise" : "det[b - a, c - a, d - a] < 0") + ")");
   }
-  // 5. Facet sharing.
-  constexpr auto kLocal = local_facets<Dim>();
-  std::vector<FacetRec<Dim>> facets;
-  facets.reserve((Dim + 1) * nc);
-  for (std::size_t c = 0; c < nc; ++c)
-    for (int f = 0; f <= Dim; ++f) {
-      FacetRec<Dim> r;
-      for (int i = 0; i < Dim; ++i) r.key[i] = m.cells[c][kLocal[f][i]];
-      r.odd = sort_with_parity(r.key);
-      r.cell = static_cast<std::uint32_t>(c);
-      r.local = static_cast<std::uint8_t>(f);
-      facets.push_back(r);
-    }
-  std::sort(facets.begin(), facets.end());
-  auto oriented = [&](const FacetRec<Dim>& r) {
-    Facet f;
-    for (int i = 0; i < Dim; ++i) f[i] = m.cells[r.cell][kLocal[r.local][i]];
-    return f;
-  };
-  std::vector<std::size_t> group_start;  // start of each group of equal keys, plus the end
-  for (std::size_t i = 0; i < facets.size(); ++i)
-    if (i == 0 || facets[i].key != facets[i - 1].key) group_start.push_back(i);
-  group_start.push_back(facets.size());
+  return {};
+}
+
+/// Check 5: a facet is shared by at most two cells, in opposite orientations.
+template <int Dim>
+Validation check_facet_sharing(const FacetTable<Dim>& ft, const Describe<Dim>& d) {
+  const auto& facets = ft.facets;
+  const auto& group_start = ft.group_start;
+  const char* cnames = cells_name<Dim>();
+  const char* fname = facet_name<Dim>();
   for (std::size_t g = 0; g + 1 < group_start.size(); ++g) {
     const std::size_t b = group_start[g], e = group_start[g + 1];
     if (e - b > 2) {
@@ -301,147 +342,185 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
     if (e - b == 2 && facets[b].odd == facets[b + 1].odd)
       return fail(std::string(cnames) + " " + std::to_string(facets[b].cell) + " and " +
                   std::to_string(facets[b + 1].cell) + " share " + fname + " " +
-                  d.simplex(oriented(facets[b])) +
+                  d.simplex(ft.oriented(facets[b])) +
                   " with the same orientation (they overlap or are inconsistently oriented)");
   }
-  // 6. Duplicate vertices.
-  {
-    std::unordered_map<Vec<Dim>, std::uint32_t, CoordHash<Dim>> first;
-    first.reserve(nv);
-    for (std::uint32_t v = 0; v < nv; ++v) {
-      if (!used[v]) continue;
-      auto [it, fresh] = first.try_emplace(m.vertices[v], v);
-      if (!fresh)
-        return fail("vertices " + std::to_string(it->second) + " and " + std::to_string(v) +
-                    " coincide at " + to_string<Dim>(m.vertices[v]) + " (a crack)");
-    }
+  return {};
+}
+
+/// Check 6: no two used vertices have the same coordinates.
+template <int Dim>
+Validation check_duplicate_vertices(const SimplexMesh<Dim>& m, const std::vector<char>& used) {
+  const std::size_t nv = m.vertices.size();
+  std::unordered_map<Vec<Dim>, std::uint32_t, CoordHash<Dim>> first;
+  first.reserve(nv);
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    if (!used[v]) continue;
+    auto [it, fresh] = first.try_emplace(m.vertices[v], v);
+    if (!fresh)
+      return fail("vertices " + std::to_string(it->second) + " and " + std::to_string(v) +
+                  " coincide at " + to_string<Dim>(m.vertices[v]) + " (a crack)");
   }
-  // 7. Hanging vertices inside edges (and faces in 3D). The reported one is the violation of
-  // the smallest edge (then face) in sorted order, so the message does not depend on the order
-  // box_intersection_d reports pairs in.
-  if (nc > 0) {
-    // Unique edges with one cell each, for messages.
-    std::vector<std::pair<std::array<std::uint32_t, 2>, std::uint32_t>> edges;
-    if constexpr (Dim == 2) {
-      for (std::size_t g = 0; g + 1 < group_start.size(); ++g)
-        edges.push_back({facets[group_start[g]].key, facets[group_start[g]].cell});
-    } else {
-      // Sorted unique edges as 64-bit keys; the cell named in a message (the smallest holding
-      // the edge) is looked up only when one is needed.
-      std::vector<std::uint64_t> keys;
-      keys.reserve(6 * nc);
-      for (std::size_t c = 0; c < nc; ++c)
-        for (int i = 0; i < 4; ++i)
-          for (int j = i + 1; j < 4; ++j) {
-            const std::uint32_t a = m.cells[c][i], b = m.cells[c][j];
-            keys.push_back(a < b ? std::uint64_t(a) << 32 | b : std::uint64_t(b) << 32 | a);
-          }
-      std::sort(keys.begin(), keys.end());
-      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-      edges.reserve(keys.size());
-      for (auto k : keys)
-        edges.push_back({{std::uint32_t(k >> 32), std::uint32_t(k)}, 0xffffffffu});
-    }
-    std::vector<std::array<std::uint32_t, 2>> edge_keys;
-    edge_keys.reserve(edges.size());
-    for (const auto& e : edges) edge_keys.push_back(e.first);
-    constexpr std::uint32_t kNone = 0xffffffffu;
-    std::uint32_t bad_edge = kNone, bad_vertex = 0;
-    near_pairs(m, used, edge_keys, [&](std::uint32_t v, std::uint32_t k) {
-      const auto& e = edge_keys[k];
-      if (v == e[0] || v == e[1] || k > bad_edge) return;
-      if (!in_open_span_box<Dim>(m, e, m.vertices[v])) return;
-      if (!inside_edge<Dim>(m.vertices[e[0]], m.vertices[e[1]], m.vertices[v])) return;
-      if (k < bad_edge || v < bad_vertex) bad_edge = k, bad_vertex = v;
-    });
-    if (bad_edge != kNone) {
-      auto& [e, cell] = edges[bad_edge];
-      for (std::uint32_t c = 0; c < nc && cell == 0xffffffffu; ++c)
-        if (std::find(m.cells[c].begin(), m.cells[c].end(), e[0]) != m.cells[c].end() &&
-            std::find(m.cells[c].begin(), m.cells[c].end(), e[1]) != m.cells[c].end())
-          cell = c;
-      return fail(d.vertex(bad_vertex) + " lies inside edge " + d.simplex(e) + " of " +
-                  d.cell(cell, false) + " (a hanging node / T-junction)");
-    }
-    if constexpr (Dim == 3) {
-      std::vector<std::array<std::uint32_t, 3>> faces;
-      std::vector<std::uint32_t> face_cell;
-      for (std::size_t g = 0; g + 1 < group_start.size(); ++g) {
-        faces.push_back(facets[group_start[g]].key);
-        face_cell.push_back(facets[group_start[g]].cell);
-      }
-      std::uint32_t bad_face = kNone;
-      near_pairs(m, used, faces, [&](std::uint32_t v, std::uint32_t k) {
-        const auto& f = faces[k];
-        if (v == f[0] || v == f[1] || v == f[2] || k > bad_face) return;
-        if (!in_open_span_box<3>(m, f, m.vertices[v])) return;
-        if (!inside_face(m.vertices[f[0]], m.vertices[f[1]], m.vertices[f[2]], m.vertices[v]))
-          return;
-        if (k < bad_face || v < bad_vertex) bad_face = k, bad_vertex = v;
-      });
-      if (bad_face != kNone)
-        return fail(d.vertex(bad_vertex) + " lies inside face " + d.simplex(faces[bad_face]) +
-                    " of " + d.cell(face_cell[bad_face], false) + " (a hanging node)");
-    }
+  return {};
+}
+
+/// The mesh's unique edges, sorted, each with a cell holding it (in 3D none yet: 0xffffffff,
+/// looked up only for a message).
+template <int Dim>
+std::vector<std::pair<std::array<std::uint32_t, 2>, std::uint32_t>> unique_edges(
+    const FacetTable<Dim>& ft) {
+  const auto& m = ft.m;
+  const std::size_t nc = m.cells.size();
+  std::vector<std::pair<std::array<std::uint32_t, 2>, std::uint32_t>> edges;
+  if constexpr (Dim == 2) {
+    for (std::size_t g = 0; g + 1 < ft.group_start.size(); ++g)
+      edges.push_back({ft.facets[ft.group_start[g]].key, ft.facets[ft.group_start[g]].cell});
+  } else {
+    // Sorted unique edges as 64-bit keys; the cell named in a message (the smallest holding
+    // the edge) is looked up only when one is needed.
+    std::vector<std::uint64_t> keys;
+    keys.reserve(6 * nc);
+    for (std::size_t c = 0; c < nc; ++c)
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) {
+          const std::uint32_t a = m.cells[c][i], b = m.cells[c][j];
+          keys.push_back(a < b ? std::uint64_t(a) << 32 | b : std::uint64_t(b) << 32 | a);
+        }
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    edges.reserve(keys.size());
+    for (auto k : keys) edges.push_back({{std::uint32_t(k >> 32), std::uint32_t(k)}, 0xffffffffu});
   }
-  // 8. Closed, consistently oriented boundary surface (3D).
-  if constexpr (Dim == 3) {
-    struct Ridge {
-      std::array<std::uint32_t, 2> key;
-      bool odd;
-      std::uint32_t cell;
-      bool operator<(const Ridge& o) const {
-        return key != o.key ? key < o.key : odd != o.odd ? odd < o.odd : cell < o.cell;
-      }
-    };
-    std::vector<Ridge> ridges;
-    for (std::size_t g = 0; g + 1 < group_start.size(); ++g) {
-      if (group_start[g + 1] - group_start[g] != 1) continue;
-      const auto& r = facets[group_start[g]];
-      const Facet f = oriented(r);
-      for (int i = 0; i < 3; ++i) {
-        Ridge rd{{f[i], f[(i + 1) % 3]}, false, r.cell};
-        rd.odd = sort_with_parity(rd.key);
-        ridges.push_back(rd);
-      }
-    }
-    std::sort(ridges.begin(), ridges.end());
-    for (std::size_t b = 0; b < ridges.size();) {
-      std::size_t e = b;
-      while (e < ridges.size() && ridges[e].key == ridges[b].key) ++e;
-      std::string faces;
-      for (std::size_t i = b; i < e; ++i)
-        faces += (i > b ? ", " : "") + std::to_string(ridges[i].cell);
-      if (e - b != 2)
-        return fail("the boundary surface is not closed and manifold: its edge " +
-                    d.simplex(ridges[b].key) + " is used by " + std::to_string(e - b) +
-                    " boundary faces (of tetrahedra " + faces + "), not 2");
-      if (ridges[b].odd == ridges[b + 1].odd)
-        return fail("the boundary surface is inconsistently oriented: its edge " +
-                    d.simplex(ridges[b].key) +
-                    " is used twice in the same direction (boundary faces of tetrahedra " + faces +
-                    ")");
-      b = e;
-    }
+  return edges;
+}
+
+/// Check 7, edges: no used vertex lies inside an edge. The reported one is the violation of the
+/// smallest edge in sorted order, so the message does not depend on the order
+/// box_intersection_d reports pairs in.
+template <int Dim>
+Validation check_hanging_edges(const FacetTable<Dim>& ft, const Describe<Dim>& d,
+                               const std::vector<char>& used) {
+  const auto& m = ft.m;
+  const std::size_t nc = m.cells.size();
+  auto edges = unique_edges(ft);
+  std::vector<std::array<std::uint32_t, 2>> edge_keys;
+  edge_keys.reserve(edges.size());
+  for (const auto& e : edges) edge_keys.push_back(e.first);
+  constexpr std::uint32_t kNone = 0xffffffffu;
+  std::uint32_t bad_edge = kNone, bad_vertex = 0;
+  near_pairs(m, used, edge_keys, [&](std::uint32_t v, std::uint32_t k) {
+    const auto& e = edge_keys[k];
+    if (v == e[0] || v == e[1] || k > bad_edge) return;
+    if (!in_open_span_box<Dim>(m, e, m.vertices[v])) return;
+    if (!inside_edge<Dim>(m.vertices[e[0]], m.vertices[e[1]], m.vertices[v])) return;
+    if (k < bad_edge || v < bad_vertex) bad_edge = k, bad_vertex = v;
+  });
+  if (bad_edge != kNone) {
+    auto& [e, cell] = edges[bad_edge];
+    for (std::uint32_t c = 0; c < nc && cell == 0xffffffffu; ++c)
+      if (std::find(m.cells[c].begin(), m.cells[c].end(), e[0]) != m.cells[c].end() &&
+          std::find(m.cells[c].begin(), m.cells[c].end(), e[1]) != m.cells[c].end())
+        cell = c;
+    return fail(d.vertex(bad_vertex) + " lies inside edge " + d.simplex(e) + " of " +
+                d.cell(cell, false) + " (a hanging node / T-junction)");
   }
-  // 9. Unreferenced vertices.
-  if (!params.allow_unreferenced_vertices) {
-    std::size_t count = 0;
-    std::uint32_t first = 0;
-    for (std::uint32_t v = nv; v-- > 0;)
-      if (!used[v]) ++count, first = v;
-    if (count > 0)
-      return fail(std::to_string(count) + (count == 1 ? " vertex is" : " vertices are") +
-                  " used by no " + cname + ", the first " + d.vertex(first));
+  return {};
+}
+
+/// Check 7, faces (3D): no used vertex lies inside a face; the smallest face's violation, as for
+/// edges.
+Validation check_hanging_faces(const FacetTable<3>& ft, const Describe<3>& d,
+                               const std::vector<char>& used) {
+  const auto& m = ft.m;
+  constexpr std::uint32_t kNone = 0xffffffffu;
+  std::vector<std::array<std::uint32_t, 3>> faces;
+  std::vector<std::uint32_t> face_cell;
+  for (std::size_t g = 0; g + 1 < ft.group_start.size(); ++g) {
+    faces.push_back(ft.facets[ft.group_start[g]].key);
+    face_cell.push_back(ft.facets[ft.group_start[g]].cell);
   }
-  // 10. Listed boundary facets.
-  auto find_group = [&](const Facet& key) -> std::size_t {  // group number, or npos
-    auto it = std::lower_bound(group_start.begin(), group_start.end() - 1, key,
-                               [&](std::size_t s, const Facet& k) { return facets[s].key < k; });
-    if (it == group_start.end() - 1 || facets[*it].key != key) return std::size_t(-1);
-    return static_cast<std::size_t>(it - group_start.begin());
+  std::uint32_t bad_face = kNone, bad_vertex = 0;
+  near_pairs(m, used, faces, [&](std::uint32_t v, std::uint32_t k) {
+    const auto& f = faces[k];
+    if (v == f[0] || v == f[1] || v == f[2] || k > bad_face) return;
+    if (!in_open_span_box<3>(m, f, m.vertices[v])) return;
+    if (!inside_face(m.vertices[f[0]], m.vertices[f[1]], m.vertices[f[2]], m.vertices[v])) return;
+    if (k < bad_face || v < bad_vertex) bad_face = k, bad_vertex = v;
+  });
+  if (bad_face != kNone)
+    return fail(d.vertex(bad_vertex) + " lies inside face " + d.simplex(faces[bad_face]) + " of " +
+                d.cell(face_cell[bad_face], false) + " (a hanging node)");
+  return {};
+}
+
+/// Check 8 (3D): the boundary faces form a closed, consistently oriented surface.
+Validation check_boundary_surface(const FacetTable<3>& ft, const Describe<3>& d) {
+  struct Ridge {
+    std::array<std::uint32_t, 2> key;
+    bool odd;
+    std::uint32_t cell;
+    bool operator<(const Ridge& o) const {
+      return key != o.key ? key < o.key : odd != o.odd ? odd < o.odd : cell < o.cell;
+    }
   };
-  std::vector<std::uint32_t> listed_by(group_start.size(), std::uint32_t(-1));
+  const auto& group_start = ft.group_start;
+  std::vector<Ridge> ridges;
+  for (std::size_t g = 0; g + 1 < group_start.size(); ++g) {
+    if (group_start[g + 1] - group_start[g] != 1) continue;
+    const auto& r = ft.facets[group_start[g]];
+    const FacetTable<3>::Facet f = ft.oriented(r);
+    for (int i = 0; i < 3; ++i) {
+      Ridge rd{{f[i], f[(i + 1) % 3]}, false, r.cell};
+      rd.odd = sort_with_parity(rd.key);
+      ridges.push_back(rd);
+    }
+  }
+  std::sort(ridges.begin(), ridges.end());
+  for (std::size_t b = 0; b < ridges.size();) {
+    std::size_t e = b;
+    while (e < ridges.size() && ridges[e].key == ridges[b].key) ++e;
+    std::string faces;
+    for (std::size_t i = b; i < e; ++i)
+      faces += (i > b ? ", " : "") + std::to_string(ridges[i].cell);
+    if (e - b != 2)
+      return fail("the boundary surface is not closed and manifold: its edge " +
+                  d.simplex(ridges[b].key) + " is used by " + std::to_string(e - b) +
+                  " boundary faces (of tetrahedra " + faces + "), not 2");
+    if (ridges[b].odd == ridges[b + 1].odd)
+      return fail(
+          "the boundary surface is inconsistently oriented: its edge " + d.simplex(ridges[b].key) +
+          " is used twice in the same direction (boundary faces of tetrahedra " + faces + ")");
+    b = e;
+  }
+  return {};
+}
+
+/// Check 9: every vertex is used by a cell.
+template <int Dim>
+Validation check_unreferenced(const Describe<Dim>& d, const std::vector<char>& used) {
+  std::size_t count = 0;
+  std::uint32_t first = 0;
+  for (std::uint32_t v = used.size(); v-- > 0;)
+    if (!used[v]) ++count, first = v;
+  if (count > 0)
+    return fail(std::to_string(count) + (count == 1 ? " vertex is" : " vertices are") +
+                " used by no " + cell_name<Dim>() + ", the first " + d.vertex(first));
+  return {};
+}
+
+/// Check 10: each listed boundary facet is a facet of the mesh, listed once, oriented as its
+/// cell and (unless allowed) not interior; records in `listed_by` which entry lists each group.
+template <int Dim>
+Validation check_listed_boundary(const FacetTable<Dim>& ft, const Describe<Dim>& d,
+                                 const ConformityParams& params,
+                                 std::vector<std::uint32_t>& listed_by) {
+  using Facet = typename FacetTable<Dim>::Facet;
+  const auto& m = ft.m;
+  const auto& facets = ft.facets;
+  const std::size_t nv = m.vertices.size();
+  const char* cname = cell_name<Dim>();
+  const char* cnames = cells_name<Dim>();
+  listed_by.assign(ft.group_start.size(), std::uint32_t(-1));
   for (std::size_t b = 0; b < m.boundary.size(); ++b) {
     const Facet& f = m.boundary[b];
     const std::string what = "boundary facet " + std::to_string(b);
@@ -454,7 +533,7 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
     }
     Facet key = f;
     const bool odd = sort_with_parity(key);
-    const std::size_t g = find_group(key);
+    const std::size_t g = ft.find_group(key);
     if (g == std::size_t(-1))
       return fail(what + " " + d.simplex(f) + " is not " + (Dim == 2 ? "an edge" : "a face") +
                   " of any " + cname);
@@ -462,26 +541,60 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
       return fail(what + " " + d.simplex(f) + " is listed again (first as boundary facet " +
                   std::to_string(listed_by[g]) + ")");
     listed_by[g] = static_cast<std::uint32_t>(b);
-    const std::size_t first = group_start[g], count = group_start[g + 1] - first;
+    const std::size_t first = ft.group_start[g], count = ft.group_start[g + 1] - first;
     if (count == 1 && facets[first].odd != odd)
-      return fail(what + " " + d.simplex(f) + " is oriented against its " + cname + " " +
-                  std::to_string(facets[first].cell) + ", which uses it as " +
-                  d.simplex(oriented(facets[first])) +
-                  (Dim == 2 ? " (the domain must lie to its left)"
-                            : " (the normal must point outward)"));
+      return fail(
+          what + " " + d.simplex(f) + " is oriented against its " + cname + " " +
+          std::to_string(facets[first].cell) + ", which uses it as " +
+          d.simplex(ft.oriented(facets[first])) +
+          (Dim == 2 ? " (the domain must lie to its left)" : " (the normal must point outward)"));
     if (count == 2 && !params.allow_interior_facets)
       return fail(what + " " + d.simplex(f) + " is interior: " + cnames + " " +
                   std::to_string(facets[first].cell) + " and " +
                   std::to_string(facets[first + 1].cell) + " share it");
   }
-  // 11. Complete boundary list.
+  return {};
+}
+
+/// Check 11: every boundary facet of the mesh is in the boundary list.
+template <int Dim>
+Validation check_complete_boundary(const FacetTable<Dim>& ft, const Describe<Dim>& d,
+                                   const std::vector<std::uint32_t>& listed_by) {
+  const auto& group_start = ft.group_start;
+  for (std::size_t g = 0; g + 1 < group_start.size(); ++g)
+    if (group_start[g + 1] - group_start[g] == 1 && listed_by[g] == std::uint32_t(-1)) {
+      const auto& r = ft.facets[group_start[g]];
+      return fail("boundary " + std::string(facet_name<Dim>()) + " " + d.simplex(ft.oriented(r)) +
+                  " of " + d.cell(r.cell, false) + " is missing from the boundary list");
+    }
+  return {};
+}
+
+/// Checks 1-11 in order; the first violation found.
+template <int Dim>
+Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
+  const Describe<Dim> d{m};
+  std::vector<char> used;
+  if (Validation v = check_sizes(m); !v) return v;
+  if (Validation v = check_finite(m, d); !v) return v;
+  if (Validation v = check_indices(m, d, used); !v) return v;
+  if (Validation v = check_orientation(m, d); !v) return v;
+  const FacetTable<Dim> ft(m);
+  if (Validation v = check_facet_sharing(ft, d); !v) return v;
+  if (Validation v = check_duplicate_vertices(m, used); !v) return v;
+  if (!m.cells.empty()) {
+    if (Validation v = check_hanging_edges(ft, d, used); !v) return v;
+    if constexpr (Dim == 3)
+      if (Validation v = check_hanging_faces(ft, d, used); !v) return v;
+  }
+  if constexpr (Dim == 3)
+    if (Validation v = check_boundary_surface(ft, d); !v) return v;
+  if (!params.allow_unreferenced_vertices)
+    if (Validation v = check_unreferenced(d, used); !v) return v;
+  std::vector<std::uint32_t> listed_by;
+  if (Validation v = check_listed_boundary(ft, d, params, listed_by); !v) return v;
   if (!m.boundary.empty() && params.require_complete_boundary)
-    for (std::size_t g = 0; g + 1 < group_start.size(); ++g)
-      if (group_start[g + 1] - group_start[g] == 1 && listed_by[g] == std::uint32_t(-1)) {
-        const auto& r = facets[group_start[g]];
-        return fail("boundary " + std::string(fname) + " " + d.simplex(oriented(r)) + " of " +
-                    d.cell(r.cell, false) + " is missing from the boundary list");
-      }
+    if (Validation v = check_complete_boundary(ft, d, listed_by); !v) return v;
   return {};
 }
 

@@ -192,6 +192,298 @@ std::vector<InterfaceEdge> interface_edges(const tree::Quadtree& t, const std::v
   return out;
 }
 
+/// The parameter and input checks of mesh_pslg.
+void check_mesh2d_input(const Pslg& pslg, const Mesh2dParams& params) {
+  if (pslg.vertices.empty()) throw InputError("the PSLG has no vertices: nothing to mesh");
+  if (!(params.min_angle > 0 && params.min_angle < 35))
+    throw ParameterError("min_angle must be in (0, 35) degrees (got " +
+                         std::to_string(params.min_angle) + ")");
+  if (!(params.disk_factor > 0)) throw ParameterError("disk_factor must be positive");
+}
+
+/// The size bound of the refinement: the smallest of max_size, the size function and the
+/// regions' area bounds; empty when there is none.
+std::function<double(const Vec<2>&)> feature_size_bound(const Mesh2dParams& params,
+                                                        const InputDomain& domain) {
+  const bool area_bounds = domain.has_area_bounds();
+  if (!(params.max_size > 0 || params.size_function || area_bounds)) return {};
+  return [&params, &domain, area_bounds](const Vec<2>& c) {
+    double s = params.max_size > 0 ? params.max_size : std::numeric_limits<double>::infinity();
+    if (params.size_function) s = std::min(s, params.size_function(c));
+    if (area_bounds) {
+      const auto d = domain.classify(c);
+      // A template's largest triangle has area h^2 / 2 (mask 0).
+      if (d.inside && d.max_area > 0) s = std::min(s, std::sqrt(2.0 * d.max_area));
+    }
+    return s;
+  };
+}
+
+/// Per node: kept (a leaf with no feature within one cell size and its centre in the domain)
+/// and the region of a kept leaf.
+struct KeptLeaves {
+  std::vector<char> kept;
+  std::vector<int> region;
+};
+
+/// The kept leaves of the refined tree; counts the leaves in `st`.
+KeptLeaves keep_leaves(const RefinedQuadtree& rq, const InputDomain& domain, Mesh2dStats& st) {
+  const tree::Quadtree& t = rq.tree;
+  KeptLeaves k{std::vector<char>(t.node_capacity(), 0), std::vector<int>(t.node_capacity(), 0)};
+  t.for_each_leaf([&](tree::NodeId n) {
+    ++st.leaves;
+    if (!rq.near[n].empty()) return;
+    const auto d = domain.classify(centre_of(t.cell(n)));
+    if (d.inside) {
+      k.kept[n] = 1;
+      k.region[n] = d.region;
+    }
+  });
+  return k;
+}
+
+/// Strip size: the smaller of the user's bounds and strip_size_factor times the side of the
+/// quadtree leaf at the point (the tree already grades with the local feature size).
+/// The leaf side is the largest among the leaves holding the centroid and the corners, so that a
+/// triangle on an interface edge (as long as its kept cell) is not forced below that length.
+LocalSizeCriteria::SizeFn strip_size_bound(const tree::Quadtree& t,
+                                           const std::function<double(const Vec<2>&)>& size_bound,
+                                           double strip_size_factor) {
+  return [&t, &size_bound, strip_size_factor](const K::Point_2& a, const K::Point_2& b,
+                                              const K::Point_2& c) {
+    const Vec<2> g{(a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3};
+    double s = size_bound ? size_bound(g) : std::numeric_limits<double>::infinity();
+    double leaf_side = 0;
+    for (const Vec<2>& p : {g, Vec<2>{a.x(), a.y()}, Vec<2>{b.x(), b.y()}, Vec<2>{c.x(), c.y()}}) {
+      const tree::NodeId leaf = t.locate(p);
+      if (leaf != tree::kNoNode) leaf_side = std::max(leaf_side, t.side(t.node(leaf).level));
+    }
+    if (leaf_side > 0) s = std::min(s, strip_size_factor * leaf_side);
+    return s;
+  };
+}
+
+/// The strip's triangulation and what the last round left: the kept leaves, the interface
+/// edges (and the halves of those split at their midpoint) and the template midpoints from
+/// split sides.
+struct Strip {
+  CDT cdt;
+  std::vector<tree::NodeId> kept_leaves;
+  std::vector<std::pair<VH, VH>> iface, iface_halves;
+  std::vector<int> extra_mask;  // template midpoints from split sides
+};
+
+/// Inserts the input vertices and segments, then the interface edges as constraints (their
+/// handles in `iface`).
+void insert_constraints(CDT& cdt, const Pslg& input, const std::vector<InterfaceEdge>& edges,
+                        std::vector<std::pair<VH, VH>>& iface) {
+  std::vector<VH> vh;
+  vh.reserve(input.vertices.size());
+  for (const auto& v : input.vertices) vh.push_back(cdt.insert(K::Point_2(v[0], v[1])));
+  for (const auto& s : input.segments)
+    if (vh[s[0]] != vh[s[1]]) cdt.insert_constraint(vh[s[0]], vh[s[1]]);
+  iface.clear();
+  iface.reserve(edges.size());
+  for (const auto& e : edges) {
+    const VH a = cdt.insert(K::Point_2(e.a[0], e.a[1]));
+    const VH b = cdt.insert(K::Point_2(e.b[0], e.b[1]));
+    cdt.insert_constraint(a, b);
+    iface.emplace_back(a, b);
+  }
+}
+
+/// Domain marks: components across unconstrained edges, classified by one face each.
+void mark_domain(CDT& cdt, const tree::Quadtree& t, const std::vector<char>& kept,
+                 const InputDomain& domain) {
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(false);
+  std::set<CDT::Face_handle> visited;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (visited.count(f)) continue;
+    const auto& a = f->vertex(0)->point();
+    const auto& b = f->vertex(1)->point();
+    const auto& c = f->vertex(2)->point();
+    const Vec<2> g{(a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3};
+    const tree::NodeId leaf = t.locate(g);
+    const bool in = !(leaf != tree::kNoNode && kept[leaf]) && domain.classify(g).inside;
+    std::vector<CDT::Face_handle> stack{f};
+    visited.insert(f);
+    while (!stack.empty()) {
+      auto h = stack.back();
+      stack.pop_back();
+      h->set_in_domain(in);
+      for (int i = 0; i < 3; ++i) {
+        auto nb = h->neighbor(i);
+        if (h->is_constrained(i) || cdt.is_infinite(nb) || visited.count(nb)) continue;
+        visited.insert(nb);
+        stack.push_back(nb);
+      }
+    }
+  }
+}
+
+/// Delaunay refinement of the marked faces, step by step, with a budget: refinement near very
+/// small input angles may not end.
+void refine_strip(CDT& cdt, double B, const LocalSizeCriteria::SizeFn& strip_size,
+                  double min_angle) {
+  CGAL::Delaunay_mesher_2<CDT, LocalSizeCriteria> mesher(cdt, LocalSizeCriteria(B, &strip_size));
+  mesher.init(true);
+  const std::size_t budget = 64 * cdt.number_of_vertices() + 2000000;
+  std::size_t steps = 0;
+  while (!mesher.is_refinement_done()) {
+    mesher.step_by_step_refine_mesh();
+    if ((++steps & 0xffff) == 0 && cdt.number_of_vertices() > budget)
+      throw InputError("the strip refinement does not terminate (over " + std::to_string(budget) +
+                       " vertices): input angles or features too small for a minimum angle of " +
+                       std::to_string(min_angle) + " degrees; lower min_angle");
+  }
+}
+
+/// Interface edges must survive unsplit, or split once at their exact midpoint when they
+/// are a whole side (the kept leaf's template then takes that midpoint: mask bit, halves in
+/// iface_halves); else the kept leaf behind joins the strip: returned (perhaps repeated).
+std::vector<tree::NodeId> leaves_behind_split_edges(Strip& s,
+                                                    const std::vector<InterfaceEdge>& edges) {
+  CDT& cdt = s.cdt;
+  std::fill(s.extra_mask.begin(), s.extra_mask.end(), 0);
+  s.iface_halves.clear();
+  std::vector<tree::NodeId> to_drop;
+  for (std::size_t k = 0; k < s.iface.size(); ++k) {
+    const auto [a, b] = s.iface[k];
+    if (cdt.is_edge(a, b)) continue;
+    const InterfaceEdge& e = edges[k];
+    if (e.full_side) {
+      const K::Point_2 mid(0.5 * (e.a[0] + e.b[0]), 0.5 * (e.a[1] + e.b[1]));
+      VH m;
+      auto vc = cdt.incident_vertices(a), done = vc;
+      if (vc != nullptr) do {
+          if (!cdt.is_infinite(vc) && vc->point() == mid) m = vc;
+        } while (++vc != done);
+      if (m != VH() && cdt.is_edge(m, b)) {
+        s.extra_mask[e.kept_leaf] |= 1 << e.side;
+        s.iface_halves.emplace_back(a, m);
+        s.iface_halves.emplace_back(m, b);
+        continue;
+      }
+    }
+    to_drop.push_back(e.kept_leaf);
+  }
+  return to_drop;
+}
+
+/// Strip: constrained Delaunay refinement between the kept region and the input, in rounds
+/// until every interface edge survives (kept leaves behind split ones dropped from `kept`).
+void mesh_strip(Strip& s, const Pslg& input, const InputDomain& domain, const tree::Quadtree& t,
+                std::vector<char>& kept, const Mesh2dParams& params,
+                const LocalSizeCriteria::SizeFn& strip_size, Mesh2dStats& st) {
+  const double B = std::pow(std::sin(params.min_angle * M_PI / 180.0), 2);
+  for (int round = 1;; ++round) {
+    if (params.progress) params.progress({"strip", std::uint64_t(round), 0});
+    st.rounds = round;
+    s.kept_leaves.clear();
+    t.for_each_leaf([&](tree::NodeId n) {
+      if (kept[n]) s.kept_leaves.push_back(n);
+    });
+    s.cdt.clear();
+    const auto edges = interface_edges(t, kept, s.kept_leaves);
+    insert_constraints(s.cdt, input, edges, s.iface);
+    mark_domain(s.cdt, t, kept, domain);
+    refine_strip(s.cdt, B, strip_size, params.min_angle);
+    std::size_t dropped = 0;
+    for (tree::NodeId n : leaves_behind_split_edges(s, edges))
+      if (kept[n]) {
+        kept[n] = 0;
+        ++dropped;
+      }
+    st.dropped_leaves += dropped;
+    if (dropped == 0) break;
+    if (round >= params.max_rounds)
+      throw Error("strip meshing did not settle after " + std::to_string(round) +
+                  " rounds (interface edges keep being split)");
+  }
+}
+
+/// The templates of the kept leaves (with the midpoints of split interface sides) into m.
+void add_template_cells(TriMesh& m, VertexIndex& index, const tree::Quadtree& t, const Strip& s,
+                        const std::vector<int>& leaf_region, Mesh2dStats& st) {
+  std::vector<Triangle2> tris;
+  for (tree::NodeId n : s.kept_leaves) {
+    tris.clear();
+    template_triangles(midpoint_mask(t, n) | s.extra_mask[n], t.cell(n), tris);
+    for (const auto& tr : tris) {
+      m.cells.push_back({index.id(tr[0], m.vertices), index.id(tr[1], m.vertices),
+                         index.id(tr[2], m.vertices)});
+      m.cell_region.push_back(leaf_region[n]);
+    }
+    st.template_triangles += tris.size();
+  }
+}
+
+/// Marker of a boundary edge: the input segment nearest the edge's midpoint among the leaf's
+/// near features.
+int nearest_segment_marker(const RefinedQuadtree& rq, const Pslg& input, const Vec<2>& mid) {
+  const tree::Quadtree& t = rq.tree;
+  const std::size_t nv = input.vertices.size();
+  int marker = 0;
+  const tree::NodeId leaf = t.locate(mid);
+  double best = std::numeric_limits<double>::infinity();
+  if (leaf != tree::kNoNode) {
+    for (auto feat : rq.near[leaf]) {
+      if (feat < nv) continue;
+      const std::size_t s = feat - nv;
+      const auto& p0 = input.vertices[input.segments[s][0]];
+      const auto& p1 = input.vertices[input.segments[s][1]];
+      const double dx = p1[0] - p0[0], dy = p1[1] - p0[1];
+      const double len2 = dx * dx + dy * dy;
+      double tt = len2 > 0 ? ((mid[0] - p0[0]) * dx + (mid[1] - p0[1]) * dy) / len2 : 0;
+      tt = std::clamp(tt, 0.0, 1.0);
+      const double ex = p0[0] + tt * dx - mid[0], ey = p0[1] + tt * dy - mid[1];
+      const double d2 = ex * ex + ey * ey;
+      if (d2 < best) {
+        best = d2;
+        marker = s < input.segment_markers.size() ? input.segment_markers[s] : 0;
+      }
+    }
+  }
+  return marker;
+}
+
+/// The strip's triangles in the domain into m, and its constrained edges other than interface
+/// edges as boundary edges (interior segments once).
+void add_strip_cells(TriMesh& m, VertexIndex& index, Strip& s, const RefinedQuadtree& rq,
+                     const Pslg& input, const InputDomain& domain, Mesh2dStats& st) {
+  CDT& cdt = s.cdt;
+  std::set<std::pair<VH, VH>> iface_set;
+  for (const auto* list : {&s.iface, &s.iface_halves})
+    for (const auto& [a, b] : *list) iface_set.insert(a < b ? std::pair{a, b} : std::pair{b, a});
+  auto vid = [&](VH v) {
+    if (v->info().id == 0xffffffffu)
+      v->info().id = index.id({v->point().x(), v->point().y()}, m.vertices);
+    return v->info().id;
+  };
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    const auto& a = f->vertex(0)->point();
+    const auto& b = f->vertex(1)->point();
+    const auto& c = f->vertex(2)->point();
+    m.cells.push_back({vid(f->vertex(0)), vid(f->vertex(1)), vid(f->vertex(2))});
+    m.cell_region.push_back(
+        domain.classify({(a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3}).region);
+    ++st.strip_triangles;
+    for (int i = 0; i < 3; ++i) {
+      if (!f->is_constrained(i)) continue;
+      VH u = f->vertex(CDT::ccw(i)), w = f->vertex(CDT::cw(i));
+      if (iface_set.count(u < w ? std::pair{u, w} : std::pair{w, u})) continue;
+      auto g = f->neighbor(i);
+      const bool other_in = !cdt.is_infinite(g) && g->is_in_domain();
+      if (other_in && &*g < &*f) continue;  // interior segment: once
+      const Vec<2> mid{0.5 * (u->point().x() + w->point().x()), 0.5 * (u->point().y() + w->point().y())};
+      const int marker = nearest_segment_marker(rq, input, mid);
+      m.boundary.push_back({vid(u), vid(w)});
+      m.boundary_marker.push_back(marker);
+    }
+  }
+}
+
 }  // namespace
 
 Pslg pslg_for_points(const std::vector<Vec<2>>& points, double margin) {
@@ -221,11 +513,7 @@ Pslg pslg_for_points(const std::vector<Vec<2>>& points, double margin) {
 }
 
 TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* stats_out) {
-  if (pslg.vertices.empty()) throw InputError("the PSLG has no vertices: nothing to mesh");
-  if (!(params.min_angle > 0 && params.min_angle < 35))
-    throw ParameterError("min_angle must be in (0, 35) degrees (got " +
-                         std::to_string(params.min_angle) + ")");
-  if (!(params.disk_factor > 0)) throw ParameterError("disk_factor must be positive");
+  check_mesh2d_input(pslg, params);
   Mesh2dStats st;
   auto t0 = std::chrono::steady_clock::now();
 
@@ -237,19 +525,7 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
   // 1. Quadtree refined around the features, face balanced.
   FeatureRefineParams fr;
   fr.disk_factor = params.disk_factor;
-  const bool area_bounds = domain.has_area_bounds();
-  if (params.max_size > 0 || params.size_function || area_bounds) {
-    fr.size_bound = [&](const Vec<2>& c) {
-      double s = params.max_size > 0 ? params.max_size : std::numeric_limits<double>::infinity();
-      if (params.size_function) s = std::min(s, params.size_function(c));
-      if (area_bounds) {
-        const auto d = domain.classify(c);
-        // A template's largest triangle has area h^2 / 2 (mask 0).
-        if (d.inside && d.max_area > 0) s = std::min(s, std::sqrt(2.0 * d.max_area));
-      }
-      return s;
-    };
-  }
+  fr.size_bound = feature_size_bound(params, domain);
   if (params.exact && is_octilinear_integer(input)) {
     if (params.progress) params.progress({"refine", 0, 0});
     TriMesh m = mesh_octilinear(input, domain, params.max_size, fr.size_bound, &st);
@@ -264,143 +540,17 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
   st.depth = t.depth();
 
   // 2. Kept leaves: no feature within one cell size, centre in the domain.
-  std::vector<char> kept(t.node_capacity(), 0);
-  std::vector<int> leaf_region(t.node_capacity(), 0);
-  t.for_each_leaf([&](tree::NodeId n) {
-    ++st.leaves;
-    if (!rq.near[n].empty()) return;
-    const auto d = domain.classify(centre_of(t.cell(n)));
-    if (d.inside) {
-      kept[n] = 1;
-      leaf_region[n] = d.region;
-    }
-  });
+  KeptLeaves kl = keep_leaves(rq, domain, st);
   st.refine_s = seconds_since(t0);
 
   // 3. Strip: constrained Delaunay refinement between the kept region and the input.
-  const double B = std::pow(std::sin(params.min_angle * M_PI / 180.0), 2);
-  // Strip size: the smaller of the user's bounds and strip_size_factor times the side of the
-  // quadtree leaf at the point (the tree already grades with the local feature size).
-  // The leaf side is the largest among the leaves holding the centroid and the corners, so that a
-  // triangle on an interface edge (as long as its kept cell) is not forced below that length.
-  const LocalSizeCriteria::SizeFn strip_size = [&](const K::Point_2& a, const K::Point_2& b,
-                                                   const K::Point_2& c) {
-    const Vec<2> g{(a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3};
-    double s = fr.size_bound ? fr.size_bound(g) : std::numeric_limits<double>::infinity();
-    double leaf_side = 0;
-    for (const Vec<2>& p : {g, Vec<2>{a.x(), a.y()}, Vec<2>{b.x(), b.y()}, Vec<2>{c.x(), c.y()}}) {
-      const tree::NodeId leaf = t.locate(p);
-      if (leaf != tree::kNoNode) leaf_side = std::max(leaf_side, t.side(t.node(leaf).level));
-    }
-    if (leaf_side > 0) s = std::min(s, params.strip_size_factor * leaf_side);
-    return s;
-  };
-  CDT cdt;
-  std::vector<tree::NodeId> kept_leaves;
-  std::vector<std::pair<VH, VH>> iface, iface_halves;
-  std::vector<int> extra_mask(t.node_capacity(), 0);  // template midpoints from split sides
+  const LocalSizeCriteria::SizeFn strip_size =
+      strip_size_bound(t, fr.size_bound, params.strip_size_factor);
+  Strip strip;
+  strip.extra_mask.assign(t.node_capacity(), 0);
   auto t1 = std::chrono::steady_clock::now();
-  for (int round = 1;; ++round) {
-    if (params.progress) params.progress({"strip", std::uint64_t(round), 0});
-    st.rounds = round;
-    kept_leaves.clear();
-    t.for_each_leaf([&](tree::NodeId n) {
-      if (kept[n]) kept_leaves.push_back(n);
-    });
-    cdt.clear();
-    std::vector<VH> vh;
-    vh.reserve(input.vertices.size());
-    for (const auto& v : input.vertices) vh.push_back(cdt.insert(K::Point_2(v[0], v[1])));
-    for (const auto& s : input.segments)
-      if (vh[s[0]] != vh[s[1]]) cdt.insert_constraint(vh[s[0]], vh[s[1]]);
-    const auto edges = interface_edges(t, kept, kept_leaves);
-    iface.clear();
-    iface.reserve(edges.size());
-    for (const auto& e : edges) {
-      const VH a = cdt.insert(K::Point_2(e.a[0], e.a[1]));
-      const VH b = cdt.insert(K::Point_2(e.b[0], e.b[1]));
-      cdt.insert_constraint(a, b);
-      iface.emplace_back(a, b);
-    }
-    // Domain marks: components across unconstrained edges, classified by one face each.
-    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(false);
-    std::set<CDT::Face_handle> visited;
-    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-      if (visited.count(f)) continue;
-      const auto& a = f->vertex(0)->point();
-      const auto& b = f->vertex(1)->point();
-      const auto& c = f->vertex(2)->point();
-      const Vec<2> g{(a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3};
-      const tree::NodeId leaf = t.locate(g);
-      const bool in = !(leaf != tree::kNoNode && kept[leaf]) && domain.classify(g).inside;
-      std::vector<CDT::Face_handle> stack{f};
-      visited.insert(f);
-      while (!stack.empty()) {
-        auto h = stack.back();
-        stack.pop_back();
-        h->set_in_domain(in);
-        for (int i = 0; i < 3; ++i) {
-          auto nb = h->neighbor(i);
-          if (h->is_constrained(i) || cdt.is_infinite(nb) || visited.count(nb)) continue;
-          visited.insert(nb);
-          stack.push_back(nb);
-        }
-      }
-    }
-    {
-      // Step by step, with a budget: refinement near very small input angles may not end.
-      CGAL::Delaunay_mesher_2<CDT, LocalSizeCriteria> mesher(cdt, LocalSizeCriteria(B, &strip_size));
-      mesher.init(true);
-      const std::size_t budget = 64 * cdt.number_of_vertices() + 2000000;
-      std::size_t steps = 0;
-      while (!mesher.is_refinement_done()) {
-        mesher.step_by_step_refine_mesh();
-        if ((++steps & 0xffff) == 0 && cdt.number_of_vertices() > budget)
-          throw InputError("the strip refinement does not terminate (over " +
-                           std::to_string(budget) + " vertices): input angles or features too "
-                           "small for a minimum angle of " + std::to_string(params.min_angle) +
-                           " degrees; lower min_angle");
-      }
-    }
-    // Interface edges must survive unsplit, or split once at their exact midpoint when they
-    // are a whole side (the kept leaf's template then takes that midpoint: mask bit); else the
-    // kept leaf behind joins the strip.
-    std::size_t dropped = 0;
-    std::fill(extra_mask.begin(), extra_mask.end(), 0);
-    iface_halves.clear();
-    std::vector<tree::NodeId> to_drop;
-    for (std::size_t k = 0; k < iface.size(); ++k) {
-      const auto [a, b] = iface[k];
-      if (cdt.is_edge(a, b)) continue;
-      const InterfaceEdge& e = edges[k];
-      if (e.full_side) {
-        const K::Point_2 mid(0.5 * (e.a[0] + e.b[0]), 0.5 * (e.a[1] + e.b[1]));
-        VH m;
-        auto vc = cdt.incident_vertices(a), done = vc;
-        if (vc != nullptr) do {
-            if (!cdt.is_infinite(vc) && vc->point() == mid) m = vc;
-          } while (++vc != done);
-        if (m != VH() && cdt.is_edge(m, b)) {
-          extra_mask[e.kept_leaf] |= 1 << e.side;
-          iface_halves.emplace_back(a, m);
-          iface_halves.emplace_back(m, b);
-          continue;
-        }
-      }
-      to_drop.push_back(e.kept_leaf);
-    }
-    for (tree::NodeId n : to_drop)
-      if (kept[n]) {
-        kept[n] = 0;
-        ++dropped;
-      }
-    st.dropped_leaves += dropped;
-    if (dropped == 0) break;
-    if (round >= params.max_rounds)
-      throw Error("strip meshing did not settle after " + std::to_string(round) +
-                  " rounds (interface edges keep being split)");
-  }
-  st.kept_leaves = kept_leaves.size();
+  mesh_strip(strip, input, domain, t, kl.kept, params, strip_size, st);
+  st.kept_leaves = strip.kept_leaves.size();
   st.strip_s = seconds_since(t1);
 
   // 4. Assembly.
@@ -408,68 +558,8 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
   TriMesh m;
   VertexIndex index;
   for (const auto& v : input.vertices) index.id(v, m.vertices);  // input vertices keep their ids
-  std::vector<Triangle2> tris;
-  for (tree::NodeId n : kept_leaves) {
-    tris.clear();
-    template_triangles(midpoint_mask(t, n) | extra_mask[n], t.cell(n), tris);
-    for (const auto& tr : tris) {
-      m.cells.push_back({index.id(tr[0], m.vertices), index.id(tr[1], m.vertices),
-                         index.id(tr[2], m.vertices)});
-      m.cell_region.push_back(leaf_region[n]);
-    }
-    st.template_triangles += tris.size();
-  }
-  std::set<std::pair<VH, VH>> iface_set;
-  for (const auto* list : {&iface, &iface_halves})
-    for (const auto& [a, b] : *list) iface_set.insert(a < b ? std::pair{a, b} : std::pair{b, a});
-  auto vid = [&](VH v) {
-    if (v->info().id == 0xffffffffu) v->info().id = index.id({v->point().x(), v->point().y()}, m.vertices);
-    return v->info().id;
-  };
-  const std::size_t nv = input.vertices.size();
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (!f->is_in_domain()) continue;
-    const auto& a = f->vertex(0)->point();
-    const auto& b = f->vertex(1)->point();
-    const auto& c = f->vertex(2)->point();
-    m.cells.push_back({vid(f->vertex(0)), vid(f->vertex(1)), vid(f->vertex(2))});
-    m.cell_region.push_back(
-        domain.classify({(a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3}).region);
-    ++st.strip_triangles;
-    for (int i = 0; i < 3; ++i) {
-      if (!f->is_constrained(i)) continue;
-      VH u = f->vertex(CDT::ccw(i)), w = f->vertex(CDT::cw(i));
-      if (iface_set.count(u < w ? std::pair{u, w} : std::pair{w, u})) continue;
-      auto g = f->neighbor(i);
-      const bool other_in = !cdt.is_infinite(g) && g->is_in_domain();
-      if (other_in && &*g < &*f) continue;  // interior segment: once
-      // Marker: the input segment nearest the edge's midpoint among the leaf's near features.
-      const Vec<2> mid{0.5 * (u->point().x() + w->point().x()), 0.5 * (u->point().y() + w->point().y())};
-      int marker = 0;
-      const tree::NodeId leaf = t.locate(mid);
-      double best = std::numeric_limits<double>::infinity();
-      if (leaf != tree::kNoNode) {
-        for (auto feat : rq.near[leaf]) {
-          if (feat < nv) continue;
-          const std::size_t s = feat - nv;
-          const auto& p0 = input.vertices[input.segments[s][0]];
-          const auto& p1 = input.vertices[input.segments[s][1]];
-          const double dx = p1[0] - p0[0], dy = p1[1] - p0[1];
-          const double len2 = dx * dx + dy * dy;
-          double tt = len2 > 0 ? ((mid[0] - p0[0]) * dx + (mid[1] - p0[1]) * dy) / len2 : 0;
-          tt = std::clamp(tt, 0.0, 1.0);
-          const double ex = p0[0] + tt * dx - mid[0], ey = p0[1] + tt * dy - mid[1];
-          const double d2 = ex * ex + ey * ey;
-          if (d2 < best) {
-            best = d2;
-            marker = s < input.segment_markers.size() ? input.segment_markers[s] : 0;
-          }
-        }
-      }
-      m.boundary.push_back({vid(u), vid(w)});
-      m.boundary_marker.push_back(marker);
-    }
-  }
+  add_template_cells(m, index, t, strip, kl.region, st);
+  add_strip_cells(m, index, strip, rq, input, domain, st);
   compact_vertices(m);  // input vertices in holes or outside are used by no triangle
   st.assemble_s = seconds_since(t2);
   if (stats_out) *stats_out = st;

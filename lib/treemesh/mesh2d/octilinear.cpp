@@ -76,23 +76,9 @@ class SegmentLines {
   std::map<double, std::vector<std::size_t>> lines_[4];
 };
 
-}  // namespace
-
-bool is_octilinear_integer(const Pslg& p) {
-  for (const auto& v : p.vertices)
-    if (!is_integer(v[0]) || !is_integer(v[1])) return false;
-  for (const auto& s : p.segments) {
-    const double dx = std::abs(p.vertices[s[1]][0] - p.vertices[s[0]][0]);
-    const double dy = std::abs(p.vertices[s[1]][1] - p.vertices[s[0]][1]);
-    if (!(dx == 0 || dy == 0 || dx == dy)) return false;
-  }
-  return !p.vertices.empty();
-}
-
-TriMesh mesh_octilinear(const Pslg& p, const InputDomain& domain, double max_size,
-                        const std::function<double(const Vec<2>&)>& size_bound,
-                        Mesh2dStats* stats) {
-  const auto t0 = std::chrono::steady_clock::now();
+/// The empty quadtree over the input's bounding square (side a power of two), with its depth
+/// limit in `depth`.
+tree::Quadtree root_quadtree(const Pslg& p, int& depth) {
   Vec<2> lo = p.vertices[0], hi = p.vertices[0];
   for (const auto& v : p.vertices)
     for (int a = 0; a < 2; ++a) {
@@ -101,13 +87,15 @@ TriMesh mesh_octilinear(const Pslg& p, const InputDomain& domain, double max_siz
     }
   double side = 1;
   while (side < std::max(hi[0] - lo[0], hi[1] - lo[1])) side *= 2;
-  (void)max_size;  // part of size_bound; features refine to side 1 whatever it is
-  const int depth = std::min(40, tree::Quadtree::max_representable_depth(lo, side));
-  tree::Quadtree t = tree::Quadtree::build(std::vector<Vec<2>>{}, lo, side,
-                                           {.capacity = 1, .max_depth = depth});
+  depth = std::min(40, tree::Quadtree::max_representable_depth(lo, side));
+  return tree::Quadtree::build(std::vector<Vec<2>>{}, lo, side,
+                               {.capacity = 1, .max_depth = depth});
+}
 
-  // Refinement with candidate lists (feature f < #V: vertex f, else segment f - #V): cells
-  // touching a feature go down to side 1, the size bound anywhere as far as it asks.
+/// Refinement with candidate lists (feature f < #V: vertex f, else segment f - #V): cells
+/// touching a feature go down to side 1, the size bound anywhere as far as it asks.
+void refine_to_features(tree::Quadtree& t, const Pslg& p, int depth,
+                        const std::function<double(const Vec<2>&)>& size_bound) {
   const std::uint32_t nv = static_cast<std::uint32_t>(p.vertices.size());
   const std::uint32_t nf = nv + static_cast<std::uint32_t>(p.segments.size());
   auto meets_feature = [&](const Box<2>& b, std::uint32_t f) {
@@ -146,18 +134,23 @@ TriMesh mesh_octilinear(const Pslg& p, const InputDomain& domain, double max_siz
       stack.push_back({first + k, std::move(cand)});
     }
   }
-  // A leaf that a diagonal segment crosses (then as its diagonal, through its centre) is split
-  // along it, which needs a leaf without side midpoints: split such leaves until none has any.
-  const SegmentLines lines(p);
-  auto centre_of = [&](tree::NodeId n) {
-    const Box<2> b = t.cell(n);
-    return Vec<2>{0.5 * (b.lo[0] + b.hi[0]), 0.5 * (b.lo[1] + b.hi[1])};
-  };
+}
+
+/// The centre of leaf n's cell.
+Vec<2> centre_of(const tree::Quadtree& t, tree::NodeId n) {
+  const Box<2> b = t.cell(n);
+  return Vec<2>{0.5 * (b.lo[0] + b.hi[0]), 0.5 * (b.lo[1] + b.hi[1])};
+}
+
+/// A leaf that a diagonal segment crosses (then as its diagonal, through its centre) is split
+/// along it, which needs a leaf without side midpoints: split such leaves until none has any.
+void split_crossed_leaves(tree::Quadtree& t, const SegmentLines& lines, int depth) {
   for (;;) {
     tree::balance(t, {.kind = tree::BalanceKind::face});
     std::vector<tree::NodeId> crossed;
     t.for_each_leaf([&](tree::NodeId n) {
-      if (lines.find(centre_of(n), 0b1100) >= 0 && midpoint_mask(t, n) != 0) crossed.push_back(n);
+      if (lines.find(centre_of(t, n), 0b1100) >= 0 && midpoint_mask(t, n) != 0)
+        crossed.push_back(n);
     });
     if (crossed.empty()) break;
     for (tree::NodeId n : crossed) {
@@ -166,7 +159,17 @@ TriMesh mesh_octilinear(const Pslg& p, const InputDomain& domain, double max_siz
       t.split(n);
     }
   }
+}
 
+/// Counts of the template pass.
+struct TemplateCounts {
+  std::size_t leaves = 0, kept = 0, tris_total = 0;
+};
+
+/// The leaves' templates (a falling diagonal split along it), triangles inside the domain
+/// kept; the input vertices first, keeping their ids.
+TriMesh template_mesh(const tree::Quadtree& t, const Pslg& p, const SegmentLines& lines,
+                      const InputDomain& domain, TemplateCounts& counts) {
   TriMesh m;
   std::map<std::pair<double, double>, std::uint32_t> index;
   auto vid = [&](const Vec<2>& x) {
@@ -175,13 +178,12 @@ TriMesh mesh_octilinear(const Pslg& p, const InputDomain& domain, double max_siz
     return it->second;
   };
   for (const auto& v : p.vertices) vid(v);
-  std::size_t leaves = 0, kept = 0, tris_total = 0;
   std::vector<Triangle2> tris;
   t.for_each_leaf([&](tree::NodeId n) {
-    ++leaves;
+    ++counts.leaves;
     const Box<2> b = t.cell(n);
     tris.clear();
-    const long d = lines.find(centre_of(n), 0b1100);
+    const long d = lines.find(centre_of(t, n), 0b1100);
     if (d >= 0 && lines.slope(d) < 0) {
       const Vec<2> c1{b.hi[0], b.lo[1]}, c3{b.lo[0], b.hi[1]};
       tris.push_back({b.lo, c1, c3});
@@ -197,12 +199,15 @@ TriMesh mesh_octilinear(const Pslg& p, const InputDomain& domain, double max_siz
       m.cells.push_back({vid(tr[0]), vid(tr[1]), vid(tr[2])});
       m.cell_region.push_back(dp.region);
       any = true;
-      ++tris_total;
+      ++counts.tris_total;
     }
-    kept += any;
+    counts.kept += any;
   });
+  return m;
+}
 
-  // Boundary: edges of one kept triangle, and input segments inside the domain (once).
+/// Boundary: edges of one kept triangle, and input segments inside the domain (once).
+void add_boundary(TriMesh& m, const Pslg& p, const SegmentLines& lines) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;  // directed edge -> count
   for (const auto& c : m.cells)
     for (int i = 0; i < 3; ++i) ++uses[{c[i], c[(i + 1) % 3]}];
@@ -220,12 +225,40 @@ TriMesh mesh_octilinear(const Pslg& p, const InputDomain& domain, double max_siz
       m.boundary.push_back({a, b});
       m.boundary_marker.push_back(marker);
     }
+}
+
+}  // namespace
+
+bool is_octilinear_integer(const Pslg& p) {
+  for (const auto& v : p.vertices)
+    if (!is_integer(v[0]) || !is_integer(v[1])) return false;
+  for (const auto& s : p.segments) {
+    const double dx = std::abs(p.vertices[s[1]][0] - p.vertices[s[0]][0]);
+    const double dy = std::abs(p.vertices[s[1]][1] - p.vertices[s[0]][1]);
+    if (!(dx == 0 || dy == 0 || dx == dy)) return false;
+  }
+  return !p.vertices.empty();
+}
+
+TriMesh mesh_octilinear(const Pslg& p, const InputDomain& domain, double max_size,
+                        const std::function<double(const Vec<2>&)>& size_bound,
+                        Mesh2dStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int depth = 0;
+  tree::Quadtree t = root_quadtree(p, depth);
+  (void)max_size;  // part of size_bound; features refine to side 1 whatever it is
+  refine_to_features(t, p, depth, size_bound);
+  const SegmentLines lines(p);
+  split_crossed_leaves(t, lines, depth);
+  TemplateCounts counts;
+  TriMesh m = template_mesh(t, p, lines, domain, counts);
+  add_boundary(m, p, lines);
   compact_vertices(m);
   if (m.cells.empty()) throw InputError("the domain is empty: no cell lies inside the segments");
   if (stats) {
-    stats->leaves = leaves;
-    stats->kept_leaves = kept;
-    stats->template_triangles = tris_total;
+    stats->leaves = counts.leaves;
+    stats->kept_leaves = counts.kept;
+    stats->template_triangles = counts.tris_total;
     stats->depth = t.depth();
     stats->refine_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -85,23 +85,29 @@ std::array<std::uint32_t, 3> sorted(std::array<std::uint32_t, 3> f) {
   return f;
 }
 
-}  // namespace
+constexpr std::uint32_t kNone = 0xffffffffu;
 
-void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
-                               const PointVertexParams& params, PointVertexStats* stats_out) {
-  if (!(params.cavity_factor >= 0.5))
-    throw ParameterError("cavity_factor must be at least 0.5 (got " +
-                         std::to_string(params.cavity_factor) + ")");
-  PointVertexStats st;
-  st.points = points.size();
+/// The points sorted, duplicates dropped (counted in `st`).
+std::vector<Vec<3>> unique_points(const std::vector<Vec<3>>& points, PointVertexStats& st) {
   std::vector<Vec<3>> pts = points;
   std::sort(pts.begin(), pts.end());
   pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
   st.duplicates = points.size() - pts.size();
+  return pts;
+}
 
-  // Locate: the tet strictly holding each point.
-  std::vector<std::uint32_t> all(m.cells.size());
-  for (std::uint32_t t = 0; t < all.size(); ++t) all[t] = t;
+/// The points strictly inside the mesh, each with its cavity cube (side 2 f L, L the longest
+/// edge of the tet holding it; info: its number among them).
+struct InsidePoints {
+  std::vector<Vec<3>> points;
+  std::vector<IBox> balls;
+};
+
+/// Locate: the tet strictly holding each point; the others (and those on a boundary face) are
+/// counted as outside in `st`.
+InsidePoints locate_inside_points(const TetMesh& m, const std::vector<Vec<3>>& pts,
+                                  const std::vector<std::uint32_t>& all,
+                                  const PointVertexParams& params, PointVertexStats& st) {
   std::vector<IBox> tboxes = tet_boxes(m, all);
   std::vector<IBox> pboxes;
   pboxes.reserve(pts.size());
@@ -111,7 +117,6 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
   std::vector<std::array<std::uint32_t, 3>> bfaces;
   for (const auto& f : m.boundary) bfaces.push_back(sorted(f));
   std::sort(bfaces.begin(), bfaces.end());
-  constexpr std::uint32_t kNone = 0xffffffffu;
   constexpr double kOn = 1e-9;
   std::vector<std::uint32_t> holder(pts.size(), kNone);
   std::vector<char> on_boundary(pts.size(), 0);
@@ -131,44 +136,53 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
           if (std::binary_search(bfaces.begin(), bfaces.end(), f)) on_boundary[i] = 1;
         }
       });
-  std::vector<Vec<3>> inside;
-  std::vector<IBox> balls;
+  InsidePoints in;
   for (std::uint32_t i = 0; i < pts.size(); ++i) {
     if (holder[i] == kNone || on_boundary[i]) {
       ++st.outside;
       continue;
     }
     const double r = params.cavity_factor * longest_edge(m, m.cells[holder[i]]);
-    balls.push_back(cube_box(pts[i], r, static_cast<std::uint32_t>(inside.size())));
-    inside.push_back(pts[i]);
+    in.balls.push_back(cube_box(pts[i], r, static_cast<std::uint32_t>(in.points.size())));
+    in.points.push_back(pts[i]);
   }
-  if (inside.empty()) {
-    if (stats_out) *stats_out = st;
-    return;
-  }
+  return in;
+}
 
-  // The cavity: every tet whose box meets a point's cube (so a kept tet is farther than f L
-  // from every point); its boundary and face-connected components.
-  tboxes = tet_boxes(m, all);  // box_intersection_d reorders its ranges
-  std::vector<char> removed(m.cells.size(), 0);
+/// The removed tets (flag per tet, and their numbers in order) and their boundary (`mesh`, with
+/// no vertices of its own).
+struct Cavity {
+  std::vector<char> removed;
+  std::vector<std::uint32_t> tets;
+  TetMesh mesh;
+};
+
+/// The cavity: every tet whose box meets a point's cube (so a kept tet is farther than f L
+/// from every point); its boundary and face-connected components.
+Cavity cut_cavity(TetMesh& m, const std::vector<std::uint32_t>& all, std::vector<IBox>& balls,
+                  PointVertexStats& st) {
+  std::vector<IBox> tboxes = tet_boxes(m, all);  // box_intersection_d reorders its ranges
+  Cavity cav;
+  cav.removed.assign(m.cells.size(), 0);
   CGAL::box_intersection_d(balls.begin(), balls.end(), tboxes.begin(), tboxes.end(),
-                           [&](const IBox&, const IBox& t) { removed[t.info()] = 1; });
-  TetMesh cav;
-  std::vector<std::uint32_t> cav_tets;
+                           [&](const IBox&, const IBox& t) { cav.removed[t.info()] = 1; });
   for (std::uint32_t t = 0; t < m.cells.size(); ++t)
-    if (removed[t]) cav_tets.push_back(t), cav.cells.push_back(m.cells[t]);
-  cav.vertices.swap(m.vertices);
-  compute_tet_boundary(cav);
-  cav.cell_region.assign(cav.cells.size(), 0);
-  st.cavity_components = label_tet_regions(cav);
-  cav.vertices.swap(m.vertices);
-  st.cavity_tets = cav_tets.size();
-  st.cavity_boundary_triangles = cav.boundary.size();
+    if (cav.removed[t]) cav.tets.push_back(t), cav.mesh.cells.push_back(m.cells[t]);
+  cav.mesh.vertices.swap(m.vertices);
+  compute_tet_boundary(cav.mesh);
+  cav.mesh.cell_region.assign(cav.mesh.cells.size(), 0);
+  st.cavity_components = label_tet_regions(cav.mesh);
+  cav.mesh.vertices.swap(m.vertices);
+  st.cavity_tets = cav.tets.size();
+  st.cavity_boundary_triangles = cav.mesh.boundary.size();
+  return cav;
+}
 
-  // The cavity mesher on the PLC: the cavity boundary's vertices (renumbered), then the points.
-  if (!params.cavity_mesher) throw ParameterError("cavity_mesher is not set");
+/// The cavity mesher's PLC: the cavity boundary's vertices (renumbered; `plc_to_mesh` maps
+/// them back), then the points.
+CavityPlc cavity_plc(const TetMesh& m, const TetMesh& cav, const std::vector<Vec<3>>& inside,
+                     std::vector<std::uint32_t>& plc_to_mesh) {
   CavityPlc plc;
-  std::vector<std::uint32_t> plc_to_mesh;
   std::map<std::uint32_t, std::uint32_t> mesh_to_plc;
   for (const auto& f : cav.boundary) {
     std::array<std::uint32_t, 3> tri{};
@@ -180,10 +194,16 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
     }
     plc.triangles.push_back(tri);
   }
-  const std::size_t n_corner = plc.points.size();
   plc.points.insert(plc.points.end(), inside.begin(), inside.end());
+  return plc;
+}
+
+/// The cavity mesher run on the PLC (timed in `st`), its output checked to start with the
+/// PLC's points in order.
+TetMesh run_cavity_mesher(const PointVertexParams& params, const CavityPlc& plc,
+                          PointVertexStats& st) {
   const auto t0 = std::chrono::steady_clock::now();
-  const TetMesh strip = params.cavity_mesher(plc);
+  TetMesh strip = params.cavity_mesher(plc);
   st.cavity_mesher_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (strip.vertices.size() < plc.points.size())
@@ -191,9 +211,14 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
   for (std::size_t i = 0; i < plc.points.size(); ++i)
     if (!(strip.vertices[i] == plc.points[i]))
       throw Error("the cavity mesher did not keep the cavity's input points in order");
+  return strip;
+}
 
-  // Keep the cavity tets whose centroid lies in a removed tet (they never cross the
-  // cavity's boundary, so this drops exactly the enclosed pockets); region of that cavity tet.
+/// Keep the cavity tets whose centroid lies in a removed tet (they never cross the
+/// cavity's boundary, so this drops exactly the enclosed pockets): per cavity mesher tet, that
+/// removed tet, or kNone.
+std::vector<std::uint32_t> filling_tets(const TetMesh& m, const TetMesh& strip,
+                                        const std::vector<std::uint32_t>& cav_tets) {
   std::vector<IBox> cboxes;
   for (std::uint32_t t = 0; t < strip.cells.size(); ++t) {
     cboxes.push_back(cube_box(centroid(strip, strip.cells[t]), 0, t));
@@ -206,8 +231,15 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
                              const Vec<3> g = centroid(strip, strip.cells[c.info()]);
                              if (in_tet(m, m.cells[t.info()], g, 1e-12)) fill[c.info()] = t.info();
                            });
+  return fill;
+}
 
-  // Merge: kept tets, then the cavity mesher's (corner ids mapped back, points and Steiner points new).
+/// Merge: kept tets, then the cavity mesher's (corner ids mapped back, points and Steiner points
+/// new), each in the region of the cavity tet it fills; boundary markers carried over.
+void merge_cavity_mesh(TetMesh& m, const TetMesh& strip, const Cavity& cav,
+                       const std::vector<std::uint32_t>& fill,
+                       const std::vector<std::uint32_t>& plc_to_mesh, PointVertexStats& st) {
+  const std::size_t n_corner = plc_to_mesh.size();
   std::map<std::array<std::uint32_t, 3>, int> marker;
   for (std::size_t k = 0; k < m.boundary.size(); ++k)
     marker[sorted(m.boundary[k])] = m.boundary_marker[k];
@@ -221,11 +253,11 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
     }
   }
   std::vector<int> region_of_removed(m.cells.size(), 0);
-  for (std::size_t k = 0; k < cav_tets.size(); ++k)
-    region_of_removed[cav_tets[k]] = m.cell_region[cav_tets[k]];
+  for (std::size_t k = 0; k < cav.tets.size(); ++k)
+    region_of_removed[cav.tets[k]] = m.cell_region[cav.tets[k]];
   std::size_t w = 0;
   for (std::size_t t = 0; t < m.cells.size(); ++t)
-    if (!removed[t]) {
+    if (!cav.removed[t]) {
       m.cells[w] = m.cells[t];
       m.cell_region[w++] = m.cell_region[t];
     }
@@ -244,8 +276,34 @@ void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
     const auto it = marker.find(sorted(m.boundary[k]));
     m.boundary_marker[k] = it == marker.end() ? 0 : it->second;
   }
+}
+
+}  // namespace
+
+void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
+                               const PointVertexParams& params, PointVertexStats* stats_out) {
+  if (!(params.cavity_factor >= 0.5))
+    throw ParameterError("cavity_factor must be at least 0.5 (got " +
+                         std::to_string(params.cavity_factor) + ")");
+  PointVertexStats st;
+  st.points = points.size();
+  const std::vector<Vec<3>> pts = unique_points(points, st);
+  std::vector<std::uint32_t> all(m.cells.size());
+  for (std::uint32_t t = 0; t < all.size(); ++t) all[t] = t;
+  InsidePoints inside = locate_inside_points(m, pts, all, params, st);
+  if (inside.points.empty()) {
+    if (stats_out) *stats_out = st;
+    return;
+  }
+  const Cavity cav = cut_cavity(m, all, inside.balls, st);
+  if (!params.cavity_mesher) throw ParameterError("cavity_mesher is not set");
+  std::vector<std::uint32_t> plc_to_mesh;
+  const CavityPlc plc = cavity_plc(m, cav.mesh, inside.points, plc_to_mesh);
+  const TetMesh strip = run_cavity_mesher(params, plc, st);
+  const std::vector<std::uint32_t> fill = filling_tets(m, strip, cav.tets);
+  merge_cavity_mesh(m, strip, cav, fill, plc_to_mesh, st);
   compact_vertices(m);
-  st.inserted = inside.size();
+  st.inserted = inside.points.size();
   st.steiner_points = strip.vertices.size() - plc.points.size();
   if (stats_out) *stats_out = st;
 }
