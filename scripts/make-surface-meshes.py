@@ -5,6 +5,8 @@ torus.off:   a torus, major radius 1, minor radius 0.35, 64 x 24 quads split int
              outward oriented.
 bracket.off: a mechanical part: a 2 x 1 x 0.5 block with a through hole of radius 0.3 (32-gon),
              built as a closed, outward-oriented triangle surface (sharp edges: fidelity test).
+duct.obj:    a 2 x 1 x 1 box rotated 30 degrees about z and 20 about x, OBJ groups inlet, outlet
+             and wall: the exact-boundary case (docs/mesh3d.md).
 """
 import math
 import sys
@@ -75,12 +77,44 @@ def bracket(lx=2.0, ly=1.0, lz=0.5, hole=0.3, n=32):
     return verts, tris
 
 
+def duct(lx=2.0, ly=1.0, lz=1.0, about_z=30.0, about_x=20.0):
+    """A lx x ly x lz box rotated about z then x, as OBJ groups inlet (x = 0), outlet (x = lx)
+    and wall, two triangles per side: the exact-boundary case of docs/mesh3d.md."""
+    az, ax = math.radians(about_z), math.radians(about_x)
+
+    def rot(p):
+        x, y, z = p
+        x, y = x * math.cos(az) - y * math.sin(az), x * math.sin(az) + y * math.cos(az)
+        y, z = y * math.cos(ax) - z * math.sin(ax), y * math.sin(ax) + z * math.cos(ax)
+        return (x, y, z)
+
+    verts = [rot((lx * (i & 1), ly * ((i >> 1) & 1), lz * (i >> 2))) for i in range(8)]
+    quads = {"inlet": [(0, 4, 6, 2)], "outlet": [(1, 3, 7, 5)],
+             "wall": [(0, 1, 5, 4), (2, 6, 7, 3), (0, 2, 3, 1), (4, 5, 7, 6)]}
+    groups = {g: [t for a, b, c, d in qs for t in ((a, b, c), (a, c, d))] for g, qs in quads.items()}
+    return verts, groups
+
+
+def write_obj(path, verts, groups, comment):
+    with open(path, "w") as f:
+        f.write("# %s\n" % comment)
+        for v in verts:
+            f.write("v %.17g %.17g %.17g\n" % v)
+        for g, tris in groups.items():
+            f.write("g %s\n" % g)
+            for t in tris:
+                f.write("f %d %d %d\n" % tuple(i + 1 for i in t))
+
+
 def main():
     out = Path(__file__).resolve().parent.parent / "meshes"
     v, t = torus()
     write_off(out / "torus.off", v, t, "torus R=1 r=0.35, scripts/make-surface-meshes.py")
     v, t = bracket()
     write_off(out / "bracket.off", v, t, "block 2x1x0.5 with a hole r=0.3, scripts/make-surface-meshes.py")
+    v, g = duct()
+    write_obj(out / "duct.obj", v, g, "duct 2x1x1 rotated 30 deg about z and 20 about x, groups inlet/outlet/wall, "
+              "scripts/make-surface-meshes.py")
     return 0
 
 

@@ -76,6 +76,9 @@ void check_mesh2d_options(const MeshOptions& o) {
   if (o.points_as_vertices)
     throw ParameterError("--points-as-vertices is for 3D point sets (2D points are always vertices)");
   if (o.smooth) throw ParameterError("--smooth is for 3D meshes");
+  if (!o.boundary.empty() || !o.feature_edges.empty())
+    throw ParameterError("--boundary and --feature-edges are for 3D surfaces (2D keeps its input "
+                         "exactly)");
   check_outputs(o, 2);
 }
 
@@ -302,6 +305,16 @@ std::function<int()> add_mesh_command(CLI::App& app) {
   c->add_flag("--smooth", o->smooth,
               "3D: optimise vertex positions afterwards (the smallest dihedral only rises, the "
               "largest never; boundary vertices stay on the surface)");
+  c->add_option("--boundary", o->boundary,
+                "3D: smooth (default: creases rounded within a cell, the proven range everywhere) "
+                "or exact (corners, feature curves and boundary groups kept; docs/mesh3d.md)")
+      ->check(CLI::IsMember({"smooth", "exact"}));
+  c->add_option("--feature-angle", o->feature_angle,
+                "3D exact: an edge whose normals turn by more than this is a crease, degrees "
+                "(0: only group borders and --feature-edges)")
+      ->capture_default_str()->check(number_in(0.0, 179.0));
+  c->add_option("--feature-edges", o->feature_edges,
+                "3D exact: file of extra feature edges, two 0-based surface vertex indices a line");
   c->add_option("--cavity-tetgen", o->cavity_tetgen,
                 "3D, --points-as-vertices: TetGen switches for the cavity ('Y' is added)")
       ->capture_default_str();

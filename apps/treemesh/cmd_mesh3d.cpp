@@ -4,6 +4,7 @@
 // `treemesh mesh POINTS -o OUT` (3D points): the same inside the enlarged bounding box (or
 // --domain SURFACE), the octree also refined around the points; --points-as-vertices inserts
 // them (mesh3d_points.h).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -11,9 +12,14 @@
 #include "mesh_options.h"
 #include "quality_summary.h"
 #include "treemesh/core/error.h"
+#include "treemesh/core/format.h"
 #include "treemesh/io/mesh_file.h"
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/check/conformity.h"
+#include "treemesh/check/exact_boundary.h"
+#include "treemesh/io/feature_edge_reader.h"
+#include "treemesh/surface/surface_features.h"
+#include "treemesh/surface/surface_index.h"
 #include "treemesh/mesh3d/mesh3d.h"
 #include "treemesh/mesh3d/mesh3d_points.h"
 #include "treemesh/peers/tetgen_peer.h"
@@ -45,6 +51,9 @@ struct Mesh3dRun {
   AngleRange tmpl, cavity;  // dihedral angles of the template tets and of the cavity tets
   bool in_range = false;    // the template tets within the preset's proven range
   fem::CurvedBoundaryStats curved;
+  bool exact = false;                 // --boundary exact
+  mesh::ExactBoundaryReport contract;  // exact: the contract's validator (unless --no-check)
+  AngleRange far, band;  // exact: tets away from every moved vertex, and the feature band
   std::vector<std::string> outs;
   double read_s = 0, mesh_s = 0, check_s = 0, quality_s = 0, fidelity_s = 0, write_s = 0;
   double total_s = 0;
@@ -56,6 +65,10 @@ void check_mesh3d_options(const MeshOptions& o, const io::PointSet* points) {
   if (!points && o.points_as_vertices)
     throw ParameterError("--points-as-vertices is for 3D point sets");
   if (o.convex_hull) throw ParameterError("--convex-hull is for 2D inputs");
+  if (points && o.boundary == "exact" && o.domain.empty())
+    throw ParameterError("--boundary exact needs a surface (a point set's box is already exact)");
+  if (!o.feature_edges.empty() && o.boundary != "exact")
+    throw ParameterError("--feature-edges needs --boundary exact");
   check_outputs(o, 3);
 }
 
@@ -80,6 +93,12 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   params.stuffing.preset = preset_named(o.preset);
   params.progress = progress.callback();
   params.smooth = o.smooth;
+  r.exact = o.boundary == "exact";
+  if (r.exact) {
+    params.boundary = mesh::BoundaryMode::exact;
+    params.features.feature_angle = o.feature_angle;
+    if (!o.feature_edges.empty()) params.features.user_edges = io::read_feature_edges(o.feature_edges);
+  }
   Stopwatch sw_mesh;
   if (points) {
     mesh::PointMesh3dParams pp;
@@ -93,6 +112,32 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   }
   r.mesh_s = sw_mesh.seconds();
   progress.done();
+}
+
+/// Exact mode: the dihedral ranges of the tets around a vertex the matching moved (the feature
+/// band) and of the others (which keep the preset's proven range).
+void split_populations(const mesh::TetMesh& m, const std::vector<mesh::CellQuality>& cq,
+                       Mesh3dRun& r) {
+  std::vector<char> moved(m.vertices.size(), 0);
+  for (auto v : r.ms.matching.moved) moved[v] = 1;
+  for (std::size_t c = 0; c < cq.size(); ++c) {
+    bool in_band = false;
+    for (auto v : m.cells[c]) in_band = in_band || moved[v];
+    (in_band ? r.band : r.far).add(cq[c].min_angle, cq[c].max_angle);
+  }
+}
+
+/// Exact mode: the contract's validator (check/exact_boundary.h) at 1e-12 of the diagonal.
+void check_contract(Progress& progress, Mesh3dRun& r) {
+  progress.stage("contract", "corners, feature curves, groups");
+  Stopwatch sw;
+  const mesh::SurfaceIndex index(r.s);
+  const mesh::SurfaceFeatures f = mesh::detect_features(r.s, index, r.params.features);
+  const Box<3> bb = index.bbox();
+  double diag = 0;
+  for (int k = 0; k < 3; ++k) diag += (bb.hi[k] - bb.lo[k]) * (bb.hi[k] - bb.lo[k]);
+  r.contract = mesh::check_exact_boundary(r.m, r.s, index, f, 1e-12 * std::sqrt(diag));
+  r.check_s += sw.seconds();
 }
 
 /// The CLI's stages on the mesh: is_conforming (unless --no-check), quality, fidelity, and the
@@ -122,8 +167,11 @@ void evaluate_mesh(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
     const auto cq = mesh::cell_qualities(m);
     for (std::size_t c = 0; c < cq.size(); ++c)
       (c < n_template ? r.tmpl : r.cavity).add(cq[c].min_angle, cq[c].max_angle);
+    if (r.exact) split_populations(m, cq, r);
   }
-  r.in_range = r.tmpl.min >= pre.min_dihedral - 1e-9 && r.tmpl.max <= pre.max_dihedral + 1e-9;
+  const AngleRange& proven = r.exact ? r.far : r.tmpl;
+  r.in_range = proven.min >= pre.min_dihedral - 1e-9 && proven.max <= pre.max_dihedral + 1e-9;
+  if (r.exact && !o.no_check) check_contract(progress, r);
 }
 
 /// The mesh files, when the mesh passed its checks; then the total time.
@@ -226,6 +274,41 @@ Json curved_json(const Mesh3dRun& r) {
   return cj;
 }
 
+/// The "exact_boundary" object of the stats (--boundary exact).
+Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
+  const auto& ms = r.ms;
+  const auto& fm = ms.matching;
+  std::vector<std::string> problems;
+  for (const auto& p : fm.problems) problems.push_back(p.what + " at " + to_string<3>(p.where));
+  Json j;
+  j.add("feature_angle", o.feature_angle)
+      .add("feature_edges", ms.feature_edges)
+      .add("corners", fm.corners)
+      .add("corners_matched", fm.corners_matched)
+      .add("curves", fm.curves)
+      .add("curves_matched", fm.curves_matched)
+      .add("patches", fm.patches)
+      .add("sharpest_convex_crease", ms.sharpest_convex_crease)
+      .add("refused_moves", fm.refused_moves)
+      .add("straddling_vertices", fm.straddling_vertices)
+      .add("max_move", fm.max_move)
+      .add("problem_count", fm.problem_count)
+      .add("problems", problems)
+      .add("far_min_dihedral", r.far.min_or_zero())
+      .add("far_max_dihedral", r.far.max)
+      .add("band_min_dihedral", r.band.min_or_zero())
+      .add("band_max_dihedral", r.band.max)
+      .add("seconds", fm.seconds);
+  if (!o.no_check)
+    j.add("contract_ok", r.contract.ok)
+        .add("contract_corners_missing", r.contract.corners_missing)
+        .add("contract_curves_broken", r.contract.curves_broken)
+        .add("contract_vertices_off_surface", r.contract.vertices_off_surface)
+        .add("contract_triangles_off_group", r.contract.triangles_off_group)
+        .add("contract_first_problem", r.contract.first_problem);
+  return j;
+}
+
 /// The --stats JSON of the run.
 Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRun& r) {
   const auto& ms = r.ms;
@@ -263,6 +346,8 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
       .add("fidelity", distance_json(r.fid, ms.finest_side))
       .add("order", o.order);
   if (o.smooth) j.add("smoothing", smoothing_json(r));
+  j.add("boundary", r.exact ? "exact" : "smooth");
+  if (r.exact) j.add("exact_boundary", exact_json(o, r));
   if (points) j.add("point_set", point_set_json(o, *points, r));
   if (o.order == 2) j.add("curved_boundary", curved_json(r));
   if (!r.conf.ok) j.add("is_conforming_message", r.conf.message);
@@ -322,6 +407,19 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
         "smooth", ms.smooth.seconds, ms.smooth.moved, ms.smooth.boundary_moved,
         ms.smooth.min_dihedral_before, ms.smooth.max_dihedral_before, ms.smooth.min_dihedral_after,
         ms.smooth.max_dihedral_after);
+  if (r.exact) {
+    const auto& fm = ms.matching;
+    std::printf(
+        "  %-8s %8.3f s  %zu feature edges (sharpest convex crease %.1f deg): corners %zu/%zu, "
+        "curves %zu/%zu, %zu patches; %zu moves refused, max move %.2f cells\n",
+        "exact", fm.seconds, ms.feature_edges, ms.sharpest_convex_crease, fm.corners_matched,
+        fm.corners, fm.curves_matched, fm.curves, fm.patches, fm.refused_moves,
+        fm.max_move / ms.finest_side);
+    for (std::size_t i = 0; i < fm.problems.size() && i < 5; ++i)
+      std::printf("  %-8s %8s    %s at %s\n", "", "", fm.problems[i].what.c_str(),
+                  to_string<3>(fm.problems[i].where).c_str());
+    if (fm.problem_count > 5) std::printf("  %-8s %8s    (%zu more in --stats)\n", "", "", fm.problem_count - 5);
+  }
   std::printf("  %-8s %8s    %zu vertices, %zu tetrahedra, %zu boundary triangles, %zu region%s\n",
               "mesh", "", r.m.vertices.size(), r.m.cells.size(), r.m.boundary.size(), ms.regions,
               ms.regions == 1 ? "" : "s");
@@ -344,7 +442,19 @@ void print_check_summary(const MeshOptions& o, const Mesh3dRun& r) {
       fid.input_to_mesh);
   std::printf("  proven range of %s: [%.4f, %.4f] deg: %s%s\n", pre.name, pre.min_dihedral,
               pre.max_dihedral, r.in_range ? "held" : "NOT HELD",
-              pv.strip_tets ? " by the template tets" : "");
+              pv.strip_tets ? " by the template tets" : r.exact ? " away from the feature band" : "");
+  if (r.exact) {
+    std::printf("  feature band: %zu tets, dihedral angles [%.2f, %.2f] deg (no proven bound; >= "
+                "%g, the angle floor, by construction)\n",
+                r.band.cells, r.band.min_or_zero(), r.band.max, r.params.matching.angle_floor);
+    if (!o.no_check)
+      std::printf("  contract %s: %zu of %zu corners missing, %zu of %zu curves broken, %zu boundary "
+                  "vertices off the surface, %zu triangles off their group%s%s\n",
+                  r.contract.ok ? "held" : "NOT HELD", r.contract.corners_missing,
+                  r.contract.corners, r.contract.curves_broken, r.contract.curves,
+                  r.contract.vertices_off_surface, r.contract.triangles_off_group,
+                  r.contract.ok ? "" : "; first: ", r.contract.first_problem.c_str());
+  }
   if (pv.strip_tets)
     std::printf("  cavity tets (TetGen, no bound): %zu, dihedral angles [%.2f, %.2f] deg\n",
                 pv.strip_tets, r.cavity.min_or_zero(), r.cavity.max);

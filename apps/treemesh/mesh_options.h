@@ -24,6 +24,9 @@ struct MeshOptions {
   bool points_as_vertices = false;  // 3D point sets
   bool smooth = false;              // 3D: the optional smoothing pass
   std::string cavity_tetgen = "pq1.414";  // 3D point sets: TetGen switches of the cavity
+  std::string boundary;        // 3D: "smooth" or "exact" ("": not given, smooth)
+  double feature_angle = 30;   // 3D exact: crease threshold, degrees (0: off)
+  std::string feature_edges;   // 3D exact: file of extra feature edges
 };
 
 /// Case-insensitive suffix test (suffix in lower case).

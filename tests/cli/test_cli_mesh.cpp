@@ -842,6 +842,29 @@ TEST_F(CliMesh, bad_surfaces_and_3d_options) {
   EXPECT_EQ(files_in_dir(), 2u);  // the inputs only: nothing half-written
 }
 
+TEST_F(CliMesh, exact_boundary_on_the_duct_names_its_groups_and_reports_the_contract) {
+  const std::string in = std::string(TREEMESH_SOURCE_DIR) + "/meshes/duct.obj";
+  const auto r = run("mesh " + in + " --boundary exact --min-size 0.0625 -o " + path("d.msh") +
+                     " --stats " + path("d.json"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("corners 8/8"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("contract "), std::string::npos) << r.out;
+  const FlatJson j = json("d.json");
+  ASSERT_TRUE(j.ok()) << j.error();
+  EXPECT_EQ(j.str("boundary"), "exact");
+  EXPECT_EQ(j.num("exact_boundary.corners_matched"), 8);
+  EXPECT_GE(j.num("exact_boundary.band_min_dihedral"), 1 - 1e-9);
+  EXPECT_TRUE(j.flag("within_proven_range"));  // away from the feature band
+  const std::string msh = slurp(path("d.msh"));
+  for (const char* name : {"\"inlet\"", "\"outlet\"", "\"wall\""})
+    EXPECT_NE(msh.find(name), std::string::npos) << name;
+  // Options that do not apply.
+  EXPECT_EQ(run("mesh " + in + " --feature-edges x.txt -o " + path("e.vtu")).code, 2);
+  const std::string poly = write("sq.poly", "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n");
+  EXPECT_EQ(run("mesh " + poly + " --boundary exact -o " + path("p.vtu")).code, 2);
+  EXPECT_EQ(run("mesh " + in + " --boundary rounded -o " + path("q.vtu")).code, 2);
+}
+
 TEST_F(CliMesh, compare_with_tetgen_side_by_side) {
   const auto in = write("octa.obj", kOctahedronObj);
   const auto r = run("compare " + in + " --min-size 0.25 -o " + dir().string() + " --json " + path("c.json"));

@@ -151,7 +151,8 @@ TEST_F(SurfaceGroups, tetgen_errors_name_line_and_element) {
 /// The cube as an ASCII .msh surface, version 4.1 or 2.2, triangles of side q in physical
 /// surface q + 1, named for the first three sides only.
 std::string cube_msh(bool v41) {
-  std::string t = v41 ? "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n" : "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n";
+  std::string t =
+      v41 ? "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n" : "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n";
   t += "$PhysicalNames\n3\n2 1 \"inlet pipe\"\n2 2 \"outlet\"\n2 3 \"wall\"\n$EndPhysicalNames\n";
   std::vector<std::array<int, 4>> tris;  // corner a, b, c, side
   for (int q = 0; q < 6; ++q) {
@@ -161,7 +162,8 @@ std::string cube_msh(bool v41) {
   }
   if (v41) {
     t += "$Entities\n0 0 6 0\n";
-    for (int q = 0; q < 6; ++q) t += std::to_string(q + 1) + " 0 0 0 1 1 1 1 " + std::to_string(q + 1) + " 0\n";
+    for (int q = 0; q < 6; ++q)
+      t += std::to_string(q + 1) + " 0 0 0 1 1 1 1 " + std::to_string(q + 1) + " 0\n";
     t += "$EndEntities\n$Nodes\n1 8 1 8\n2 1 0 8\n";
     for (int i = 1; i <= 8; ++i) t += std::to_string(i) + "\n";
     for (const char* v : kCubeVertices) t += std::string(v) + "\n";
@@ -180,9 +182,9 @@ std::string cube_msh(bool v41) {
     t += "$EndNodes\n$Elements\n12\n";
     for (int e = 0; e < 12; ++e) {
       const auto& x = tris[e];
-      t += std::to_string(e + 1) + " 2 2 " + std::to_string(x[3] + 1) + " " + std::to_string(x[3] + 1) +
-           " " + std::to_string(x[0] + 1) + " " + std::to_string(x[1] + 1) + " " +
-           std::to_string(x[2] + 1) + "\n";
+      t += std::to_string(e + 1) + " 2 2 " + std::to_string(x[3] + 1) + " " +
+           std::to_string(x[3] + 1) + " " + std::to_string(x[0] + 1) + " " +
+           std::to_string(x[1] + 1) + " " + std::to_string(x[2] + 1) + "\n";
     }
   }
   return t + "$EndElements\n";

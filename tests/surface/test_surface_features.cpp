@@ -32,7 +32,7 @@ TriangleSurface extrude(const std::vector<std::array<double, 2>>& poly, const st
   for (double z : {0.0, h})
     for (const auto& p : poly) s.vertices.push_back({p[0], p[1], z});
   for (const auto& t : cap) {
-    s.triangles.push_back({t[0], t[2], t[1]});          // bottom, facing -z
+    s.triangles.push_back({t[0], t[2], t[1]});              // bottom, facing -z
     s.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});  // top
   }
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -58,7 +58,8 @@ TriangleSurface box(double x, double y, double z) {
 TriangleSurface cylinder(int n) {
   std::vector<std::array<double, 2>> poly;
   for (int k = 0; k < n; ++k)
-    poly.push_back({std::cos(2 * std::numbers::pi * k / n), std::sin(2 * std::numbers::pi * k / n)});
+    poly.push_back(
+        {std::cos(2 * std::numbers::pi * k / n), std::sin(2 * std::numbers::pi * k / n)});
   poly.push_back({0, 0});  // the centre, index n (not on the outline: the sides skip it)
   TriangleSurface s;
   const auto m = static_cast<std::uint32_t>(n);
@@ -80,11 +81,12 @@ TriangleSurface cylinder(int n) {
 TriangleSurface sphere() {
   const double t = (1 + std::sqrt(5.0)) / 2;
   TriangleSurface s;
-  s.vertices = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  s.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                 {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  s.vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  s.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (int level = 0; level < 2; ++level) {
     std::vector<Tri> next;
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
@@ -185,7 +187,8 @@ TEST(SurfaceFeatures, rotations_translations_and_inward_orientation_change_nothi
 
 TEST(SurfaceFeatures, a_wedge_with_a_30_degree_crease) {
   const double a = 30 * std::numbers::pi / 180;
-  const SurfaceFeatures f = features(extrude({{0, 0}, {1, 0}, {std::cos(a), std::sin(a)}}, fan(3), 1));
+  const SurfaceFeatures f =
+      features(extrude({{0, 0}, {1, 0}, {std::cos(a), std::sin(a)}}, fan(3), 1));
   EXPECT_EQ(f.edges.size(), 9u);
   EXPECT_EQ(f.corners.size(), 6u);
   EXPECT_NEAR(f.sharpest_convex, 30, 1e-9);
@@ -198,8 +201,8 @@ TEST(SurfaceFeatures, a_wedge_with_a_30_degree_crease) {
 }
 
 TEST(SurfaceFeatures, an_l_bracket_has_one_concave_crease) {
-  const SurfaceFeatures f = features(
-      extrude({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, {{0, 1, 2}, {0, 2, 3}, {0, 3, 5}, {3, 4, 5}}, 1));
+  const SurfaceFeatures f = features(extrude({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}},
+                                             {{0, 1, 2}, {0, 2, 3}, {0, 3, 5}, {3, 4, 5}}, 1));
   EXPECT_EQ(f.edges.size(), 18u);
   EXPECT_EQ(f.corners.size(), 12u);
   EXPECT_NEAR(f.sharpest_concave, 270, 1e-9);
@@ -261,7 +264,7 @@ TEST(SurfaceFeatures, group_borders_and_user_edges_are_features_even_when_flat) 
   for (const auto& e : f.edges) EXPECT_TRUE(e.group_border);
   EXPECT_NEAR(f.edges[0].dihedral, 180, 1e-9);  // (4, 6): the flat diagonal
   EXPECT_NEAR(f.edges[1].dihedral, 90, 1e-9);   // (4, 7)
-  EXPECT_TRUE(f.corners.empty());  // one loop; kinks are not looked for at angle 0
+  EXPECT_TRUE(f.corners.empty());               // one loop; kinks are not looked for at angle 0
   ASSERT_EQ(f.curves.size(), 1u);
   EXPECT_TRUE(f.curves[0].closed);
   const SurfaceFeatures g = features(b);
@@ -275,7 +278,8 @@ TEST(SurfaceFeatures, group_borders_and_user_edges_are_features_even_when_flat) 
   const SurfaceFeatures u = features(box(1, 1, 1), {.feature_angle = 30, .user_edges = {{2, 0}}});
   EXPECT_EQ(u.edges.size(), 13u);
   EXPECT_EQ(u.user_edges, 1u);
-  EXPECT_THROW(features(box(1, 1, 1), {.feature_angle = 30, .user_edges = {{0, 7}}}), ParameterError);
+  EXPECT_THROW(features(box(1, 1, 1), {.feature_angle = 30, .user_edges = {{0, 7}}}),
+               ParameterError);
   EXPECT_THROW(features(box(1, 1, 1), {.feature_angle = 180}), ParameterError);
 }
 

@@ -46,7 +46,8 @@ long long read_node_lines(const Source& src, LineCursor& cur, std::vector<string
                                  "; TetGen numbers nodes from 0 or 1");
       base = index;
     } else if (index != base + static_cast<long long>(i)) {
-      src.fail(cur.line(), "node index " + std::to_string(index) + " is out of sequence (expected " +
+      src.fail(cur.line(), "node index " + std::to_string(index) +
+                               " is out of sequence (expected " +
                                std::to_string(base + static_cast<long long>(i)) + ")");
     }
     Vec<3> x;
@@ -61,8 +62,8 @@ long long read_node_lines(const Source& src, LineCursor& cur, std::vector<string
 /// Part 1, the node list: "<#points> <dim> <#attributes> <markers>" then one node a line.
 /// Appends the nodes to out.vertices; returns the numbering base (0 or 1, that of the first
 /// node). With 0 points the nodes come from BASE.node (then `nodes_file` is set to it).
-long long read_nodes(const Source& src, LineCursor& cur, std::vector<string_view>& tok,
-                     Parsed& out, std::string* nodes_file) {
+long long read_nodes(const Source& src, LineCursor& cur, std::vector<string_view>& tok, Parsed& out,
+                     std::string* nodes_file) {
   expect_fields(src, cur, tok, "the node header '<#points> <dim> <#attributes> <markers>'");
   const std::size_t line = cur.line();
   const std::size_t n = src.count(tok[0], line, "the number of nodes");
@@ -94,8 +95,8 @@ std::size_t read_polygon(const Source& src, std::size_t line, const std::vector<
                        num(tok.size() - from - 1));
   const auto nv = static_cast<long long>(out.vertices.size());
   for (long long c = 0; c < k; ++c) {
-    const long long v = integer(src, line, tok[from + 1 + static_cast<std::size_t>(c)],
-                                name + ": corner");
+    const long long v =
+        integer(src, line, tok[from + 1 + static_cast<std::size_t>(c)], name + ": corner");
     if (v < base || v - base >= nv)
       src.fail(line, name + " references node " + std::to_string(v) + ", which does not exist (" +
                          numbering(out.vertices.size(), base) + ")");
@@ -107,8 +108,8 @@ std::size_t read_polygon(const Source& src, std::size_t line, const std::vector<
 
 /// Part 2, the facets: .smesh one polygon a line "<#corners> c1 .. ck [marker]"; .poly
 /// "<#polygons> [#holes] [marker]" followed by its polygon lines (and hole lines).
-void read_facets(const Source& src, LineCursor& cur, std::vector<string_view>& tok,
-                 long long base, bool poly, Parsed& out) {
+void read_facets(const Source& src, LineCursor& cur, std::vector<string_view>& tok, long long base,
+                 bool poly, Parsed& out) {
   expect_fields(src, cur, tok, "the facet header '<#facets> <markers>'");
   const std::size_t line = cur.line();
   const std::size_t nf = src.count(tok[0], line, "the number of facets");
@@ -116,7 +117,8 @@ void read_facets(const Source& src, LineCursor& cur, std::vector<string_view>& t
   out.tagged = markers;
   for (std::size_t f = 0; f < nf; ++f) {
     const std::string name = "facet " + num(f + 1);  // the first is facet 1
-    expect_fields(src, cur, tok, name + " (" + plural(nf, "facet is", "facets are") + " announced)");
+    expect_fields(src, cur, tok,
+                  name + " (" + plural(nf, "facet is", "facets are") + " announced)");
     const std::size_t fline = cur.line();
     int marker = 0;
     if (!poly) {
@@ -125,7 +127,8 @@ void read_facets(const Source& src, LineCursor& cur, std::vector<string_view>& t
         marker = static_cast<int>(integer(src, fline, tok[next], name + ": the marker"));
     } else {
       const long long np = integer(src, fline, tok[0], name + ": the number of polygons");
-      const long long nh = tok.size() > 1 ? integer(src, fline, tok[1], name + ": the number of holes") : 0;
+      const long long nh =
+          tok.size() > 1 ? integer(src, fline, tok[1], name + ": the number of holes") : 0;
       if (np < 1 || nh < 0) src.fail(fline, name + ": bad polygon or hole count");
       if (nh > 0)
         src.fail(fline, name + " has " + plural(static_cast<std::size_t>(nh), "hole", "holes") +

@@ -11,7 +11,9 @@
 #include "treemesh/core/format.h"
 #include "treemesh/lattice/bcc_lattice.h"
 #include "treemesh/mesh3d/band_refine.h"
+#include "treemesh/mesh3d/feature_match.h"
 #include "treemesh/mesh3d/manifold_repair.h"
+#include "treemesh/surface/surface_features.h"
 #include "treemesh/surface/surface_index.h"
 #include "treemesh/mesh3d/tet_regions.h"
 #include "treemesh/tree/balance.h"
@@ -146,9 +148,20 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
     if (!s.tag_names[t].empty()) m.marker_names[static_cast<int>(t)] = s.tag_names[t];
   st.regions = label_tet_regions(m);
   st.tags_s = seconds_since(t3);
+  const bool exact = params.boundary == BoundaryMode::exact;
+  if (exact) {
+    if (params.progress) params.progress({"features", 0, 0});
+    const SurfaceFeatures f = detect_features(s, index, params.features);
+    st.feature_edges = f.edges.size();
+    st.feature_corners = f.corners.size();
+    st.feature_curves = f.curves.size();
+    st.sharpest_convex_crease = f.sharpest_convex;
+    match_features(m, s, index, f, st.finest_side, params.matching, &st.matching);
+  }
   if (params.smooth) {
     TetSmoothParams sp = params.smoothing;
     if (!sp.progress) sp.progress = params.progress;
+    if (exact) sp.move_boundary = false;  // matched boundary vertices stay put
     smooth_tets(m, &s, &index, sp, &st.smooth);
   }
   if (stats_out) *stats_out = st;

@@ -23,10 +23,14 @@
 #include "treemesh/mesh3d/manifold_repair.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
+#include "treemesh/mesh3d/feature_match.h"
 #include "treemesh/mesh3d/tet_smoothing.h"
+#include "treemesh/surface/surface_features.h"
 #include "treemesh/stuffing/stuffing.h"
 
 namespace treemesh::mesh {
+
+enum class BoundaryMode { smooth, exact };
 
 struct Mesh3dParams {
   /// Bound on the side of the finest cells (the band around the surface), model units; the
@@ -58,6 +62,13 @@ struct Mesh3dParams {
   /// rises, the maximum never rises, boundary vertices stay on the surface. Default off.
   bool smooth = false;
   TetSmoothParams smoothing;  ///< its progress defaults to `progress`
+  /// Boundary: `smooth` (default) keeps stuffing's boundary, which rounds creases and corners
+  /// within a cell and tags each boundary triangle by its nearest input triangle; `exact`
+  /// matches corners, feature curves and boundary groups (feature_match.h), then (with
+  /// `smooth`) smooths the interior only: boundary vertices stay where matching put them.
+  BoundaryMode boundary = BoundaryMode::smooth;
+  FeatureParams features;        ///< exact: what counts as a feature (surface_features.h)
+  FeatureMatchParams matching;   ///< exact
   ProgressFn progress;
 };
 
@@ -72,6 +83,10 @@ struct Mesh3dStats {
   std::size_t regions = 0;             ///< face-connected components (region ids 0..regions-1)
   stuffing::StuffingStats stuffing;
   TetSmoothStats smooth;               ///< smooth only
+  /// exact only: the features found and how they were matched.
+  std::size_t feature_edges = 0, feature_corners = 0, feature_curves = 0;
+  double sharpest_convex_crease = 180;  ///< smallest interior dihedral of a feature edge
+  FeatureMatchStats matching;
   double refine_s = 0, lattice_s = 0, stuffing_s = 0, repair_s = 0, tags_s = 0;
 };
 

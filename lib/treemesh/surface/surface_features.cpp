@@ -95,7 +95,9 @@ std::vector<FeatureEdge> find_edges(const TriangleSurface& s, const SurfaceIndex
     const HalfEdge& x = edges.at(g, 0);
     const HalfEdge& y = edges.at(g, 1);
     FeatureEdge e{x.lo, x.hi, x.tri, y.tri};
-    const auto tags = [&](std::uint32_t t) { return t < s.triangle_tag.size() ? s.triangle_tag[t] : 0; };
+    const auto tags = [&](std::uint32_t t) {
+      return t < s.triangle_tag.size() ? s.triangle_tag[t] : 0;
+    };
     e.group_border = tags(x.tri) != tags(y.tri);
     const auto u = std::lower_bound(user.begin(), user.end(), std::make_pair(x.lo, x.hi));
     e.user = u != user.end() && *u == std::make_pair(x.lo, x.hi);
@@ -113,15 +115,17 @@ std::vector<FeatureEdge> find_edges(const TriangleSurface& s, const SurfaceIndex
       throw ParameterError("user_edges: (" + std::to_string(user[i].first) + ", " +
                            std::to_string(user[i].second) +
                            ") is not an edge of two triangles of the surface");
-  std::sort(result.begin(), result.end(),
-            [](const FeatureEdge& l, const FeatureEdge& r) { return std::pair(l.a, l.b) < std::pair(r.a, r.b); });
+  std::sort(result.begin(), result.end(), [](const FeatureEdge& l, const FeatureEdge& r) {
+    return std::pair(l.a, l.b) < std::pair(r.a, r.b);
+  });
   return result;
 }
 
 /// Vertex -> its feature edges (CSR).
 struct Incidence {
   std::vector<std::uint32_t> begin, edge;
-  Incidence(std::size_t nv, const std::vector<FeatureEdge>& e) : begin(nv + 1, 0), edge(2 * e.size()) {
+  Incidence(std::size_t nv, const std::vector<FeatureEdge>& e)
+      : begin(nv + 1, 0), edge(2 * e.size()) {
     for (const auto& x : e) ++begin[x.a + 1], ++begin[x.b + 1];
     for (std::size_t v = 0; v < nv; ++v) begin[v + 1] += begin[v];
     std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
@@ -191,7 +195,8 @@ SurfaceFeatures detect_features(const TriangleSurface& s, const SurfaceIndex& in
   for (auto v : f.corners) is_corner[v] = 1;
   for (auto v : f.corners)
     for (std::uint32_t k = inc.begin[v]; k < inc.begin[v + 1]; ++k)
-      if (!used[inc.edge[k]]) f.curves.push_back(trace(f.edges, inc, is_corner, used, v, inc.edge[k]));
+      if (!used[inc.edge[k]])
+        f.curves.push_back(trace(f.edges, inc, is_corner, used, v, inc.edge[k]));
   for (std::uint32_t i = 0; i < f.edges.size(); ++i)
     if (!used[i]) f.curves.push_back(trace(f.edges, inc, is_corner, used, f.edges[i].a, i));
   for (const auto& e : f.edges) {

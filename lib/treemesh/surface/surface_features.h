@@ -38,11 +38,11 @@ struct FeatureParams {
 };
 
 struct FeatureEdge {
-  std::uint32_t a, b;          ///< vertices, a < b
-  std::uint32_t t0, t1;        ///< the two triangles
-  double dihedral = 180;       ///< interior dihedral angle, degrees (< 180 convex)
-  bool group_border = false;   ///< the two triangles' tags differ
-  bool user = false;           ///< listed in user_edges
+  std::uint32_t a, b;         ///< vertices, a < b
+  std::uint32_t t0, t1;       ///< the two triangles
+  double dihedral = 180;      ///< interior dihedral angle, degrees (< 180 convex)
+  bool group_border = false;  ///< the two triangles' tags differ
+  bool user = false;          ///< listed in user_edges
 };
 
 struct FeatureCurve {
@@ -52,11 +52,11 @@ struct FeatureCurve {
 };
 
 struct SurfaceFeatures {
-  std::vector<FeatureEdge> edges;       ///< sorted by (a, b)
-  std::vector<std::uint32_t> corners;   ///< ascending
+  std::vector<FeatureEdge> edges;      ///< sorted by (a, b)
+  std::vector<std::uint32_t> corners;  ///< ascending
   std::vector<FeatureCurve> curves;
-  double sharpest_convex = 180;         ///< smallest interior dihedral of a feature edge
-  double sharpest_concave = 180;        ///< largest interior dihedral (> 180: concave)
+  double sharpest_convex = 180;   ///< smallest interior dihedral of a feature edge
+  double sharpest_concave = 180;  ///< largest interior dihedral (> 180: concave)
   std::size_t group_border_edges = 0, crease_edges = 0, user_edges = 0;
 };
 

@@ -1,0 +1,167 @@
+// The exact-boundary contract checked (exact_boundary.h).
+#include "treemesh/check/exact_boundary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "treemesh/core/format.h"
+#include "treemesh/surface/group_index.h"
+
+namespace treemesh::mesh {
+
+namespace {
+
+double dist2(const Vec<3>& a, const Vec<3>& b) {
+  double d = 0;
+  for (int k = 0; k < 3; ++k) d += (a[k] - b[k]) * (a[k] - b[k]);
+  return d;
+}
+
+/// Boundary vertices in a hash grid of side `c`.
+class VertexGrid {
+ public:
+  VertexGrid(const TetMesh& m, const std::vector<std::uint32_t>& vs, double c) : m_(m), c_(c) {
+    for (auto v : vs) cells_[key(m.vertices[v])].push_back(v);
+  }
+  /// Calls f(v) for the vertices in the 27 cells around p.
+  template <class F>
+  void around(const Vec<3>& p, F&& f) const {
+    const std::int64_t i = cell(p[0]), j = cell(p[1]), k = cell(p[2]);
+    for (std::int64_t a = i - 1; a <= i + 1; ++a)
+      for (std::int64_t b = j - 1; b <= j + 1; ++b)
+        for (std::int64_t d = k - 1; d <= k + 1; ++d) {
+          const auto it = cells_.find(pack(a, b, d));
+          if (it != cells_.end())
+            for (auto v : it->second) f(v);
+        }
+  }
+
+ private:
+  std::int64_t cell(double x) const { return static_cast<std::int64_t>(std::floor(x / c_)); }
+  static std::uint64_t pack(std::int64_t i, std::int64_t j, std::int64_t k) {
+    return static_cast<std::uint64_t>(i) * 73856093u ^ static_cast<std::uint64_t>(j) * 19349663u ^
+           static_cast<std::uint64_t>(k) * 83492791u;
+  }
+  std::uint64_t key(const Vec<3>& p) const { return pack(cell(p[0]), cell(p[1]), cell(p[2])); }
+  const TetMesh& m_;
+  double c_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+};
+
+}  // namespace
+
+ExactBoundaryReport check_exact_boundary(const TetMesh& m, const TriangleSurface& s,
+                                         const SurfaceIndex& index, const SurfaceFeatures& f,
+                                         double tol) {
+  ExactBoundaryReport r;
+  const auto fail = [&](const std::string& what) {
+    if (r.ok) r.first_problem = what;
+    r.ok = false;
+  };
+  std::vector<std::uint32_t> bv;
+  for (const auto& t : m.boundary) bv.insert(bv.end(), t.begin(), t.end());
+  std::sort(bv.begin(), bv.end());
+  bv.erase(std::unique(bv.begin(), bv.end()), bv.end());
+  r.boundary_vertices = bv.size();
+  r.boundary_triangles = m.boundary.size();
+  // The grid's cell: the mean boundary edge length (so a feature edge's samples see its edges).
+  double mean = 0;
+  for (const auto& t : m.boundary) mean += std::sqrt(dist2(m.vertices[t[0]], m.vertices[t[1]]));
+  mean = m.boundary.empty() ? 1 : std::max(mean / m.boundary.size(), 1e-300);
+  const VertexGrid grid(m, bv, mean);
+
+  // Corners.
+  r.corners = f.corners.size();
+  for (auto c : f.corners) {
+    bool found = false;
+    grid.around(s.vertices[c], [&](std::uint32_t v) {
+      found = found || dist2(m.vertices[v], s.vertices[c]) <= tol * tol;
+    });
+    if (!found) {
+      ++r.corners_missing;
+      fail("corner " + std::to_string(c) + " at " + to_string<3>(s.vertices[c]) +
+           " is not a mesh vertex");
+    }
+  }
+  // Feature curves: the mesh vertices on a curve, in order along it, are joined by boundary
+  // edges, from its first point to its last (a chain of chords for a curved curve).
+  std::unordered_set<std::uint64_t> bedges;
+  for (const auto& t : m.boundary)
+    for (int k = 0; k < 3; ++k) bedges.insert(edge_key(t[k], t[(k + 1) % 3]));
+  r.curves = f.curves.size();
+  for (std::size_t ci = 0; ci < f.curves.size(); ++ci) {
+    const auto& c = f.curves[ci];
+    std::vector<std::pair<double, std::uint32_t>> on;  // (arc parameter, vertex)
+    double arc = 0;
+    for (std::size_t k = 1; k < c.vertices.size(); ++k) {
+      const Vec<3>& a = s.vertices[c.vertices[k - 1]];
+      const Vec<3>& b = s.vertices[c.vertices[k]];
+      const double len = std::sqrt(dist2(a, b));
+      const int steps = static_cast<int>(std::ceil(len / mean)) + 1;
+      for (int i = 0; i <= steps; ++i) {
+        Vec<3> p;
+        for (int d = 0; d < 3; ++d) p[d] = a[d] + (b[d] - a[d]) * i / steps;
+        grid.around(p, [&](std::uint32_t v) {
+          double u = 0;
+          if (dist2(closest_on_segment(m.vertices[v], a, b, &u), m.vertices[v]) <= tol * tol)
+            on.emplace_back(arc + u * len, v);
+        });
+      }
+      arc += len;
+    }
+    std::sort(on.begin(), on.end());
+    std::vector<std::uint32_t> chain;
+    for (const auto& [t, v] : on)
+      if (std::find(chain.begin(), chain.end(), v) == chain.end()) chain.push_back(v);
+    bool ok =
+        chain.size() >= 2 &&
+        dist2(m.vertices[chain.front()], s.vertices[c.vertices.front()]) <= tol * tol &&
+        (c.closed || dist2(m.vertices[chain.back()], s.vertices[c.vertices.back()]) <= tol * tol);
+    for (std::size_t i = 0; ok && i + 1 < chain.size(); ++i)
+      ok = bedges.count(edge_key(chain[i], chain[i + 1])) > 0;
+    if (ok && c.closed) ok = bedges.count(edge_key(chain.back(), chain.front())) > 0;
+    if (!ok) {
+      ++r.curves_broken;
+      fail("feature curve " + std::to_string(ci) + " from " +
+           to_string<3>(s.vertices[c.vertices.front()]) +
+           " is not a chain of mesh boundary edges with their vertices on it (" +
+           std::to_string(chain.size()) + " mesh vertices on it)");
+    }
+  }
+  // Vertices on the surface, triangles on their group.
+  for (auto v : bv) {
+    const auto& c = s.triangles[index.nearest_triangle(m.vertices[v])];
+    const double d = std::sqrt(dist2(
+        closest_on_triangle(m.vertices[v], s.vertices[c[0]], s.vertices[c[1]], s.vertices[c[2]]),
+        m.vertices[v]));
+    r.max_surface_distance = std::max(r.max_surface_distance, d);
+    if (d > tol) {
+      ++r.vertices_off_surface;
+      fail("boundary vertex " + std::to_string(v) + " at " + to_string<3>(m.vertices[v]) + " is " +
+           std::to_string(d) + " off the surface");
+    }
+  }
+  const GroupIndex groups(s);
+  for (std::size_t t = 0; t < m.boundary.size(); ++t) {
+    const int g = m.boundary_marker[t];
+    bool in = groups.has(g);
+    for (auto v : m.boundary[t]) {
+      if (!in) break;
+      double d2 = 0;
+      groups.closest(g, m.vertices[v], &d2);
+      in = d2 <= tol * tol;
+    }
+    if (!in) {
+      ++r.triangles_off_group;
+      fail("boundary triangle " + std::to_string(t) + " is not inside its group " +
+           std::to_string(g));
+    }
+  }
+  return r;
+}
+
+}  // namespace treemesh::mesh

@@ -1,0 +1,90 @@
+#pragma once
+/// @file feature_match.h
+/// The exact-boundary step of the 3D mesher (docs/mesh3d.md, "Exact boundaries"): after
+/// stuffing, boundary vertices of the tet mesh are moved onto the input's corners, feature
+/// curves and boundary groups, so that
+///   - every corner is a mesh vertex at its input position,
+///   - every feature curve is a chain of mesh boundary edges with its vertices on the curve,
+///   - every other boundary vertex lies on the triangles of its patch's group (the boundary
+///     triangles between matched curves form patches; each patch takes the group most of its
+///     triangles are nearest to), and every boundary triangle carries its patch's group as
+///     marker.
+///
+///   corners: the nearest free boundary vertex within `search_radius` finest cells that can move
+///            there without inverting a tet
+///   curves:  a shortest path over boundary edges between the end corners' vertices (loops: two
+///            halves through the vertex nearest the loop's midpoint), through boundary vertices
+///            within `search_radius` cells of the curve, cost = length x (1 + (distance to the
+///            curve / (h / 4))^2), through vertices that can move onto their nearest curve
+///            points; they move there (where one would not be beyond its predecessor along the
+///            curve, evenly between its neighbours)
+///   patches: flood fill of the boundary triangles across unmatched edges; vertices projected
+///            onto their group (group_index.h)
+///
+/// No vertex moves farther than the search radius. A move that would invert a tet, or take a
+/// tet's smallest dihedral angle below `angle_floor` (or lower it where it is below already), is
+/// not made; the vertex's interior neighbours are first relaxed
+/// (to their neighbours' centroid) and dragged along (half the move), twice, before it gives up.
+/// Tets the move would flatten against the boundary (all four vertices on it, two boundary
+/// faces, their other two faces meeting at an edge off the boundary) are peeled first: removed,
+/// their two inner faces becoming boundary faces, so the boundary stays a closed manifold. What
+/// cannot be matched is counted and named in `problems` (place and reason); nothing is merged
+/// silently. Deterministic. Near-linear: hash grid and index lookups, no scans over all boundary
+/// vertices per feature.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "treemesh/core/vec.h"
+#include "treemesh/geometry/simplex_mesh.h"
+#include "treemesh/geometry/surface.h"
+#include "treemesh/surface/surface_features.h"
+#include "treemesh/surface/surface_index.h"
+
+namespace treemesh::mesh {
+
+struct FeatureMatchParams {
+  /// How far (in finest cells) a corner or curve may look for boundary vertices. > 0.
+  double search_radius = 2;
+  /// No move may take a tet's smallest dihedral angle below this (degrees), or lower it where
+  /// it is below already. Stuffing's tets start above it, so the exact mode's mesh has every
+  /// dihedral angle >= angle_floor. A higher floor refuses more moves (fewer features matched).
+  /// In [0, 60).
+  double angle_floor = 1;
+};
+
+/// Something the exact mode could not do, and where.
+struct FeatureProblem {
+  std::string what;
+  Vec<3> where{0, 0, 0};
+};
+
+struct FeatureMatchStats {
+  std::size_t corners = 0, corners_matched = 0;
+  std::size_t curves = 0, curves_matched = 0;
+  std::size_t curve_vertices = 0;  ///< mesh vertices placed on curves (corners not counted)
+  std::size_t patches = 0;
+  std::size_t face_vertices = 0;        ///< boundary vertices projected onto their group
+  std::size_t refused_moves = 0;        ///< moves not made (they would invert a tet)
+  std::size_t peeled_tets = 0;          ///< boundary tets a move flattened, removed
+  std::size_t straddling_vertices = 0;  ///< vertices between patches of two groups, off every curve
+  double max_move = 0;                  ///< largest vertex move, model units
+  /// Every vertex the matching moved (boundary and interior), ascending: the tets around them
+  /// form the feature band, the others keep the stuffing's proven dihedral range.
+  std::vector<std::uint32_t> moved;
+  std::vector<FeatureProblem> problems;  ///< the first 100
+  std::size_t problem_count = 0;
+  double seconds = 0;
+};
+
+/// Moves boundary vertices of m onto the features `f` of surface `s` (see above) and sets the
+/// boundary markers to the matched groups; `h` is the finest cell side. Tets stay positively
+/// oriented (peeled tets removed, the boundary recomputed, unused vertices dropped). @throws
+/// ParameterError for search_radius <= 0.
+void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
+                    const SurfaceFeatures& f, double h, const FeatureMatchParams& params = {},
+                    FeatureMatchStats* stats = nullptr);
+
+}  // namespace treemesh::mesh

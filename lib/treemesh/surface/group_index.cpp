@@ -1,0 +1,99 @@
+// Nearest points on one boundary group (group_index.h).
+#include "treemesh/surface/group_index.h"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <algorithm>
+#include <vector>
+
+namespace treemesh::mesh {
+
+namespace {
+using K = CGAL::Simple_cartesian<double>;
+using Triangle = K::Triangle_3;
+using Iterator = std::vector<Triangle>::const_iterator;
+using Primitive = CGAL::AABB_triangle_primitive<K, Iterator>;
+using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+K::Point_3 pt(const Vec<3>& p) { return {p[0], p[1], p[2]}; }
+
+Vec<3> sub(const Vec<3>& a, const Vec<3>& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const Vec<3>& a, const Vec<3>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec<3> along(const Vec<3>& a, const Vec<3>& d, double t) {
+  return {a[0] + t * d[0], a[1] + t * d[1], a[2] + t * d[2]};
+}
+}  // namespace
+
+struct GroupIndex::Tree {
+  std::vector<Triangle> triangles;
+  std::vector<std::size_t> ids;  // into the surface's triangles
+  AabbTree tree;
+};
+
+GroupIndex::GroupIndex(const TriangleSurface& s) : s_(s) {}
+GroupIndex::~GroupIndex() = default;
+
+bool GroupIndex::has(int tag) const {
+  return std::find(s_.triangle_tag.begin(), s_.triangle_tag.end(), tag) != s_.triangle_tag.end();
+}
+
+Vec<3> GroupIndex::closest(int tag, const Vec<3>& p, double* squared_distance) const {
+  auto& slot = trees_[tag];
+  if (!slot) {
+    slot = std::make_unique<Tree>();
+    for (std::size_t t = 0; t < s_.triangles.size(); ++t) {
+      if (s_.triangle_tag[t] != tag) continue;
+      const auto& c = s_.triangles[t];
+      slot->triangles.emplace_back(pt(s_.vertices[c[0]]), pt(s_.vertices[c[1]]),
+                                   pt(s_.vertices[c[2]]));
+      slot->ids.push_back(t);
+    }
+    slot->tree.insert(slot->triangles.cbegin(), slot->triangles.cend());
+    slot->tree.build();
+    slot->tree.accelerate_distance_queries();
+  }
+  const auto hit = slot->tree.closest_point_and_primitive(pt(p));
+  const std::size_t t = slot->ids[static_cast<std::size_t>(hit.second - slot->triangles.cbegin())];
+  const auto& c = s_.triangles[t];
+  const Vec<3> q = closest_on_triangle(p, s_.vertices[c[0]], s_.vertices[c[1]], s_.vertices[c[2]]);
+  if (squared_distance) *squared_distance = dot(sub(q, p), sub(q, p));
+  return q;
+}
+
+Vec<3> closest_on_segment(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b, double* t_out) {
+  const Vec<3> d = sub(b, a);
+  const double dd = dot(d, d);
+  double t = dd > 0 ? dot(sub(p, a), d) / dd : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  if (t_out) *t_out = t;
+  if (t == 0) return a;
+  if (t == 1) return b;
+  return along(a, d, t);
+}
+
+Vec<3> closest_on_triangle(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b, const Vec<3>& c) {
+  // Ericson, Real-Time Collision Detection, 5.1.5: the Voronoi region of p decides.
+  const Vec<3> ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec<3> bp = sub(p, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return along(a, ab, d1 / (d1 - d3));
+  const Vec<3> cp = sub(p, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return along(a, ac, d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return along(b, sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = 1 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  return {a[0] + ab[0] * v + ac[0] * w, a[1] + ab[1] * v + ac[1] * w, a[2] + ab[2] * v + ac[2] * w};
+}
+
+}  // namespace treemesh::mesh

@@ -1,0 +1,43 @@
+#pragma once
+/// @file group_index.h
+/// Nearest points on the triangles of one boundary group (one triangle_tag value) of a surface:
+/// where the exact-boundary mode puts a boundary vertex of that group (mesh3d/feature_match.h)
+/// and how its validator checks it (check/exact_boundary.h). One CGAL AABB tree per tag, built
+/// on first use. The closest point is computed on the nearest triangle itself (its plane, edge
+/// or corner), so a point of a flat group lands on that group's plane to round-off.
+
+#include <cstddef>
+#include <map>
+#include <memory>
+
+#include "treemesh/core/vec.h"
+#include "treemesh/geometry/surface.h"
+
+namespace treemesh::mesh {
+
+class GroupIndex {
+ public:
+  explicit GroupIndex(const TriangleSurface& s);
+  ~GroupIndex();
+  GroupIndex(const GroupIndex&) = delete;
+  GroupIndex& operator=(const GroupIndex&) = delete;
+
+  /// Does the surface have triangles with this tag?
+  bool has(int tag) const;
+  /// The closest point to p on the triangles of `tag`, and its squared distance.
+  /// Precondition: has(tag).
+  Vec<3> closest(int tag, const Vec<3>& p, double* squared_distance = nullptr) const;
+
+ private:
+  struct Tree;
+  const TriangleSurface& s_;
+  mutable std::map<int, std::unique_ptr<Tree>> trees_;
+};
+
+/// The closest point to p on triangle (a, b, c) (Ericson's region test, in doubles).
+Vec<3> closest_on_triangle(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b, const Vec<3>& c);
+
+/// The closest point to p on segment [a, b], with its parameter t in [0, 1].
+Vec<3> closest_on_segment(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b, double* t = nullptr);
+
+}  // namespace treemesh::mesh
