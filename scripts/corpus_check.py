@@ -23,6 +23,13 @@ results. Skips (exit 0, with a message) when the corpus is absent.
                  point inserted (none skipped but repeats), the template tets in the proven
                  range, and check_mesh.py (angles: only > 0 and < 180, TetGen's cavity tets
                  have no bound; their range is printed).
+          exact3d every closed surface in corpus/surfaces and the bundled meshes/duct.obj and
+                 meshes/bracket.off with --boundary exact, written as .msh: exit 0,
+                 is_conforming, the proven range away from the feature band, every dihedral
+                 angle >= the angle floor (1 degree) by check_mesh.py, no contract failure without
+                 a named problem; the contract (corners, curves, groups: the library's validator
+                 and ../shared/tools/check_exact.py, independent) is reported per model, and
+                 asserted on the models where it is met today (EXACT3D_HELD).
           smooth3d bunny, fandisk, knot2 and anchor with --smooth: exit 0, is_conforming, the
                  minimum dihedral not lower and the maximum not higher than before the pass,
                  the proven range, check_mesh.py with the proven range, the Hausdorff distance
@@ -280,8 +287,62 @@ def stage_smooth3d(cli, corpus, out):
     return len(SMOOTH3D), failures
 
 
+# Models whose exact-boundary contract holds today (the library's validator and check_exact.py):
+# a regression there fails the stage. The others report their shortfall (docs/mesh3d.md).
+EXACT3D_HELD = {"bracket.off", "cube.off", "sphere.off", "sphere.ply", "sphere.stl", "joint.off"}
+
+
+def stage_exact3d(cli, corpus, out):
+    checker = corpus.parent / "tools" / "check_mesh.py"
+    exact_checker = corpus.parent / "tools" / "check_exact.py"
+    models = sorted(p for p in (corpus / "surfaces").iterdir() if p.is_file())
+    models += [ROOT / "meshes" / "duct.obj", ROOT / "meshes" / "bracket.off"]
+    failures = 0
+    for f in models:
+        msh = out / (f.stem + ".exact.msh")
+        stats = out / (f.stem + ".exact.json")
+        try:
+            p, secs = run([str(cli), "mesh", str(f), "-o", str(msh), "--boundary", "exact",
+                           "--stats", str(stats), "--quiet"], timeout=300)
+        except subprocess.TimeoutExpired:
+            print(f"  FAIL {f.name}: no result within 300 s")
+            failures += 1
+            continue
+        s = json.loads(stats.read_text()) if stats.exists() else {}
+        e = s.get("exact_boundary", {})
+        why = []
+        if p.returncode != 0:
+            why.append(f"exit {p.returncode}")
+        if s.get("is_conforming") is not True:
+            why.append("is_conforming")
+        if s.get("within_proven_range") is not True:
+            why.append("outside the proven range away from the feature band")
+        if e.get("contract_ok") is False and not e.get("problem_count"):
+            why.append("the contract fails without a named problem")
+        check_tet_mesh(checker, msh, why, lo="1", hi="179.999", need_output=p.returncode == 0)
+        verdict = "not run"
+        if msh.exists():
+            flat = ["--flat"] if f.name in ("duct.obj", "bracket.off", "cube.off") else []
+            chk = subprocess.run([sys.executable, str(exact_checker), str(f), str(msh)] + flat,
+                                 capture_output=True, text=True, timeout=900)
+            verdict = ("held" if chk.returncode == 0 else "short") + ": " + chk.stdout.strip()[-160:]
+            if f.name in EXACT3D_HELD and (chk.returncode != 0 or e.get("contract_ok") is not True):
+                why.append("the contract no longer holds")
+        ok = not why
+        print(f"  {'ok  ' if ok else 'FAIL'} {f.name}: {s.get('tetrahedra', '?')} tets,"
+              f" corners {e.get('corners_matched', '?')}/{e.get('corners', '?')},"
+              f" curves {e.get('curves_matched', '?')}/{e.get('curves', '?')},"
+              f" band [{e.get('band_min_dihedral', 0):.2f}, {e.get('band_max_dihedral', 0):.2f}],"
+              f" contract {'held' if e.get('contract_ok') else 'short'}, {secs:.1f} s;"
+              f" check_exact {verdict}" + ("" if ok else "  <- " + "; ".join(why)))
+        if not ok:
+            failures += 1
+            sys.stdout.write(p.stderr[-1000:])
+    return len(models), failures
+
+
 STAGES = {"tree": stage_tree, "mesh2d": stage_mesh2d, "mesh3d": stage_mesh3d,
-          "points3d": stage_points3d, "smooth3d": stage_smooth3d}
+          "points3d": stage_points3d, "smooth3d": stage_smooth3d, "exact3d": stage_exact3d}
 
 
 def main():

@@ -88,6 +88,13 @@ TEST(ExactBoundary, the_bracket_keeps_every_corner_curve_and_face) {
   EXPECT_EQ(r.st.matching.corners_matched, 8u);
   EXPECT_EQ(r.st.matching.curves_matched, r.st.matching.curves);
   EXPECT_EQ(r.st.matching.problem_count, 0u);
+  // The angle target, met here after the feature band's optimisation (measured 18.50 /
+  // 142.99): every dihedral angle in [18, 150].
+  for (std::size_t c = 0; c < r.m.cells.size(); ++c) {
+    const CellQuality q = cell_quality(r.m, c);
+    EXPECT_GE(q.min_angle, 18) << c;
+    EXPECT_LE(q.max_angle, 150) << c;
+  }
 }
 
 TEST(ExactBoundary, a_faceted_cylinder_keeps_its_rim_loops) {

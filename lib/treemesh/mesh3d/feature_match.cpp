@@ -89,6 +89,11 @@ class Matcher {
   /// Drops the peeled tets and recomputes the boundary with its markers (the groups); returns
   /// old -> new vertex ids when vertices fell out of use (else empty).
   std::vector<std::uint32_t> finish();
+  /// The feature band: the moved vertices and their neighbours in live tets (before finish()).
+  std::vector<char> band() const;
+  /// The constraints of the optimisation (after finish(), whose renumbering is `to`).
+  void constraints(FeatureConstraints& c, const std::vector<std::uint32_t>& to,
+                   const std::vector<char>& band) const;
   /// The moved vertices, ascending.
   std::vector<std::uint32_t> moved() const {
     std::vector<std::uint32_t> v;
@@ -172,6 +177,9 @@ class Matcher {
   std::vector<char> on_boundary_;
   std::vector<std::uint8_t> role_;
   std::vector<char> moved_;
+  std::vector<int> curve_of_;  // curve vertices: their curve
+  std::vector<int> group_of_;  // face vertices: their group
+  std::vector<char> has_group_, straddles_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid_;
   std::unordered_map<std::uint32_t, std::uint32_t> corner_vertex_;  // surface vertex -> mesh vertex
   std::unordered_set<std::uint64_t> curve_edges_;                   // matched mesh edges
@@ -198,6 +206,10 @@ void Matcher::build_incidence() {
   start_ = m_.vertices;
   role_.assign(nv, kFree);
   moved_.assign(nv, 0);
+  curve_of_.assign(nv, -1);
+  group_of_.assign(nv, 0);
+  has_group_.assign(nv, 0);
+  straddles_.assign(nv, 0);
 }
 
 void Matcher::build_boundary() {
@@ -536,6 +548,7 @@ bool Matcher::place_on_curve(const std::vector<std::uint32_t>& path, const Polyl
     const Vec<3> q = line.at(t[i]);
     if (move(path[i], q)) {
       role_[path[i]] = kCurve;
+      curve_of_[path[i]] = static_cast<int>(index);
       ++st_.curve_vertices;
     } else {
       ok = false;
@@ -593,6 +606,7 @@ bool Matcher::match_curve(std::size_t index, const FeatureCurve& c) {
       return false;
     }
     role_[start] = kCurve;
+    curve_of_[start] = static_cast<int>(index);
     ++st_.curve_vertices;
     d[start] = Near{0, q0};
     const auto first = best_path(start, mid, d, none, kNone);
@@ -698,16 +712,118 @@ void Matcher::match_patches() {
   for (std::uint32_t v = 0; v < m_.vertices.size(); ++v) {
     if (!on_boundary_[v] || role_[v] != kFree) continue;
     if (mixed[v]) {
+      straddles_[v] = 1;
       ++st_.straddling_vertices;
       problem("boundary vertex between two groups on no matched curve", m_.vertices[v]);
       continue;
     }
     const Vec<3> q = groups_.closest(vgroup[v], m_.vertices[v]);
+    group_of_[v] = vgroup[v];
+    has_group_[v] = 1;
     exposing_group_ = vgroup[v];
     if (move(v, q))
       ++st_.face_vertices;
     else
       problem("boundary vertex cannot move onto its group without inverting a tet", q);
+  }
+}
+
+}  // namespace
+
+/// Fills FeatureConstraints from the matcher's state.
+class FeatureConstraintsBuilder {
+ public:
+  static void fill(FeatureConstraints& c, const TriangleSurface& s, const SurfaceFeatures& f,
+                   std::shared_ptr<const GroupIndex> groups, std::size_t nv) {
+    c.s_ = &s;
+    c.groups_ = std::move(groups);
+    c.curves_.clear();
+    for (const auto& curve : f.curves) {
+      FeatureConstraints::Curve k;
+      for (auto v : curve.vertices) k.p.push_back(s.vertices[v]);
+      c.curves_.push_back(std::move(k));
+    }
+    c.where_.assign(nv, FeatureConstraints::kNowhere);
+    c.on_curve_.assign(nv, 0);
+    c.fixed_.clear();
+    c.movable_.clear();
+    c.pinned_.clear();
+  }
+  static void set_curve(FeatureConstraints& c, std::uint32_t v, int curve) {
+    c.where_[v] = curve;
+    c.on_curve_[v] = 1;
+  }
+  static void set_group(FeatureConstraints& c, std::uint32_t v, int group) {
+    c.where_[v] = -1 - group;
+  }
+  static void add(FeatureConstraints& c, std::uint32_t v, bool movable, bool pinned) {
+    (movable ? c.movable_ : c.fixed_).push_back(v);
+    if (pinned) c.pinned_.push_back(v);
+  }
+};
+
+Vec<3> FeatureConstraints::project(std::uint32_t v, const Vec<3>& x, Vec<3>* normal) const {
+  if (where_[v] == kNowhere) {  // no constraint: it stays (it is fixed anyway)
+    if (normal) *normal = {0, 0, 0};
+    return x;
+  }
+  if (on_curve_[v]) {
+    const auto& p = curves_[static_cast<std::size_t>(where_[v])].p;
+    Vec<3> best = p.front();
+    double bd = 1e300;
+    for (std::size_t k = 1; k < p.size(); ++k) {
+      const Vec<3> q = closest_on_segment(x, p[k - 1], p[k]);
+      const double d = dist2(q, x);
+      if (d < bd) bd = d, best = q;
+    }
+    if (normal) *normal = {0, 0, 0};
+    return best;
+  }
+  std::size_t t = 0;
+  const Vec<3> q = groups_->closest(-1 - where_[v], x, nullptr, &t);
+  if (normal) {
+    const auto& c = s_->triangles[t];
+    const Vec<3>& a = s_->vertices[c[0]];
+    const Vec<3>& b = s_->vertices[c[1]];
+    const Vec<3>& d = s_->vertices[c[2]];
+    const Vec<3> u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w{d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+    Vec<3> n{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (auto& x2 : n) x2 = l > 0 ? x2 / l : 0;
+    *normal = n;
+  }
+  return q;
+}
+
+namespace {
+
+std::vector<char> Matcher::band() const {
+  const std::size_t nv = start_.size();
+  std::vector<char> band(nv, 0);
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    if (!moved_[v]) continue;
+    for (std::uint32_t k = inc_begin_[v]; k < inc_begin_[v + 1]; ++k)
+      if (!removed_[inc_[k]])
+        for (auto u : m_.cells[inc_[k]]) band[u] = 1;
+  }
+  return band;
+}
+
+void Matcher::constraints(FeatureConstraints& c, const std::vector<std::uint32_t>& to,
+                          const std::vector<char>& band) const {
+  FeatureConstraintsBuilder::fill(c, s_, f_, std::make_shared<GroupIndex>(s_), m_.vertices.size());
+  const std::size_t nv = start_.size();
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    const std::uint32_t w = to.empty() ? v : to[v];
+    if (w == kNone) continue;
+    // Corners and curve vertices stay (sliding along a curve can reorder its vertices); so do
+    // boundary vertices that matched nothing.
+    const bool pinned = role_[v] == kCorner || role_[v] == kCurve ||
+                        (on_boundary_[v] && role_[v] == kFree && (straddles_[v] || !has_group_[v]));
+    if (role_[v] == kCurve) FeatureConstraintsBuilder::set_curve(c, w, curve_of_[v]);
+    if (role_[v] == kFree && has_group_[v])
+      FeatureConstraintsBuilder::set_group(c, w, group_of_[v]);
+    FeatureConstraintsBuilder::add(c, w, band[v] && !pinned, pinned);
   }
 }
 
@@ -745,7 +861,7 @@ std::vector<std::uint32_t> Matcher::finish() {
 
 void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
                     const SurfaceFeatures& f, double h, const FeatureMatchParams& params,
-                    FeatureMatchStats* stats) {
+                    FeatureMatchStats* stats, FeatureConstraints* constraints) {
   if (!(params.search_radius > 0))
     throw ParameterError("search_radius must be positive (got " +
                          std::to_string(params.search_radius) + ")");
@@ -759,7 +875,9 @@ void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
   matcher.match_curves();
   matcher.match_patches();
   st.moved = matcher.moved();
+  const std::vector<char> band = constraints ? matcher.band() : std::vector<char>();
   const std::vector<std::uint32_t> to = matcher.finish();
+  if (constraints) matcher.constraints(*constraints, to, band);
   if (!to.empty()) {
     std::vector<std::uint32_t> kept;
     for (auto v : st.moved)

@@ -34,12 +34,14 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
+#include "treemesh/surface/group_index.h"
 #include "treemesh/surface/surface_features.h"
 #include "treemesh/surface/surface_index.h"
 
@@ -53,6 +55,10 @@ struct FeatureMatchParams {
   /// dihedral angle >= angle_floor. A higher floor refuses more moves (fewer features matched).
   /// In [0, 60).
   double angle_floor = 1;
+  /// After matching, optimise the feature band (the moved vertices and their neighbours): the
+  /// smoothing pass of tet_smoothing.h with corners and curve vertices fixed and face vertices
+  /// sliding on their groups. The minimum dihedral angle only rises.
+  bool optimise = true;
 };
 
 /// Something the exact mode could not do, and where.
@@ -79,12 +85,45 @@ struct FeatureMatchStats {
   double seconds = 0;
 };
 
+/// Where each vertex of a matched mesh may move, for the optimisation that follows matching:
+/// corners and curve vertices nowhere (project() keeps a curve vertex on its curve, for callers
+/// that free them), face vertices on their group, interior vertices freely; vertices away from the
+/// features not at all (so the tets there keep the stuffing's proven range). Refers to the surface,
+/// which must outlive it.
+class FeatureConstraints {
+ public:
+  FeatureConstraints() = default;
+  /// Vertices that must not move (corners, boundary vertices that matched nothing, and every
+  /// vertex outside the feature band), ascending.
+  const std::vector<std::uint32_t>& fixed() const { return fixed_; }
+  /// The vertices that may move, ascending.
+  const std::vector<std::uint32_t>& movable() const { return movable_; }
+  /// Vertices that must not move wherever the optimisation runs: corners, curve vertices and
+  /// boundary vertices that matched nothing (straddling two groups), ascending.
+  const std::vector<std::uint32_t>& pinned() const { return pinned_; }
+  /// For TetSmoothParams::boundary_projection.
+  Vec<3> project(std::uint32_t v, const Vec<3>& x, Vec<3>* normal) const;
+
+ private:
+  friend class FeatureConstraintsBuilder;
+  static constexpr int kNowhere = -2147483647 - 1;
+  struct Curve {
+    std::vector<Vec<3>> p;
+  };
+  const TriangleSurface* s_ = nullptr;
+  std::shared_ptr<const GroupIndex> groups_;
+  std::vector<Curve> curves_;
+  std::vector<int> where_;  ///< per vertex: curve index (>= 0), -1 - group (face), or kNowhere
+  std::vector<char> on_curve_;
+  std::vector<std::uint32_t> fixed_, movable_, pinned_;
+};
+
 /// Moves boundary vertices of m onto the features `f` of surface `s` (see above) and sets the
 /// boundary markers to the matched groups; `h` is the finest cell side. Tets stay positively
 /// oriented (peeled tets removed, the boundary recomputed, unused vertices dropped). @throws
 /// ParameterError for search_radius <= 0.
 void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
                     const SurfaceFeatures& f, double h, const FeatureMatchParams& params = {},
-                    FeatureMatchStats* stats = nullptr);
+                    FeatureMatchStats* stats = nullptr, FeatureConstraints* constraints = nullptr);
 
 }  // namespace treemesh::mesh

@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <optional>
 
 #include "treemesh/core/error.h"
@@ -13,9 +14,9 @@
 #include "treemesh/mesh3d/band_refine.h"
 #include "treemesh/mesh3d/feature_match.h"
 #include "treemesh/mesh3d/manifold_repair.h"
+#include "treemesh/mesh3d/tet_regions.h"
 #include "treemesh/surface/surface_features.h"
 #include "treemesh/surface/surface_index.h"
-#include "treemesh/mesh3d/tet_regions.h"
 #include "treemesh/tree/balance.h"
 
 namespace treemesh::mesh {
@@ -25,8 +26,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 /// One run at finest side bound h_req.
-TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb,
-                  double extent, double h_req, const Mesh3dParams& params, Mesh3dStats& st) {
+TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb, double extent, double h_req,
+                  const Mesh3dParams& params, Mesh3dStats& st) {
   const auto t0 = std::chrono::steady_clock::now();
   // Finest side: the largest power of two <= h_req (the tree's split planes must be exact); the
   // root: hf * 2^depth covering the box with a margin of 3 finest cells on every side.
@@ -98,9 +99,36 @@ void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& inde
   }
 }
 
+/// Exact mode's optimisation: the smoothing pass with corners fixed, curve vertices along their
+/// curves and face vertices on their groups; only in the feature band (the rest keeps the
+/// proven range), or everywhere with `smooth`. The vertices it may move join the band.
+void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
+                    const FeatureConstraints& fc, const Mesh3dParams& params, Mesh3dStats& st) {
+  TetSmoothParams sp = params.smoothing;
+  if (!sp.progress) sp.progress = params.progress;
+  sp.move_boundary = true;
+  sp.fixed = params.smooth ? fc.pinned() : fc.fixed();
+  sp.boundary_projection = [&fc](std::uint32_t v, const Vec<3>& x, Vec<3>* n) {
+    return fc.project(v, x, n);
+  };
+  smooth_tets(m, &s, &index, sp, &st.smooth);
+  std::vector<std::uint32_t>& band = st.matching.moved;
+  if (params.smooth) {
+    band.resize(m.vertices.size());
+    for (std::uint32_t v = 0; v < band.size(); ++v) band[v] = v;
+  } else {
+    std::vector<std::uint32_t> all;
+    std::set_union(band.begin(), band.end(), fc.movable().begin(), fc.movable().end(),
+                   std::back_inserter(all));
+    band = std::move(all);
+  }
+}
+
 }  // namespace
 
-double finest_side_for(double h) { return std::ldexp(1.0, static_cast<int>(std::floor(std::log2(h)))); }
+double finest_side_for(double h) {
+  return std::ldexp(1.0, static_cast<int>(std::floor(std::log2(h))));
+}
 
 TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
   if (s.triangles.empty()) throw InputError("the surface has no triangles: nothing to mesh");
@@ -129,9 +157,10 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
   }
   if (st.non_manifold_edges > 0) {
     if (!params.repair_non_manifold)
-      throw InputError("the surface is under-resolved at cell size " + std::to_string(st.finest_side) +
-                       ": two parts of it closer than a cell make the mesh boundary non-manifold at " +
-                       std::to_string(st.non_manifold_edges) + " edges; lower min_size");
+      throw InputError(
+          "the surface is under-resolved at cell size " + std::to_string(st.finest_side) +
+          ": two parts of it closer than a cell make the mesh boundary non-manifold at " +
+          std::to_string(st.non_manifold_edges) + " edges; lower min_size");
     if (params.progress) params.progress({"repair", 0, 0});
     const auto t0 = std::chrono::steady_clock::now();
     if (!repair_non_manifold_edges(m, &st.repair))
@@ -156,12 +185,12 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
     st.feature_corners = f.corners.size();
     st.feature_curves = f.curves.size();
     st.sharpest_convex_crease = f.sharpest_convex;
-    match_features(m, s, index, f, st.finest_side, params.matching, &st.matching);
-  }
-  if (params.smooth) {
+    FeatureConstraints fc;
+    match_features(m, s, index, f, st.finest_side, params.matching, &st.matching, &fc);
+    if (params.matching.optimise || params.smooth) optimise_exact(m, s, index, fc, params, st);
+  } else if (params.smooth) {
     TetSmoothParams sp = params.smoothing;
     if (!sp.progress) sp.progress = params.progress;
-    if (exact) sp.move_boundary = false;  // matched boundary vertices stay put
     smooth_tets(m, &s, &index, sp, &st.smooth);
   }
   if (stats_out) *stats_out = st;

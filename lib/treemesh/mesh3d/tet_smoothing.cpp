@@ -97,20 +97,24 @@ P shortest_in_hull(const std::vector<P>& g) {
 /// Closest points on the input surface.
 class Projector {
  public:
-  Projector(const TriangleSurface& s, const SurfaceIndex& index) : s_(s), index_(index) {}
-  /// The diagonal of the surface's bounding box (the scale of "on the surface").
-  double diagonal() const {
-    const Box<3> b = index_.bbox();
-    return std::sqrt(squared_distance<3>(b.lo, b.hi));
-  }
-  /// The closest point of the surface to x; `normal` (when given) gets the unit normal of its
-  /// triangle (zero for a degenerate one).
-  P project(const P& x, P* normal = nullptr) const {
+  using Hook = std::function<Vec<3>(std::uint32_t, const Vec<3>&, Vec<3>*)>;
+  Projector(const TriangleSurface* s, const SurfaceIndex* index, Hook hook, double diagonal)
+      : s_(s), index_(index), hook_(std::move(hook)), diagonal_(diagonal) {}
+  /// The diagonal of the model's bounding box (the scale of "on the surface").
+  double diagonal() const { return diagonal_; }
+  /// Where boundary vertex v goes for a candidate x: the hook's point, else the closest point
+  /// of the surface; `normal` (when given) gets the unit normal there (zero for a degenerate
+  /// triangle).
+  P project(std::uint32_t v, const P& x, P* normal = nullptr) const {
+    if (hook_) return hook_(v, x, normal);
     using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+    const TriangleSurface& s_ = *this->s_;
+    const SurfaceIndex& index_ = *this->index_;
     const auto& t = s_.triangles[index_.nearest_triangle(x)];
     const P &a = s_.vertices[t[0]], &b = s_.vertices[t[1]], &c = s_.vertices[t[2]];
     const K::Triangle_3 tri({a[0], a[1], a[2]}, {b[0], b[1], b[2]}, {c[0], c[1], c[2]});
-    const K::Point_3 q = K().construct_projected_point_3_object()(tri, K::Point_3(x[0], x[1], x[2]));
+    const K::Point_3 q =
+        K().construct_projected_point_3_object()(tri, K::Point_3(x[0], x[1], x[2]));
     if (normal) {
       const P n = cross3(b - a, c - a);
       const double l = std::sqrt(dot3(n, n));
@@ -120,8 +124,10 @@ class Projector {
   }
 
  private:
-  const TriangleSurface& s_;
-  const SurfaceIndex& index_;
+  const TriangleSurface* s_;
+  const SurfaceIndex* index_;
+  Hook hook_;
+  double diagonal_;
 };
 
 enum class Kind : unsigned char { kInterior, kSurface, kFixed };
@@ -155,8 +161,7 @@ class Smoother {
   /// Up to params.passes passes of the current phase over the vertices it visits (min phase:
   /// smallest incident angle below target_angle, ascending; max phase: largest incident angle
   /// above max_target_angle, descending); counts passes and accepted visits.
-  void phase(TetSmoothStats& st, std::vector<char>& moved, std::size_t& passes,
-             std::size_t& moves);
+  void phase(TetSmoothStats& st, std::vector<char>& moved, std::size_t& passes, std::size_t& moves);
   /// Smallest / largest dihedral over v's tets with v at x, false when a tet would not be
   /// positive, a boundary triangle would turn too far, or (`bounded`) an angle would leave
   /// the phase's bound: above the cap (raising the minimum) or below the floor (lowering the
@@ -188,15 +193,15 @@ class Smoother {
   TetMesh& m_;
   const Projector* proj_;
   const TetSmoothParams& params_;
-  bool max_phase_ = false;   // lowering the largest angle (else raising the smallest)
-  double cap_ = kInf;        // largest angle allowed
-  double cos_cap_ = -2;      // its cosine
-  double floor_ = 0;         // smallest angle allowed in the max phase
-  double cos_floor_ = 2;     // its cosine
-  double cos_turn_ = -1;     // smallest cosine between a boundary normal and its start
-  Incidence star_, bstar_;   // tets per vertex; boundary faces per vertex
+  bool max_phase_ = false;  // lowering the largest angle (else raising the smallest)
+  double cap_ = kInf;       // largest angle allowed
+  double cos_cap_ = -2;     // its cosine
+  double floor_ = 0;        // smallest angle allowed in the max phase
+  double cos_floor_ = 2;    // its cosine
+  double cos_turn_ = -1;    // smallest cosine between a boundary normal and its start
+  Incidence star_, bstar_;  // tets per vertex; boundary faces per vertex
   std::vector<TetMesh::Facet> bfaces_;
-  std::vector<P> bnormal_;   // unit normals of bfaces_ at the start
+  std::vector<P> bnormal_;  // unit normals of bfaces_ at the start
   std::vector<Kind> kind_;
   std::vector<double> tlo_, thi_;
   mutable std::vector<Angle> scratch_;  // ascent_step's angles, kept to reuse the memory
@@ -226,7 +231,7 @@ bool Smoother::evaluate(std::uint32_t v, const P& x, double& lo, double& hi, boo
 
 bool Smoother::try_move(std::uint32_t v, const P& target, State& s) const {
   P normal = s.normal;
-  const P y = kind_[v] == Kind::kSurface ? proj_->project(target, &normal) : target;
+  const P y = kind_[v] == Kind::kSurface ? proj_->project(v, target, &normal) : target;
   double lo, hi;
   if (!evaluate(v, y, lo, hi)) return false;
   const double f = objective(lo, hi);
@@ -236,8 +241,8 @@ bool Smoother::try_move(std::uint32_t v, const P& target, State& s) const {
 }
 
 bool Smoother::ascent_step(std::uint32_t v, State& s, double edge) const {
-  constexpr double kWindow = 15;   // degrees: tets this close to the objective / bound get gradients
-  constexpr double kActive = 0.05; // degrees: values this close to the objective are active
+  constexpr double kWindow = 15;  // degrees: tets this close to the objective / bound get gradients
+  constexpr double kActive = 0.05;  // degrees: values this close to the objective are active
   const P& x = s.x;
   const double f0 = s.f;
   const double h = 1e-7 * edge;
@@ -258,7 +263,7 @@ bool Smoother::ascent_step(std::uint32_t v, State& s, double edge) const {
     std::array<double, 6> c0;
     if (!dihedral_cosines(corners(t, v, x), c0)) return false;
     const auto [cmin, cmax] = std::minmax_element(c0.begin(), c0.end());
-    if (*cmax < cos_lo && *cmin > cos_hi) continue;
+    if (*cmax<cos_lo&& * cmin> cos_hi) continue;
     std::array<double, 6> a0;
     for (int k = 0; k < 6; ++k) a0[k] = max_phase_ ? 180 - angle_of(c0[k]) : angle_of(c0[k]);
     std::array<P, 6> g;
@@ -301,7 +306,7 @@ bool Smoother::improve(std::uint32_t v) {
   double lo, hi;
   if (!evaluate(v, x, lo, hi, false)) return false;
   s.f = objective(lo, hi);
-  if (kind_[v] == Kind::kSurface) proj_->project(x, &s.normal);
+  if (kind_[v] == Kind::kSurface) proj_->project(v, x, &s.normal);
   const double start = s.f;
   // Centroid of the neighbours (boundary vertices: of the boundary neighbours).
   P c{0, 0, 0};
@@ -419,16 +424,16 @@ void Smoother::run(TetSmoothStats& st) {
     for (auto v : f) {
       if (seen[v]) continue;
       seen[v] = 1;
-      const bool movable =
-          proj_ && std::sqrt(squared_distance<3>(proj_->project(m_.vertices[v]), m_.vertices[v])) <=
-                       on_surface;
+      const bool movable = proj_ && std::sqrt(squared_distance<3>(proj_->project(v, m_.vertices[v]),
+                                                                  m_.vertices[v])) <= on_surface;
       kind_[v] = movable ? Kind::kSurface : Kind::kFixed;
     }
   bstar_.build(nv, bfaces_);
   bnormal_.resize(bfaces_.size());
   for (std::size_t f = 0; f < bfaces_.size(); ++f) {
     const auto& q = bfaces_[f];
-    const P n = cross3(m_.vertices[q[1]] - m_.vertices[q[0]], m_.vertices[q[2]] - m_.vertices[q[0]]);
+    const P n =
+        cross3(m_.vertices[q[1]] - m_.vertices[q[0]], m_.vertices[q[2]] - m_.vertices[q[0]]);
     const double l = std::sqrt(dot3(n, n));
     bnormal_[f] = l > 0 ? (1 / l) * n : P{0, 0, 0};
   }
@@ -464,7 +469,7 @@ void Smoother::run(TetSmoothStats& st) {
     if (moved[v] && kind_[v] == Kind::kSurface)
       st.max_surface_distance = std::max(
           st.max_surface_distance,
-          std::sqrt(squared_distance<3>(proj_->project(m_.vertices[v]), m_.vertices[v])));
+          std::sqrt(squared_distance<3>(proj_->project(v, m_.vertices[v]), m_.vertices[v])));
 }
 
 }  // namespace
@@ -482,12 +487,22 @@ void smooth_tets(TetMesh& m, const TriangleSurface* surface, const SurfaceIndex*
     throw ParameterError("smooth_tets: max_target_angle must be in [0, 180) degrees");
   std::unique_ptr<SurfaceIndex> own;
   std::unique_ptr<Projector> proj;
-  if (surface && params.move_boundary && !surface->triangles.empty()) {
+  if (params.move_boundary && params.boundary_projection) {
+    Box<3> b{m.vertices.empty() ? Vec<3>{0, 0, 0} : m.vertices[0],
+             m.vertices.empty() ? Vec<3>{0, 0, 0} : m.vertices[0]};
+    for (const auto& p : m.vertices)
+      for (int a = 0; a < 3; ++a)
+        b.lo[a] = std::min(b.lo[a], p[a]), b.hi[a] = std::max(b.hi[a], p[a]);
+    proj = std::make_unique<Projector>(nullptr, nullptr, params.boundary_projection,
+                                       std::sqrt(squared_distance<3>(b.lo, b.hi)));
+  } else if (surface && params.move_boundary && !surface->triangles.empty()) {
     if (!index) {
       own = std::make_unique<SurfaceIndex>(*surface);
       index = own.get();
     }
-    proj = std::make_unique<Projector>(*surface, *index);
+    const Box<3> b = index->bbox();
+    proj = std::make_unique<Projector>(surface, index, nullptr,
+                                       std::sqrt(squared_distance<3>(b.lo, b.hi)));
   }
   TetSmoothStats st;
   Smoother(m, proj.get(), params).run(st);

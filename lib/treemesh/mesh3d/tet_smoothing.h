@@ -35,6 +35,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "treemesh/core/progress.h"
@@ -70,14 +71,22 @@ struct TetSmoothParams {
   /// Vertex ids that must not move (e.g. input points kept as mesh vertices). Ids >= #V are a
   /// ParameterError.
   std::vector<std::uint32_t> fixed;
+  /// Optional: where boundary vertex v may go instead of the input surface: the allowed point
+  /// nearest to x, with the unit normal of the surface there in *normal (the tangent plane of
+  /// the ascent). Set, it replaces the projection onto `surface` (which may then be null) and
+  /// a boundary vertex is movable when it lies where the hook puts it. The exact-boundary mode
+  /// passes one that keeps curve vertices on their curves and face vertices on their groups
+  /// (feature_match.h: FeatureConstraints).
+  std::function<Vec<3>(std::uint32_t v, const Vec<3>& x, Vec<3>* normal)> boundary_projection;
   ProgressFn progress;  ///< stage "smooth" ("smooth max"): done / total visits of the current pass
 };
 
 struct TetSmoothStats {
   double min_dihedral_before = 0, min_dihedral_after = 0;  ///< degrees, over all tets
   double max_dihedral_before = 0, max_dihedral_after = 0;  ///< degrees
-  std::size_t visited = 0;           ///< vertex visits, all passes
-  std::size_t moves = 0;             ///< accepted visits of the min phase (a vertex may move in several passes)
+  std::size_t visited = 0;                                 ///< vertex visits, all passes
+  std::size_t moves =
+      0;  ///< accepted visits of the min phase (a vertex may move in several passes)
   std::size_t max_moves = 0;         ///< accepted visits of the max phase
   std::size_t moved = 0;             ///< distinct vertices that moved
   std::size_t boundary_moved = 0;    ///< of those, boundary vertices (moved along the surface)

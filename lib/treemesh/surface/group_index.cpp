@@ -39,8 +39,14 @@ bool GroupIndex::has(int tag) const {
   return std::find(s_.triangle_tag.begin(), s_.triangle_tag.end(), tag) != s_.triangle_tag.end();
 }
 
-Vec<3> GroupIndex::closest(int tag, const Vec<3>& p, double* squared_distance) const {
+Vec<3> GroupIndex::closest(int tag, const Vec<3>& p, double* squared_distance,
+                           std::size_t* triangle) const {
   auto& slot = trees_[tag];
+  if (!slot && !has(tag)) {  // no such group: nothing to be near
+    trees_.erase(tag);
+    if (squared_distance) *squared_distance = 1e300;
+    return p;
+  }
   if (!slot) {
     slot = std::make_unique<Tree>();
     for (std::size_t t = 0; t < s_.triangles.size(); ++t) {
@@ -59,6 +65,7 @@ Vec<3> GroupIndex::closest(int tag, const Vec<3>& p, double* squared_distance) c
   const auto& c = s_.triangles[t];
   const Vec<3> q = closest_on_triangle(p, s_.vertices[c[0]], s_.vertices[c[1]], s_.vertices[c[2]]);
   if (squared_distance) *squared_distance = dot(sub(q, p), sub(q, p));
+  if (triangle) *triangle = t;
   return q;
 }
 

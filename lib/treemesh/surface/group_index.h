@@ -25,8 +25,9 @@ class GroupIndex {
   /// Does the surface have triangles with this tag?
   bool has(int tag) const;
   /// The closest point to p on the triangles of `tag`, and its squared distance.
-  /// Precondition: has(tag).
-  Vec<3> closest(int tag, const Vec<3>& p, double* squared_distance = nullptr) const;
+  /// Without triangles of `tag`: p itself, at squared distance 1e300.
+  Vec<3> closest(int tag, const Vec<3>& p, double* squared_distance = nullptr,
+                 std::size_t* triangle = nullptr) const;
 
  private:
   struct Tree;
