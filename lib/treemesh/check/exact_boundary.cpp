@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -52,60 +54,62 @@ class VertexGrid {
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
 };
 
-}  // namespace
-
-ExactBoundaryReport check_exact_boundary(const TetMesh& m, const TriangleSurface& s,
-                                         const SurfaceIndex& index, const SurfaceFeatures& f,
-                                         double tol) {
+/// What the checks share: the mesh's boundary vertices in a grid, the report, the first failure.
+struct Checking {
+  const TetMesh& m;
+  const TriangleSurface& s;
+  double tol;
+  double mean;  // mean boundary edge length: the grid's cell and the curve sampling step
+  std::vector<std::uint32_t> bv;
+  std::unique_ptr<VertexGrid> grid;
   ExactBoundaryReport r;
-  const auto fail = [&](const std::string& what) {
+  void fail(const std::string& what) {
     if (r.ok) r.first_problem = what;
     r.ok = false;
-  };
-  std::vector<std::uint32_t> bv;
-  for (const auto& t : m.boundary) bv.insert(bv.end(), t.begin(), t.end());
-  std::sort(bv.begin(), bv.end());
-  bv.erase(std::unique(bv.begin(), bv.end()), bv.end());
-  r.boundary_vertices = bv.size();
-  r.boundary_triangles = m.boundary.size();
-  // The grid's cell: the mean boundary edge length (so a feature edge's samples see its edges).
-  double mean = 0;
-  for (const auto& t : m.boundary) mean += std::sqrt(dist2(m.vertices[t[0]], m.vertices[t[1]]));
-  mean = m.boundary.empty() ? 1 : std::max(mean / m.boundary.size(), 1e-300);
-  const VertexGrid grid(m, bv, mean);
+  }
+};
 
-  // Corners.
+/// Every corner is a mesh vertex.
+void check_corners(Checking& k, const SurfaceFeatures& f) {
+  const auto& [m, s, tol] = std::tie(k.m, k.s, k.tol);
+  auto& r = k.r;
   r.corners = f.corners.size();
   for (auto c : f.corners) {
     bool found = false;
-    grid.around(s.vertices[c], [&](std::uint32_t v) {
+    k.grid->around(s.vertices[c], [&](std::uint32_t v) {
       found = found || dist2(m.vertices[v], s.vertices[c]) <= tol * tol;
     });
     if (!found) {
       ++r.corners_missing;
-      fail("corner " + std::to_string(c) + " at " + to_string<3>(s.vertices[c]) +
-           " is not a mesh vertex");
+      k.fail("corner " + std::to_string(c) + " at " + to_string<3>(s.vertices[c]) +
+             " is not a mesh vertex");
     }
   }
-  // Feature curves: the mesh vertices on a curve, in order along it, are joined by boundary
-  // edges, from its first point to its last (a chain of chords for a curved curve).
+}
+
+/// Feature curves: the mesh vertices on a curve, in order along it, are joined by boundary
+/// edges, from its first point to its last (a chain of chords for a curved curve).
+void check_curves(Checking& k, const SurfaceFeatures& f) {
+  const auto& [m, s, tol] = std::tie(k.m, k.s, k.tol);
+  auto& r = k.r;
+  const double mean = k.mean;
   std::unordered_set<std::uint64_t> bedges;
   for (const auto& t : m.boundary)
-    for (int k = 0; k < 3; ++k) bedges.insert(edge_key(t[k], t[(k + 1) % 3]));
+    for (int i = 0; i < 3; ++i) bedges.insert(edge_key(t[i], t[(i + 1) % 3]));
   r.curves = f.curves.size();
   for (std::size_t ci = 0; ci < f.curves.size(); ++ci) {
     const auto& c = f.curves[ci];
     std::vector<std::pair<double, std::uint32_t>> on;  // (arc parameter, vertex)
     double arc = 0;
-    for (std::size_t k = 1; k < c.vertices.size(); ++k) {
-      const Vec<3>& a = s.vertices[c.vertices[k - 1]];
-      const Vec<3>& b = s.vertices[c.vertices[k]];
+    for (std::size_t j = 1; j < c.vertices.size(); ++j) {
+      const Vec<3>& a = s.vertices[c.vertices[j - 1]];
+      const Vec<3>& b = s.vertices[c.vertices[j]];
       const double len = std::sqrt(dist2(a, b));
       const int steps = static_cast<int>(std::ceil(len / mean)) + 1;
       for (int i = 0; i <= steps; ++i) {
         Vec<3> p;
         for (int d = 0; d < 3; ++d) p[d] = a[d] + (b[d] - a[d]) * i / steps;
-        grid.around(p, [&](std::uint32_t v) {
+        k.grid->around(p, [&](std::uint32_t v) {
           double u = 0;
           if (dist2(closest_on_segment(m.vertices[v], a, b, &u), m.vertices[v]) <= tol * tol)
             on.emplace_back(arc + u * len, v);
@@ -126,14 +130,19 @@ ExactBoundaryReport check_exact_boundary(const TetMesh& m, const TriangleSurface
     if (ok && c.closed) ok = bedges.count(edge_key(chain.back(), chain.front())) > 0;
     if (!ok) {
       ++r.curves_broken;
-      fail("feature curve " + std::to_string(ci) + " from " +
-           to_string<3>(s.vertices[c.vertices.front()]) +
-           " is not a chain of mesh boundary edges with their vertices on it (" +
-           std::to_string(chain.size()) + " mesh vertices on it)");
+      k.fail("feature curve " + std::to_string(ci) + " from " +
+             to_string<3>(s.vertices[c.vertices.front()]) +
+             " is not a chain of mesh boundary edges with their vertices on it (" +
+             std::to_string(chain.size()) + " mesh vertices on it)");
     }
   }
-  // Vertices on the surface, triangles on their group.
-  for (auto v : bv) {
+}
+
+/// Every boundary vertex on the surface.
+void check_vertices(Checking& k, const SurfaceIndex& index) {
+  const auto& [m, s, tol] = std::tie(k.m, k.s, k.tol);
+  auto& r = k.r;
+  for (auto v : k.bv) {
     const auto& c = s.triangles[index.nearest_triangle(m.vertices[v])];
     const double d = std::sqrt(dist2(
         closest_on_triangle(m.vertices[v], s.vertices[c[0]], s.vertices[c[1]], s.vertices[c[2]]),
@@ -141,10 +150,16 @@ ExactBoundaryReport check_exact_boundary(const TetMesh& m, const TriangleSurface
     r.max_surface_distance = std::max(r.max_surface_distance, d);
     if (d > tol) {
       ++r.vertices_off_surface;
-      fail("boundary vertex " + std::to_string(v) + " at " + to_string<3>(m.vertices[v]) + " is " +
-           std::to_string(d) + " off the surface");
+      k.fail("boundary vertex " + std::to_string(v) + " at " + to_string<3>(m.vertices[v]) +
+             " is " + std::to_string(d) + " off the surface");
     }
   }
+}
+
+/// Every boundary triangle on its marker's group.
+void check_groups(Checking& k) {
+  const auto& [m, s, tol] = std::tie(k.m, k.s, k.tol);
+  auto& r = k.r;
   const GroupIndex groups(s);
   for (std::size_t t = 0; t < m.boundary.size(); ++t) {
     const int g = m.boundary_marker[t];
@@ -157,11 +172,32 @@ ExactBoundaryReport check_exact_boundary(const TetMesh& m, const TriangleSurface
     }
     if (!in) {
       ++r.triangles_off_group;
-      fail("boundary triangle " + std::to_string(t) + " is not inside its group " +
-           std::to_string(g));
+      k.fail("boundary triangle " + std::to_string(t) + " is not inside its group " +
+             std::to_string(g));
     }
   }
-  return r;
+}
+
+}  // namespace
+
+ExactBoundaryReport check_exact_boundary(const TetMesh& m, const TriangleSurface& s,
+                                         const SurfaceIndex& index, const SurfaceFeatures& f,
+                                         double tol) {
+  Checking k{m, s, tol, 1, {}, nullptr, {}};
+  for (const auto& t : m.boundary) k.bv.insert(k.bv.end(), t.begin(), t.end());
+  std::sort(k.bv.begin(), k.bv.end());
+  k.bv.erase(std::unique(k.bv.begin(), k.bv.end()), k.bv.end());
+  k.r.boundary_vertices = k.bv.size();
+  k.r.boundary_triangles = m.boundary.size();
+  double mean = 0;
+  for (const auto& t : m.boundary) mean += std::sqrt(dist2(m.vertices[t[0]], m.vertices[t[1]]));
+  k.mean = m.boundary.empty() ? 1 : std::max(mean / m.boundary.size(), 1e-300);
+  k.grid = std::make_unique<VertexGrid>(m, k.bv, k.mean);
+  check_corners(k, f);
+  check_curves(k, f);
+  check_vertices(k, index);
+  check_groups(k);
+  return k.r;
 }
 
 }  // namespace treemesh::mesh

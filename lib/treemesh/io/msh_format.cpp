@@ -20,8 +20,11 @@ namespace treemesh::io::detail {
 namespace fs = std::filesystem;
 using mesh::SimplexMesh;
 
+namespace {
+
+/// .msh tags are region + 1 and marker + 1: regions and markers must be in [0, INT_MAX).
 template <int Dim>
-void write_msh(const SimplexMesh<Dim>& m, const std::string& path) {
+void check_msh_tags(const SimplexMesh<Dim>& m, const std::string& path) {
   const std::string pre = "cannot write " + path + ": ";
   for (std::size_t c = 0; c < m.cells.size(); ++c)
     if (m.cell_region[c] < 0 || m.cell_region[c] == std::numeric_limits<int>::max())
@@ -33,6 +36,13 @@ void write_msh(const SimplexMesh<Dim>& m, const std::string& path) {
       throw InputError(pre + "boundary facet " + std::to_string(b) + " has marker " +
                        std::to_string(m.boundary_marker[b]) +
                        ", but .msh tags (marker + 1) must be positive ints");
+}
+
+}  // namespace
+
+template <int Dim>
+void write_msh(const SimplexMesh<Dim>& m, const std::string& path) {
+  check_msh_tags(m, path);
   // Cells and facets by tag, in mesh order within a tag.
   std::map<int, std::vector<std::size_t>> regions, markers;
   for (std::size_t c = 0; c < m.cells.size(); ++c) regions[m.cell_region[c]].push_back(c);
@@ -128,34 +138,54 @@ namespace {
 /// Gmsh element type -> (dimension, number of nodes); {-1, 0} when unknown.
 std::pair<int, int> gmsh_type(int type) {
   switch (type) {
-    case 1: return {1, 2};    // line
-    case 2: return {2, 3};    // triangle
-    case 3: return {2, 4};    // quadrangle
-    case 4: return {3, 4};    // tetrahedron
-    case 5: return {3, 8};    // hexahedron
-    case 6: return {3, 6};    // prism
-    case 7: return {3, 5};    // pyramid
-    case 8: return {1, 3};    // 3-node line
-    case 9: return {2, 6};    // 6-node triangle
-    case 10: return {2, 9};   // 9-node quadrangle
-    case 11: return {3, 10};  // 10-node tetrahedron
-    case 12: return {3, 27};  // 27-node hexahedron
-    case 13: return {3, 18};  // 18-node prism
-    case 14: return {3, 14};  // 14-node pyramid
-    case 15: return {0, 1};   // point
-    case 16: return {2, 8};   // 8-node quadrangle
-    case 17: return {3, 20};  // 20-node hexahedron
-    case 18: return {3, 15};  // 15-node prism
-    case 19: return {3, 13};  // 13-node pyramid
-    default: return {-1, 0};
+    case 1:
+      return {1, 2};  // line
+    case 2:
+      return {2, 3};  // triangle
+    case 3:
+      return {2, 4};  // quadrangle
+    case 4:
+      return {3, 4};  // tetrahedron
+    case 5:
+      return {3, 8};  // hexahedron
+    case 6:
+      return {3, 6};  // prism
+    case 7:
+      return {3, 5};  // pyramid
+    case 8:
+      return {1, 3};  // 3-node line
+    case 9:
+      return {2, 6};  // 6-node triangle
+    case 10:
+      return {2, 9};  // 9-node quadrangle
+    case 11:
+      return {3, 10};  // 10-node tetrahedron
+    case 12:
+      return {3, 27};  // 27-node hexahedron
+    case 13:
+      return {3, 18};  // 18-node prism
+    case 14:
+      return {3, 14};  // 14-node pyramid
+    case 15:
+      return {0, 1};  // point
+    case 16:
+      return {2, 8};  // 8-node quadrangle
+    case 17:
+      return {3, 20};  // 20-node hexahedron
+    case 18:
+      return {3, 15};  // 15-node prism
+    case 19:
+      return {3, 13};  // 13-node pyramid
+    default:
+      return {-1, 0};
   }
 }
 
 /// One element with `tag` (region / marker) and element tag `etag`; `node_index` maps node
 /// tags to point indices. `dim` is the element's dimension when the type is unknown.
 void add_msh_element(TokenReader& in, RawMesh& raw,
-                     const std::unordered_map<std::uint64_t, std::uint32_t>& node_index,
-                     int type, int dim, int tag, std::uint64_t etag) {
+                     const std::unordered_map<std::uint64_t, std::uint32_t>& node_index, int type,
+                     int dim, int tag, std::uint64_t etag) {
   const auto [tdim, nodes] = gmsh_type(type);
   auto refs = [&]<std::size_t N>() {
     std::array<std::uint32_t, N> e;
@@ -170,11 +200,18 @@ void add_msh_element(TokenReader& in, RawMesh& raw,
     return e;
   };
   switch (type) {
-    case 1: raw.lines.add(refs.operator()<2>(), tag, etag); break;
-    case 2: raw.triangles.add(refs.operator()<3>(), tag, etag); break;
-    case 4: raw.tetrahedra.add(refs.operator()<4>(), tag, etag); break;
+    case 1:
+      raw.lines.add(refs.operator()<2>(), tag, etag);
+      break;
+    case 2:
+      raw.triangles.add(refs.operator()<3>(), tag, etag);
+      break;
+    case 4:
+      raw.tetrahedra.add(refs.operator()<4>(), tag, etag);
+      break;
     default:
-      if (tdim != 0) raw.add_other(tdim >= 0 ? tdim : dim, "Gmsh elements of type " + std::to_string(type));
+      if (tdim != 0)
+        raw.add_other(tdim >= 0 ? tdim : dim, "Gmsh elements of type " + std::to_string(type));
       if (nodes > 0)
         for (int i = 0; i < nodes; ++i) in.token("a node tag");
       else
@@ -242,8 +279,10 @@ void read_msh41(TokenReader& in, RawMesh& raw) {
         for (std::uint64_t i = 0; i < n; ++i) {
           Vec<3> p;
           for (auto& x : p) x = in.real("a node coordinate");
-          if (parametric) for (int k = 0; k < dim; ++k) in.real("a parametric coordinate");
-          if (!node_index.try_emplace(tags[i], static_cast<std::uint32_t>(raw.points.size())).second)
+          if (parametric)
+            for (int k = 0; k < dim; ++k) in.real("a parametric coordinate");
+          if (!node_index.try_emplace(tags[i], static_cast<std::uint32_t>(raw.points.size()))
+                   .second)
             in.fail("node tag " + std::to_string(tags[i]) + " appears twice");
           raw.points.push_back(p);
         }
@@ -263,8 +302,8 @@ void read_msh41(TokenReader& in, RawMesh& raw) {
         const int dim = in.int_value("an entity dimension");
         const int entity = in.int_value("an entity tag");
         const int type = in.int_value("an element type");
-        const std::uint64_t n = in.count("a number of elements in the block",
-                                         std::numeric_limits<std::int64_t>::max());
+        const std::uint64_t n =
+            in.count("a number of elements in the block", std::numeric_limits<std::int64_t>::max());
         if (dim < 0 || dim > 3) in.fail("entity dimension " + std::to_string(dim) + " is not 0-3");
         auto it = physical[dim].find(entity);
         const int phys = it == physical[dim].end() ? 0 : it->second;
@@ -305,7 +344,8 @@ void read_msh22(TokenReader& in, RawMesh& raw) {
       in.skip_to("$EndNodes");
     } else if (section == "$Elements") {
       if (!have_nodes) in.fail("$Elements before $Nodes");
-      const std::uint64_t n = in.count("a number of elements", std::numeric_limits<std::int64_t>::max());
+      const std::uint64_t n =
+          in.count("a number of elements", std::numeric_limits<std::int64_t>::max());
       for (std::uint64_t i = 0; i < n; ++i) {
         const std::uint64_t etag =
             in.count("an element number", std::numeric_limits<std::int64_t>::max());

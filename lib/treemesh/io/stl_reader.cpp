@@ -80,6 +80,23 @@ Parsed read_stl_binary(const Source& src, std::uint32_t n) {
   return out;
 }
 
+/// One `vertex x y z` line of facet `facet` (its corner `corners` + 1): the welded corner.
+void read_stl_vertex(const Source& src, std::size_t line, const std::vector<string_view>& tok,
+                     std::size_t facet, std::size_t corners, Welder& weld, Parsed& out) {
+  const std::string name = "facet " + num(facet) + ", vertex " + num(corners + 1);
+  if (corners == 3)
+    src.fail(line, "facet " + num(facet) + " has more than 3 vertices; STL facets are triangles");
+  if (tok.size() != 4)
+    src.fail(line,
+             name + ": expected 'vertex x y z', found " + plural(tok.size(), "field", "fields"));
+  Vec<3> x;
+  for (int a = 0; a < 3; ++a)
+    x[a] = src.coordinate(tok[1 + a], line, name + ": " + kAxis[a] + " coordinate");
+  if (out.vertices.size() == kMaxVertices && corners == 0)
+    src.fail(line, "too many vertices (at most " + num(kMaxVertices) + ")");
+  out.faces.corners.push_back(weld.add(x, out.vertices));
+}
+
 Parsed read_stl_ascii(const Source& src) {
   if (src.blank_or_comments())
     throw InputError(src.file() + ": the file is empty (nothing but blanks)");
@@ -134,20 +151,7 @@ Parsed read_stl_ascii(const Source& src) {
       at = At::Loop;
     } else if (key == "vertex") {
       if (at != At::Loop) unexpected();
-      const std::string name = "facet " + num(facet) + ", vertex " + num(corners + 1);
-      if (corners == 3)
-        src.fail(line, "facet " + num(facet) +
-                           " has more than 3 vertices; STL facets are "
-                           "triangles");
-      if (tok.size() != 4)
-        src.fail(line, name + ": expected 'vertex x y z', found " +
-                           plural(tok.size(), "field", "fields"));
-      Vec<3> x;
-      for (int a = 0; a < 3; ++a)
-        x[a] = src.coordinate(tok[1 + a], line, name + ": " + kAxis[a] + " coordinate");
-      if (out.vertices.size() == kMaxVertices && corners == 0)
-        src.fail(line, "too many vertices (at most " + num(kMaxVertices) + ")");
-      out.faces.corners.push_back(weld.add(x, out.vertices));
+      read_stl_vertex(src, line, tok, facet, corners, weld, out);
       ++corners;
     } else if (key == "endloop") {
       if (at != At::Loop) unexpected();
