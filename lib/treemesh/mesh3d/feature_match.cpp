@@ -543,20 +543,28 @@ bool Matcher::place_on_curve(const std::vector<std::uint32_t>& path, const Polyl
              (t[j] - t[i - 1]) * static_cast<double>(k - i + 1) / static_cast<double>(j - i + 1);
     i = j - 1;
   }
-  bool ok = true;
-  for (std::size_t i = 1; i + 1 < n; ++i) {
-    const Vec<3> q = line.at(t[i]);
-    if (move(path[i], q)) {
-      role_[path[i]] = kCurve;
-      curve_of_[path[i]] = static_cast<int>(index);
-      ++st_.curve_vertices;
-    } else {
-      ok = false;
-      problem("curve " + std::to_string(index) +
-                  ": a vertex cannot move onto it without inverting a tet",
-              q);
+  // Moves in path order; the refused ones are retried (up to twice) once the others are placed,
+  // as those moves change what is valid around them.
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 1; i + 1 < n; ++i) pending.push_back(i);
+  for (int round = 0; round < 3 && !pending.empty(); ++round) {
+    std::vector<std::size_t> refused;
+    for (std::size_t i : pending) {
+      if (move(path[i], line.at(t[i]))) {
+        role_[path[i]] = kCurve;
+        curve_of_[path[i]] = static_cast<int>(index);
+        ++st_.curve_vertices;
+      } else {
+        refused.push_back(i);
+      }
     }
+    pending = std::move(refused);
   }
+  const bool ok = pending.empty();
+  for (std::size_t i : pending)
+    problem(
+        "curve " + std::to_string(index) + ": a vertex cannot move onto it without inverting a tet",
+        line.at(t[i]));
   for (std::size_t i = 0; i + 1 < n; ++i) curve_edges_.insert(edge_key(path[i], path[i + 1]));
   return ok;
 }
