@@ -76,7 +76,9 @@ void expect_sound(const ExactRun& r) {
   // No silent failure: the contract fails only where the matcher named a problem, and the
   // validator's counts agree with the matcher's.
   const auto& fm = r.st.matching;
-  if (!r.contract.ok) EXPECT_GT(fm.problem_count, 0u) << r.contract.first_problem;
+  if (!r.contract.ok) {
+    EXPECT_GT(fm.problem_count, 0u) << r.contract.first_problem;
+  }
   EXPECT_EQ(r.contract.corners_missing, fm.corners - fm.corners_matched);
   EXPECT_EQ(r.contract.curves_broken, fm.curves - fm.curves_matched) << r.contract.first_problem;
 }
