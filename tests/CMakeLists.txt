@@ -28,6 +28,13 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_tree_vtu.py
                    $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/vtu_check)
+  # The exact boundary end to end: the rotated duct through meshio into scikit-fem, Laplace with
+  # Dirichlet data on its named groups, the linear solution to 1e-9 (skipped without scikit-fem).
+  add_test(NAME duct_fem_exact_boundary
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_duct_fem.py
+                   $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/duct_fem)
+  set_tests_properties(duct_fem_exact_boundary PROPERTIES SKIP_RETURN_CODE 77)
   # `treemesh mesh` in every format (and ../shared/tools/check_mesh.py on the .vtu, if present).
   add_test(NAME mesh_files_read_by_meshio
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mesh_files.py

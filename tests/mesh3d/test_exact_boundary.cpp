@@ -130,8 +130,8 @@ TEST(ExactBoundary, the_rotated_duct_keeps_its_corners_and_group_names) {
   EXPECT_EQ(r.m.marker_names,
             (std::map<int, std::string>{{0, "inlet"}, {1, "outlet"}, {2, "wall"}}));
   for (int k : r.m.boundary_marker) EXPECT_TRUE(k >= 0 && k <= 2) << k;
-  // Measured today (docs/mesh3d.md): 11 of 12 curves; the shortfall is named, not hidden.
-  EXPECT_GE(r.st.matching.curves_matched, 11u);
+  EXPECT_TRUE(r.contract.ok) << r.contract.first_problem;
+  EXPECT_EQ(r.st.matching.curves_matched, 12u);
 }
 
 TEST(ExactBoundary, is_deterministic) {

@@ -158,6 +158,11 @@ class Matcher {
     return p.empty() ? shortest_path(from, to, d, blocked, blocked_edge, false) : p;
   }
   bool match_curve(std::size_t index, const FeatureCurve& c);
+  /// Pushes the free boundary neighbours of v that lie within h/3 of the curve (on it, even:
+  /// a stuffing cut point can land there) away from it to h/2, towards their other boundary
+  /// neighbours, onto the input surface, where that is valid: left there, they would make v's
+  /// triangle with them and a curve vertex flat once v is on the curve.
+  void make_room(std::uint32_t v, const Polyline& line);
   /// Drops path[i] while path[i - 1] and path[i + 1] share a boundary edge: otherwise their
   /// boundary triangle would have all three corners on the curve (flat).
   void shortcut(std::vector<std::uint32_t>& path) const;
@@ -500,6 +505,45 @@ std::vector<std::uint32_t> Matcher::shortest_path(std::uint32_t from, std::uint3
   return path;
 }
 
+void Matcher::make_room(std::uint32_t v, const Polyline& line) {
+  const auto nearest = [&](const Vec<3>& x) {
+    Vec<3> q = line.p.front();
+    double best = 1e300;
+    for (std::size_t k = 1; k < line.p.size(); ++k) {
+      const Vec<3> c = closest_on_segment(x, line.p[k - 1], line.p[k]);
+      const double d = dist2(c, x);
+      if (d < best) best = d, q = c;
+    }
+    return q;
+  };
+  for_boundary_neighbours(v, [&](std::uint32_t w) {
+    if (role_[w] != kFree) return;
+    const Vec<3> x = m_.vertices[w];
+    const Vec<3> q = nearest(x);
+    if (dist2(q, x) >= h_ * h_ / 9) return;
+    // Away from the curve: towards the mean of w's boundary neighbours that are off it.
+    Vec<3> g{0, 0, 0};
+    int n = 0;
+    for_boundary_neighbours(w, [&](std::uint32_t u) {
+      if (u == v || role_[u] != kFree ||
+          dist2(nearest(m_.vertices[u]), m_.vertices[u]) < h_ * h_ / 9)
+        return;
+      for (int a = 0; a < 3; ++a) g[a] += m_.vertices[u][a];
+      ++n;
+    });
+    if (n == 0) return;
+    Vec<3> dir;
+    for (int a = 0; a < 3; ++a) dir[a] = g[a] / n - q[a];
+    const double l = std::sqrt(dist2(dir, {0, 0, 0}));
+    if (!(l > 0)) return;
+    Vec<3> y;
+    for (int a = 0; a < 3; ++a) y[a] = q[a] + dir[a] * (0.5 * h_ / l);
+    const auto& tri = s_.triangles[index_.nearest_triangle(y)];
+    y = closest_on_triangle(y, s_.vertices[tri[0]], s_.vertices[tri[1]], s_.vertices[tri[2]]);
+    if (dist2(start_[w], y) <= r_ * r_ && valid_at(w, y)) set(w, y);
+  });
+}
+
 void Matcher::shortcut(std::vector<std::uint32_t>& path) const {
   const auto adjacent = [&](std::uint32_t a, std::uint32_t b) {
     bool yes = false;
@@ -550,6 +594,7 @@ bool Matcher::place_on_curve(const std::vector<std::uint32_t>& path, const Polyl
   for (int round = 0; round < 3 && !pending.empty(); ++round) {
     std::vector<std::size_t> refused;
     for (std::size_t i : pending) {
+      if (round > 0) make_room(path[i], line);
       if (move(path[i], line.at(t[i]))) {
         role_[path[i]] = kCurve;
         curve_of_[path[i]] = static_cast<int>(index);
