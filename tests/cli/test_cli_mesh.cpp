@@ -591,6 +591,15 @@ const std::vector<BadCase> kBadCases = {
     {"negative_max_size", "", kGoodSquare, "--max-size -1", 2, {"--max-size"}},
     {"nan_max_size", "", kGoodSquare, "--max-size nan", 2, {"--max-size"}},
     {"min_angle_too_large", "", kGoodSquare, "--min-angle 50", 2, {"--min-angle"}},
+    // Outside the mesher's coordinate range (geometry/coordinate_range.h): refused, named.
+    {"coordinates_of_1e200", "big.off",
+     "OFF\n4 4 0\n0 0 0\n1e200 0 0\n0 1e200 0\n0 0 1e200\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n", "",
+     3, {"vertex 1", "coordinate range", "1e100"}},
+    {"point_set_with_an_outlier_at_1e300", "outlier.xyz", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n-1e300 0.5 0.5\n",
+     "", 3, {"point 4", "coordinate range"}},
+    {"a_micron_model_a_million_away", "far.off",
+     "OFF\n4 4 0\n1e6 1e6 1e6\n1.000000000001e6 1e6 1e6\n1e6 1.000000000001e6 1e6\n1e6 1e6 1.000000000001e6\n"
+     "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n", "", 3, {"significant digits"}},
     // The library names its parameter (min_size), the CLI adds the option.
     {"surface_smaller_than_a_cell", "tiny.off",
      "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n", "--min-size 10",

@@ -10,6 +10,7 @@
 
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/geometry/coordinate_range.h"
 #include "treemesh/lattice/bcc_lattice.h"
 #include "treemesh/mesh3d/band_refine.h"
 #include "treemesh/mesh3d/feature_match.h"
@@ -132,6 +133,16 @@ double finest_side_for(double h) {
 
 TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
   if (s.triangles.empty()) throw InputError("the surface has no triangles: nothing to mesh");
+  {
+    std::vector<std::uint32_t> used;
+    for (const auto& t : s.triangles) used.insert(used.end(), t.begin(), t.end());
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    if (!used.empty() && used.back() >= s.vertices.size())
+      throw InputError("a triangle names vertex " + std::to_string(used.back()) +
+                       ", which does not exist");
+    check_coordinate_range(s.vertices, "vertex", &used);
+  }
   if (!(params.max_depth >= 1 && params.max_depth <= 30))
     throw ParameterError("max_depth must be in [1, 30]");
   Mesh3dStats st;

@@ -7,16 +7,16 @@
 #include <string>
 
 #include "treemesh/core/error.h"
+#include "treemesh/geometry/coordinate_range.h"
 
 namespace treemesh::mesh {
 
 TriangleSurface enlarged_box_surface(const std::vector<Vec<3>>& points, double margin) {
   if (points.empty()) throw InputError("the point set is empty: nothing to mesh");
   if (!(margin > 0)) throw ParameterError("the box margin must be positive");
+  check_coordinate_range(points, "point");
   Box<3> b{points[0], points[0]};
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!is_finite<3>(points[i]))
-      throw InputError("point " + std::to_string(i) + " has a non-finite coordinate");
     for (int a = 0; a < 3; ++a) {
       b.lo[a] = std::min(b.lo[a], points[i][a]);
       b.hi[a] = std::max(b.hi[a], points[i][a]);
@@ -30,7 +30,10 @@ TriangleSurface enlarged_box_surface(const std::vector<Vec<3>>& points, double m
   // Snap the sides outward to multiples of the default finest side (a power of two, so the
   // octree's cell faces fall on them: mesh3d.cpp puts the root's corner on that grid), until
   // the snapped box's own default side is the one snapped to.
-  for (double h = 0;;) {
+  int rounds = 0;
+  for (double h = 0;; ++rounds) {
+    if (rounds > 64)  // converges in a few rounds inside the coordinate range
+      throw Error("the point box's grid did not settle (a bug; please report)");
     double e = 0;
     for (int a = 0; a < 3; ++a) e = std::max(e, b.hi[a] - b.lo[a]);
     const double want = finest_side_for(e / kDefaultCellsAcross);
