@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "support/solids.h"
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/exact_boundary.h"
 #include "treemesh/check/quality.h"
@@ -100,23 +101,7 @@ TEST(ExactBoundary, the_bracket_keeps_every_corner_curve_and_face) {
 }
 
 TEST(ExactBoundary, a_faceted_cylinder_keeps_its_rim_loops) {
-  TriangleSurface s;
-  const int n = 24;
-  for (double z : {0.0, 2.0}) {
-    for (int k = 0; k < n; ++k)
-      s.vertices.push_back(
-          {std::cos(2 * std::numbers::pi * k / n), std::sin(2 * std::numbers::pi * k / n), z});
-    s.vertices.push_back({0, 0, z});
-  }
-  const std::uint32_t m = n, top = n + 1;
-  for (std::uint32_t i = 0; i < m; ++i) {
-    const std::uint32_t j = (i + 1) % m;
-    s.triangles.push_back({m, j, i});
-    s.triangles.push_back({m + top, i + top, j + top});
-    s.triangles.push_back({i, j, j + top});
-    s.triangles.push_back({i, j + top, i + top});
-  }
-  s.triangle_tag.assign(s.triangles.size(), 0);
+  const TriangleSurface s = testing::faceted_cylinder(24);
   const ExactRun r = mesh_exact(s, 0.0625);
   expect_sound(r);
   EXPECT_EQ(r.st.feature_curves, 2u);

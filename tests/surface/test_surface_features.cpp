@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "support/solids.h"
 #include "treemesh/core/error.h"
 #include "treemesh/surface/surface_check.h"
 #include "treemesh/surface/surface_features.h"
@@ -54,28 +55,7 @@ TriangleSurface box(double x, double y, double z) {
   return extrude({{0, 0}, {x, 0}, {x, y}, {0, y}}, fan(4), z);
 }
 
-/// A cylinder of radius 1 and height 2 with n sides, caps fanned from a centre vertex.
-TriangleSurface cylinder(int n) {
-  std::vector<std::array<double, 2>> poly;
-  for (int k = 0; k < n; ++k)
-    poly.push_back(
-        {std::cos(2 * std::numbers::pi * k / n), std::sin(2 * std::numbers::pi * k / n)});
-  poly.push_back({0, 0});  // the centre, index n (not on the outline: the sides skip it)
-  TriangleSurface s;
-  const auto m = static_cast<std::uint32_t>(n);
-  for (double z : {0.0, 2.0})
-    for (const auto& p : poly) s.vertices.push_back({p[0], p[1], z});
-  const std::uint32_t top = m + 1;
-  for (std::uint32_t i = 0; i < m; ++i) {
-    const std::uint32_t j = (i + 1) % m;
-    s.triangles.push_back({m, j, i});
-    s.triangles.push_back({m + top, i + top, j + top});
-    s.triangles.push_back({i, j, j + top});
-    s.triangles.push_back({i, j + top, i + top});
-  }
-  s.triangle_tag.assign(s.triangles.size(), 0);
-  return s;
-}
+TriangleSurface cylinder(int n) { return testing::faceted_cylinder(n); }
 
 /// An icosahedron subdivided twice, on the unit sphere.
 TriangleSurface sphere() {

@@ -136,50 +136,32 @@ void write_msh(const SimplexMesh<Dim>& m, const std::string& path) {
 namespace {
 
 /// Gmsh element type -> (dimension, number of nodes); {-1, 0} when unknown.
+// clang-format off
 std::pair<int, int> gmsh_type(int type) {
   switch (type) {
-    case 1:
-      return {1, 2};  // line
-    case 2:
-      return {2, 3};  // triangle
-    case 3:
-      return {2, 4};  // quadrangle
-    case 4:
-      return {3, 4};  // tetrahedron
-    case 5:
-      return {3, 8};  // hexahedron
-    case 6:
-      return {3, 6};  // prism
-    case 7:
-      return {3, 5};  // pyramid
-    case 8:
-      return {1, 3};  // 3-node line
-    case 9:
-      return {2, 6};  // 6-node triangle
-    case 10:
-      return {2, 9};  // 9-node quadrangle
-    case 11:
-      return {3, 10};  // 10-node tetrahedron
-    case 12:
-      return {3, 27};  // 27-node hexahedron
-    case 13:
-      return {3, 18};  // 18-node prism
-    case 14:
-      return {3, 14};  // 14-node pyramid
-    case 15:
-      return {0, 1};  // point
-    case 16:
-      return {2, 8};  // 8-node quadrangle
-    case 17:
-      return {3, 20};  // 20-node hexahedron
-    case 18:
-      return {3, 15};  // 15-node prism
-    case 19:
-      return {3, 13};  // 13-node pyramid
-    default:
-      return {-1, 0};
+    case 1: return {1, 2};    // line
+    case 2: return {2, 3};    // triangle
+    case 3: return {2, 4};    // quadrangle
+    case 4: return {3, 4};    // tetrahedron
+    case 5: return {3, 8};    // hexahedron
+    case 6: return {3, 6};    // prism
+    case 7: return {3, 5};    // pyramid
+    case 8: return {1, 3};    // 3-node line
+    case 9: return {2, 6};    // 6-node triangle
+    case 10: return {2, 9};   // 9-node quadrangle
+    case 11: return {3, 10};  // 10-node tetrahedron
+    case 12: return {3, 27};  // 27-node hexahedron
+    case 13: return {3, 18};  // 18-node prism
+    case 14: return {3, 14};  // 14-node pyramid
+    case 15: return {0, 1};   // point
+    case 16: return {2, 8};   // 8-node quadrangle
+    case 17: return {3, 20};  // 20-node hexahedron
+    case 18: return {3, 15};  // 15-node prism
+    case 19: return {3, 13};  // 13-node pyramid
+    default: return {-1, 0};
   }
 }
+// clang-format on
 
 /// One element with `tag` (region / marker) and element tag `etag`; `node_index` maps node
 /// tags to point indices. `dim` is the element's dimension when the type is unknown.

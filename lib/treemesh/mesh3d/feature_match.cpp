@@ -78,7 +78,7 @@ class Matcher {
         r_(params.search_radius * h),
         floor_(params.angle_floor),
         st_(st),
-        groups_(s) {
+        groups_(std::make_shared<GroupIndex>(s)) {
     build_incidence();
     build_boundary();
   }
@@ -175,7 +175,7 @@ class Matcher {
   const SurfaceFeatures& f_;
   double h_, r_, floor_;
   FeatureMatchStats& st_;
-  GroupIndex groups_;
+  std::shared_ptr<const GroupIndex> groups_;  // shared with FeatureConstraints
   std::vector<Vec<3>> start_;                   // positions before matching
   std::vector<std::uint32_t> inc_begin_, inc_;  // vertex -> tets
   std::vector<std::uint32_t> nb_begin_, nb_;    // vertex -> boundary neighbours
@@ -770,7 +770,7 @@ void Matcher::match_patches() {
       problem("boundary vertex between two groups on no matched curve", m_.vertices[v]);
       continue;
     }
-    const Vec<3> q = groups_.closest(vgroup[v], m_.vertices[v]);
+    const Vec<3> q = groups_->closest(vgroup[v], m_.vertices[v]);
     group_of_[v] = vgroup[v];
     has_group_[v] = 1;
     exposing_group_ = vgroup[v];
@@ -797,15 +797,11 @@ class FeatureConstraintsBuilder {
       c.curves_.push_back(std::move(k));
     }
     c.where_.assign(nv, FeatureConstraints::kNowhere);
-    c.on_curve_.assign(nv, 0);
     c.fixed_.clear();
     c.movable_.clear();
     c.pinned_.clear();
   }
-  static void set_curve(FeatureConstraints& c, std::uint32_t v, int curve) {
-    c.where_[v] = curve;
-    c.on_curve_[v] = 1;
-  }
+  static void set_curve(FeatureConstraints& c, std::uint32_t v, int curve) { c.where_[v] = curve; }
   static void set_group(FeatureConstraints& c, std::uint32_t v, int group) {
     c.where_[v] = -1 - group;
   }
@@ -820,7 +816,7 @@ Vec<3> FeatureConstraints::project(std::uint32_t v, const Vec<3>& x, Vec<3>* nor
     if (normal) *normal = {0, 0, 0};
     return x;
   }
-  if (on_curve_[v]) {
+  if (where_[v] >= 0) {
     const auto& p = curves_[static_cast<std::size_t>(where_[v])].p;
     Vec<3> best = p.front();
     double bd = 1e300;
@@ -864,7 +860,7 @@ std::vector<char> Matcher::band() const {
 
 void Matcher::constraints(FeatureConstraints& c, const std::vector<std::uint32_t>& to,
                           const std::vector<char>& band) const {
-  FeatureConstraintsBuilder::fill(c, s_, f_, std::make_shared<GroupIndex>(s_), m_.vertices.size());
+  FeatureConstraintsBuilder::fill(c, s_, f_, groups_, m_.vertices.size());
   const std::size_t nv = start_.size();
   for (std::uint32_t v = 0; v < nv; ++v) {
     const std::uint32_t w = to.empty() ? v : to[v];

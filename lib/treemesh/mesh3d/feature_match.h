@@ -114,7 +114,6 @@ class FeatureConstraints {
   std::shared_ptr<const GroupIndex> groups_;
   std::vector<Curve> curves_;
   std::vector<int> where_;  ///< per vertex: curve index (>= 0), -1 - group (face), or kNowhere
-  std::vector<char> on_curve_;
   std::vector<std::uint32_t> fixed_, movable_, pinned_;
 };
 
