@@ -46,8 +46,8 @@ double json_number(const std::string& json, const std::string& key) {
 
 TEST_F(CliSolve, linear_problem_is_reproduced_and_the_vtu_holds_the_fields) {
   const std::string mesh = square(0.125, "sq.vtu");
-  const CliRun r = run("solve " + mesh + " --problem linear --tol 1e-12 -o " + path("sol.vtu") +
-                    " --json -");
+  const CliRun r =
+      run("solve " + mesh + " --problem linear --tol 1e-12 -o " + path("sol.vtu") + " --json -");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_LT(json_number(r.out, "max_nodal_error"), 1e-9) << r.out;
   EXPECT_LT(json_number(r.out, "h1_error"), 1e-9) << r.out;
@@ -117,6 +117,40 @@ TEST_F(CliSolve, bad_options_and_files_have_their_exit_codes) {
   r = run("solve " + mesh + " --max-iterations 1 --tol 1e-14");
   EXPECT_EQ(r.code, 5) << r.err;
   EXPECT_NE(r.err.find("CG did not converge"), std::string::npos) << r.err;
+}
+
+TEST_F(CliSolve, dirichlet_groups_give_the_linear_flow_and_name_bad_groups) {
+  // The unit square with segment markers 2 (x = 0), 3 (x = 1) and 1 (y = 0, 1).
+  const std::string poly = write("sq.poly",
+                                 "4 2 0 1\n1 0 0 1\n2 1 0 1\n3 1 1 1\n4 0 1 1\n"
+                                 "4 1\n1 1 2 1\n2 2 3 3\n3 3 4 1\n4 4 1 2\n0\n");
+  ASSERT_EQ(run("mesh " + poly + " -q -s 0.125 -o " + path("sq.vtu")).code, 0);
+  CliRun r = run("solve " + path("sq.vtu") + " --dirichlet 2=1 --dirichlet 3=0 --tol 1e-13 -o " +
+                 path("u.vtu") + " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(json_number(r.out, "u_min"), 0, 1e-12) << r.out;
+  EXPECT_NEAR(json_number(r.out, "u_max"), 1, 1e-12) << r.out;
+  EXPECT_NE(r.out.find("\"problem\": \"laplace\""), std::string::npos) << r.out;
+  // The values themselves: tests/fem/test_dirichlet_groups.cpp (library) and
+  // tests/cli/check_duct_fem.py (this command on the rotated duct, read by meshio).
+  EXPECT_EQ(treemesh::io::read_mesh<2>(path("u.vtu")).vertices.size(), 81u);
+  std::stringstream text;
+  text << std::ifstream(path("u.vtu")).rdbuf();
+  EXPECT_NE(text.str().find("Name=\"u\""), std::string::npos);
+  EXPECT_EQ(text.str().find("u_exact"), std::string::npos) << "no exact solution with groups";
+
+  r = run("solve " + path("sq.vtu") + " --dirichlet 4=1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no boundary group '4' (its groups: marker_1, marker_2, marker_3)"),
+            std::string::npos)
+      << r.err;
+  r = run("solve " + path("sq.vtu") + " --dirichlet 2=1 --dirichlet 1=0 -o " + path("never.vtu"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("marker_1 (u = 0) and marker_2 (u = 1) meet"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::ifstream(path("never.vtu")).good()) << "no output on error";
+  EXPECT_EQ(run("solve " + path("sq.vtu") + " --dirichlet 2=one").code, 2);
+  EXPECT_EQ(run("solve " + path("sq.vtu") + " --dirichlet 2=1 --problem sine").code, 2);
+  EXPECT_EQ(run("solve " + path("sq.vtu") + " --dirichlet 2=1 --dirichlet 2=0").code, 2);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 /// @file format.h
 /// Small helpers to put numbers and points into error messages.
 
+#include <charconv>
 #include <sstream>
 #include <string>
 
@@ -18,6 +19,13 @@ std::string to_string(const Vec<Dim>& p) {
   for (int a = 0; a < Dim; ++a) s << (a ? ", " : "") << p[a];
   s << ')';
   return s.str();
+}
+
+/// The shortest decimal that reads back to the same double ("1", "0.1", "1e-300").
+inline std::string number_string(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace treemesh

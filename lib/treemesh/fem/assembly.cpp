@@ -7,7 +7,6 @@
 #include <string>
 
 #include "treemesh/core/error.h"
-
 #include "treemesh/fem/lagrange_element.h"
 #include "treemesh/fem/quadrature.h"
 
@@ -16,7 +15,8 @@ namespace treemesh::fem {
 template <int Dim>
 SparseSystem assemble_poisson(const mesh::SimplexMesh<Dim>& m, const DofMap<Dim>& d,
                               const std::function<double(const Vec<Dim>&)>& f,
-                              const std::function<double(const Vec<Dim>&)>& g) {
+                              const std::function<double(const Vec<Dim>&)>& g,
+                              const std::vector<double>* g_values) {
   const int order = d.order, n = d.per_cell;
   SparseSystem s;
   const std::size_t nnz_bound = m.cells.size() * static_cast<std::size_t>(n * n);
@@ -28,6 +28,8 @@ SparseSystem assemble_poisson(const mesh::SimplexMesh<Dim>& m, const DofMap<Dim>
   for (std::size_t i = 0; i < d.size(); ++i) {
     if (!d.on_boundary[i])
       s.unknown[i] = static_cast<int>(s.unknowns++);
+    else if (g_values)
+      s.dirichlet[i] = (*g_values)[i];
     else if (g)
       s.dirichlet[i] = g(d.points[i]);
   }
@@ -79,9 +81,11 @@ SparseSystem assemble_poisson(const mesh::SimplexMesh<Dim>& m, const DofMap<Dim>
 
 template SparseSystem assemble_poisson<2>(const mesh::SimplexMesh<2>&, const DofMap<2>&,
                                           const std::function<double(const Vec<2>&)>&,
-                                          const std::function<double(const Vec<2>&)>&);
+                                          const std::function<double(const Vec<2>&)>&,
+                                          const std::vector<double>*);
 template SparseSystem assemble_poisson<3>(const mesh::SimplexMesh<3>&, const DofMap<3>&,
                                           const std::function<double(const Vec<3>&)>&,
-                                          const std::function<double(const Vec<3>&)>&);
+                                          const std::function<double(const Vec<3>&)>&,
+                                          const std::vector<double>*);
 
 }  // namespace treemesh::fem

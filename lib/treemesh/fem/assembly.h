@@ -25,20 +25,22 @@ namespace treemesh::fem {
 /// K_II in compressed sparse row form, the reduced right-hand side, and the dof bookkeeping.
 /// Indices are `int` (Eigen's default index type): up to 2^31 - 1 nonzeros.
 struct SparseSystem {
-  std::size_t unknowns = 0;        ///< #I
-  std::vector<int> row_start;      ///< #I + 1 offsets into cols / values
-  std::vector<int> cols;           ///< column (unknown) of each nonzero, sorted per row
-  std::vector<double> values;      ///< the nonzeros
-  std::vector<double> rhs;         ///< #I: F_I - K_IB g_B
-  std::vector<int> unknown;        ///< #dofs: unknown number of the dof, -1 on the boundary
-  std::vector<double> dirichlet;   ///< #dofs: g at boundary dofs, 0 elsewhere
+  std::size_t unknowns = 0;       ///< #I
+  std::vector<int> row_start;     ///< #I + 1 offsets into cols / values
+  std::vector<int> cols;          ///< column (unknown) of each nonzero, sorted per row
+  std::vector<double> values;     ///< the nonzeros
+  std::vector<double> rhs;        ///< #I: F_I - K_IB g_B
+  std::vector<int> unknown;       ///< #dofs: unknown number of the dof, -1 on the boundary
+  std::vector<double> dirichlet;  ///< #dofs: g at boundary dofs, 0 elsewhere
 };
 
-/// Assembles the reduced system on `dofs` (made from `m`). f or g may be empty (taken as 0).
+/// Assembles the reduced system on `dofs` (made from `m`). f or g may be empty (taken as 0);
+/// `g_values` (optional, #dofs) gives the Dirichlet value of every boundary dof instead of g.
 /// @throws InputError when the system would exceed int indices. O(#C (n^2 + #rule n)).
 template <int Dim>
 SparseSystem assemble_poisson(const mesh::SimplexMesh<Dim>& m, const DofMap<Dim>& dofs,
                               const std::function<double(const Vec<Dim>&)>& f,
-                              const std::function<double(const Vec<Dim>&)>& g);
+                              const std::function<double(const Vec<Dim>&)>& g,
+                              const std::vector<double>* g_values = nullptr);
 
 }  // namespace treemesh::fem

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <vector>
 
 #include "treemesh/core/vec.h"
@@ -28,9 +29,9 @@ enum class Preconditioner {
 };
 
 struct PoissonParams {
-  int order = 1;                  ///< 1 (P1) or 2 (P2)
-  double tolerance = 1e-10;       ///< relative residual of CG, in (0, 1)
-  int max_iterations = 0;         ///< <= 0: 2 * #unknowns + 100
+  int order = 1;             ///< 1 (P1) or 2 (P2)
+  double tolerance = 1e-10;  ///< relative residual of CG, in (0, 1)
+  int max_iterations = 0;    ///< <= 0: 2 * #unknowns + 100
   Preconditioner preconditioner = Preconditioner::kIncompleteCholesky;
 };
 
@@ -38,23 +39,29 @@ template <int Dim>
 struct PoissonProblem {
   std::function<double(const Vec<Dim>&)> f;  ///< right-hand side
   std::function<double(const Vec<Dim>&)> g;  ///< Dirichlet data, evaluated at boundary dofs
+  /// Optional: Dirichlet data on boundary groups only (dirichlet_groups.h), marker -> constant
+  /// u, and the natural condition (zero normal flux) on the rest of the boundary; g is then
+  /// not used (and may be empty).
+  std::map<int, double> dirichlet_groups;
 };
 
 template <int Dim>
 struct PoissonSolution {
   DofMap<Dim> dofs;
-  std::vector<double> u;          ///< #dofs nodal values (boundary dofs = g)
-  std::size_t unknowns = 0;       ///< interior dofs (size of the CG system)
-  std::size_t nonzeros = 0;       ///< nonzeros of K_II
-  int iterations = 0;             ///< CG iterations
-  double residual = 0;            ///< final relative residual
+  std::vector<double> u;                  ///< #dofs nodal values (boundary dofs = g)
+  std::map<int, std::size_t> group_dofs;  ///< with dirichlet_groups: marker -> its Dirichlet dofs
+  std::size_t unknowns = 0;               ///< interior dofs (size of the CG system)
+  std::size_t nonzeros = 0;               ///< nonzeros of K_II
+  int iterations = 0;                     ///< CG iterations
+  double residual = 0;                    ///< final relative residual
   bool converged = false;
   double assemble_s = 0, precondition_s = 0, solve_s = 0;  ///< wall times
 };
 
 /// Solves the problem on `m` (the mesh must pass check_fem_mesh).
 /// @throws ParameterError for an order other than 1 or 2, a tolerance outside (0, 1) or a missing
-/// f or g; InputError as check_fem_mesh. O(#C) assembly plus CG (about O(#dofs^(1 + 1/Dim))).
+/// f or g (g not with dirichlet_groups); InputError as check_fem_mesh and
+/// restrict_dirichlet_to_groups. O(#C) assembly plus CG (about O(#dofs^(1 + 1/Dim))).
 template <int Dim>
 PoissonSolution<Dim> solve_poisson(const mesh::SimplexMesh<Dim>& m,
                                    const PoissonProblem<Dim>& problem,
