@@ -298,6 +298,10 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("far_max_dihedral", r.far.max)
       .add("band_min_dihedral", r.band.min_or_zero())
       .add("band_max_dihedral", r.band.max)
+      .add("flips_23", ms.flips.flips23)
+      .add("edge_removals", ms.flips.edge_removals)
+      .add("flip_bad_before", ms.flips.bad_before)
+      .add("flip_bad_after", ms.flips.bad_after)
       .add("seconds", fm.seconds);
   if (!o.no_check)
     j.add("contract_ok", r.contract.ok)
@@ -415,6 +419,10 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
         "exact", fm.seconds, ms.feature_edges, ms.sharpest_convex_crease, fm.corners_matched,
         fm.corners, fm.curves_matched, fm.curves, fm.patches, fm.refused_moves,
         fm.max_move / ms.finest_side);
+    if (ms.flips.passes > 0)
+      std::printf("  %-8s %8s    flips: %zu 2-3, %zu edge removals; band tets outside 18-150 deg: %zu -> %zu\n",
+                  "", "", ms.flips.flips23, ms.flips.edge_removals, ms.flips.bad_before,
+                  ms.flips.bad_after);
     for (std::size_t i = 0; i < fm.problems.size() && i < 5; ++i)
       std::printf("  %-8s %8s    %s at %s\n", "", "", fm.problems[i].what.c_str(),
                   to_string<3>(fm.problems[i].where).c_str());

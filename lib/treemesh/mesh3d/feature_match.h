@@ -59,6 +59,9 @@ struct FeatureMatchParams {
   /// smoothing pass of tet_smoothing.h with corners and curve vertices fixed and face vertices
   /// sliding on their groups. The minimum dihedral angle only rises.
   bool optimise = true;
+  /// With optimise: then 2-3 / 3-2 flips in the band (tet_flips.h) toward 18 / 150 degrees;
+  /// boundary triangles and vertices do not change, the band's worst quality only rises.
+  bool flips = true;
 };
 
 /// Something the exact mode could not do, and where.

@@ -15,6 +15,7 @@
 #include "treemesh/mesh3d/band_refine.h"
 #include "treemesh/mesh3d/feature_match.h"
 #include "treemesh/mesh3d/manifold_repair.h"
+#include "treemesh/mesh3d/tet_flips.h"
 #include "treemesh/mesh3d/tet_regions.h"
 #include "treemesh/surface/surface_features.h"
 #include "treemesh/surface/surface_index.h"
@@ -112,8 +113,41 @@ void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
   sp.boundary_projection = [&fc](std::uint32_t v, const Vec<3>& x, Vec<3>* n) {
     return fc.project(v, x, n);
   };
-  smooth_tets(m, &s, &index, sp, &st.smooth);
   std::vector<std::uint32_t>& band = st.matching.moved;
+  // Rounds of smoothing, then flips in the band (vertices moved or movable): flips mend tets
+  // whose pinned vertices smoothing cannot move, and give smoothing new room.
+  const int rounds = params.matching.flips ? 2 : 1;
+  for (int round = 0; round < rounds; ++round) {
+    TetSmoothStats ss;
+    smooth_tets(m, &s, &index, sp, &ss);
+    if (round == 0) {
+      st.smooth = ss;
+    } else {
+      st.smooth.moved += ss.moved;  // a vertex moved in both rounds counts twice
+      st.smooth.moves += ss.moves;
+      st.smooth.visited += ss.visited;
+      st.smooth.boundary_moved += ss.boundary_moved;
+      st.smooth.min_dihedral_after = ss.min_dihedral_after;
+      st.smooth.max_dihedral_after = ss.max_dihedral_after;
+      st.smooth.seconds += ss.seconds;
+    }
+    if (!params.matching.flips) break;
+    TetFlipParams fp;
+    fp.active.assign(m.vertices.size(), params.smooth ? 1 : 0);
+    for (auto v : band) fp.active[v] = 1;
+    for (auto v : fc.movable()) fp.active[v] = 1;
+    TetFlipStats fs;
+    flip_tets(m, fp, &fs);
+    if (round == 0) st.flips.bad_before = fs.bad_before;
+    st.flips.flips23 += fs.flips23;
+    st.flips.edge_removals += fs.edge_removals;
+    st.flips.passes += fs.passes;
+    st.flips.bad_after = fs.bad_after;
+    std::vector<std::uint32_t> all;
+    std::set_union(band.begin(), band.end(), fs.touched.begin(), fs.touched.end(),
+                   std::back_inserter(all));
+    band = std::move(all);
+  }
   if (params.smooth) {
     band.resize(m.vertices.size());
     for (std::uint32_t v = 0; v < band.size(); ++v) band[v] = v;

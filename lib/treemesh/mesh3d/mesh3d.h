@@ -24,6 +24,7 @@
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
 #include "treemesh/mesh3d/feature_match.h"
+#include "treemesh/mesh3d/tet_flips.h"
 #include "treemesh/mesh3d/tet_smoothing.h"
 #include "treemesh/surface/surface_features.h"
 #include "treemesh/stuffing/stuffing.h"
@@ -87,6 +88,7 @@ struct Mesh3dStats {
   std::size_t feature_edges = 0, feature_corners = 0, feature_curves = 0;
   double sharpest_convex_crease = 180;  ///< smallest interior dihedral of a feature edge
   FeatureMatchStats matching;
+  TetFlipStats flips;                   ///< exact only: the band's 2-3 / 3-2 flips
   double refine_s = 0, lattice_s = 0, stuffing_s = 0, repair_s = 0, tags_s = 0;
 };
 

@@ -1,0 +1,53 @@
+#pragma once
+/// @file tet_flips.h
+/// Topological improvement of a tetrahedral mesh by 2-3 flips and edge removal (docs/mesh3d.md,
+/// "Exact boundaries"): the exact mode's answer to the tets that smoothing cannot mend because
+/// their vertices are pinned to corners, feature curves or faces.
+///
+///   2-3: two tets (a, b, c, d) and (a, b, c, e) sharing the interior face abc become three
+///        around the new edge de, when de crosses the triangle abc;
+///   edge removal (Shewchuk, "Two discrete optimization algorithms for the topological
+///        improvement of tetrahedral meshes", 2002): the k tets (3 <= k <= 7) around an interior
+///        edge ab with ring p0 .. p(k-1) become 2 (k - 2): a triangulation of the ring polygon,
+///        chosen by dynamic programming to maximise the worst quality, coned to a and to b
+///        (k = 3 is the 3-2 flip, k = 4 the 4-4 flip).
+///
+/// A flip replaces tets by tets of the same union, so boundary triangles, their markers and the
+/// vertices never change; only interior faces and edges do, and only between tets of one region.
+/// A flip is kept only when the worst quality of the new tets is strictly above the worst of
+/// the old (quality q = min(min dihedral / min_target, (180 - max dihedral) / (180 - max_target)),
+/// so q >= 1 means both targets met): the mesh's worst quality among the tets it touches never
+/// falls, and no tet inverts (every new tet has a positive volume). Deterministic: bad tets are
+/// visited worst first, ties by index; a tet changed in a pass waits for the next.
+/// Cost per pass: O(#C log #C) for the face and edge tables of the active tets.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "treemesh/geometry/simplex_mesh.h"
+
+namespace treemesh::mesh {
+
+struct TetFlipParams {
+  double min_target = 18;   ///< degrees; tets below it (or above max_target) are visited
+  double max_target = 150;  ///< degrees
+  int passes = 6;           ///< a pass without a flip ends the loop; >= 0
+  /// Optional (#V flags): only faces and edges with a vertex flagged here flip. Empty: all.
+  std::vector<char> active;
+};
+
+struct TetFlipStats {
+  std::size_t flips23 = 0, edge_removals = 0;
+  int passes = 0;
+  std::size_t bad_before = 0, bad_after = 0;  ///< active tets with q < 1
+  /// Every vertex of a tet a flip made, ascending.
+  std::vector<std::uint32_t> touched;
+};
+
+/// Flips in place (cells and cell_region change; vertices, boundary and markers do not).
+/// @throws ParameterError for targets outside 0 < min_target < 60 < max_target < 180, passes < 0
+/// or an `active` of the wrong size.
+void flip_tets(TetMesh& m, const TetFlipParams& params = {}, TetFlipStats* stats = nullptr);
+
+}  // namespace treemesh::mesh

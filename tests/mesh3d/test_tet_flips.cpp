@@ -1,0 +1,163 @@
+// 2-3 flips and edge removal (mesh3d/tet_flips.h): the textbook configurations flip the way
+// they must, and on a stuffed mesh made worse by random interior moves the flips keep the mesh
+// conforming, positively oriented and of the same volume, leave vertices, boundary triangles and
+// markers alone, never lower the worst quality of what they touch, and mend bad tets.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "treemesh/check/conformity.h"
+#include "treemesh/check/quality.h"
+#include "treemesh/core/error.h"
+#include "treemesh/io/surface_reader.h"
+#include "treemesh/mesh3d/mesh3d.h"
+#include "treemesh/mesh3d/tet_flips.h"
+
+namespace treemesh::mesh {
+namespace {
+
+double volume(const TetMesh& m, const TetMesh::Cell& c) {
+  const auto& a = m.vertices[c[0]];
+  Vec<3> u, v, w;
+  for (int k = 0; k < 3; ++k)
+    u[k] = m.vertices[c[1]][k] - a[k], v[k] = m.vertices[c[2]][k] - a[k],
+    w[k] = m.vertices[c[3]][k] - a[k];
+  return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+          u[2] * (v[0] * w[1] - v[1] * w[0])) /
+         6;
+}
+
+double worst_quality(const TetMesh& m, double lo = 18, double hi = 150) {
+  double q = 1e300;
+  for (const auto& c : m.cells) {
+    const auto d =
+        dihedral_angles(m.vertices[c[0]], m.vertices[c[1]], m.vertices[c[2]], m.vertices[c[3]]);
+    const auto [a, b] = std::minmax_element(d.begin(), d.end());
+    q = std::min(q, std::min(*a / lo, (180 - *b) / (180 - hi)));
+  }
+  return q;
+}
+
+/// Every tet of `after` positive, and the volumes of before and after equal.
+void expect_same_union(const TetMesh& before, const TetMesh& after) {
+  double v0 = 0, v1 = 0;
+  for (const auto& c : before.cells) v0 += volume(before, c);
+  for (const auto& c : after.cells) {
+    EXPECT_GT(volume(after, c), 0);
+    v1 += volume(after, c);
+  }
+  EXPECT_NEAR(v0, v1, 1e-12 * v0);
+}
+
+/// flip_tets(from) gives the cells of `to`.
+void expect_flips_to(const TetMesh& from, const TetMesh& to) {
+  TetMesh again = from;
+  flip_tets(again);
+  EXPECT_EQ(again.cells, to.cells);
+}
+
+TetMesh from_cells(std::vector<Vec<3>> v, std::vector<TetMesh::Cell> cells) {
+  TetMesh m;
+  m.vertices = std::move(v);
+  for (auto& c : cells) {
+    m.cells.push_back(c);
+    if (volume(m, c) < 0) std::swap(m.cells.back()[0], m.cells.back()[1]);
+  }
+  m.cell_region.assign(m.cells.size(), 0);
+  return m;
+}
+
+TEST(TetFlips, three_tets_around_an_edge_become_two) {
+  // The edge ab crosses the triangle pqr close to pq: the tet (p, q, a, b) is flat (6.7 / 170.5
+  // degrees); (p, q, r, a) and (p, q, r, b) have 50.8 / 96.7.
+  const TetMesh m0 =
+      from_cells({{0, 0, 0}, {1.2, 0, 0}, {0.6, 1, 0}, {0.6, 0.05, 0.6}, {0.6, 0.05, -0.6}},
+                 {{0, 1, 3, 4}, {1, 2, 3, 4}, {2, 0, 3, 4}});
+  TetMesh m = m0;
+  TetFlipStats st;
+  flip_tets(m, {}, &st);
+  EXPECT_EQ(st.edge_removals, 1u);
+  ASSERT_EQ(m.cells.size(), 2u);
+  EXPECT_GT(worst_quality(m), worst_quality(m0));
+  expect_same_union(m0, m);
+}
+
+TEST(TetFlips, a_cap_and_its_neighbour_across_a_face_become_three) {
+  // d sits 0.06 above the centre of the unit triangle abc: the cap (a, b, c, d) has 11.7 / 159.7
+  // degrees; with e 0.7 below, the three tets around de have 36.8 / 120.
+  const double gx = 0.5, gy = 0.8660254037844386 / 3;
+  const TetMesh m0 = from_cells(
+      {{0, 0, 0}, {1, 0, 0}, {0.5, 0.8660254037844386, 0}, {gx, gy, 0.06}, {gx, gy, -0.7}},
+      {{0, 1, 2, 3}, {0, 2, 1, 4}});
+  TetMesh m = m0;
+  TetFlipStats st;
+  flip_tets(m, {}, &st);
+  EXPECT_EQ(st.flips23, 1u);
+  ASSERT_EQ(m.cells.size(), 3u);
+  EXPECT_NEAR(worst_quality(m), (180 - 120.0) / (180 - 150), 0.01);  // set by the 120 degrees
+  expect_same_union(m0, m);
+  // Done: the three good tets do not flip back.
+  expect_flips_to(m, m);
+}
+
+TEST(TetFlips, on_a_roughened_stuffed_mesh_keep_everything_but_mend_tets) {
+  const auto s = io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/torus.off");
+  TetMesh m = mesh_surface(s);
+  std::mt19937 rng(7);
+  std::vector<char> on_boundary(m.vertices.size(), 0);
+  for (const auto& f : m.boundary)
+    for (auto v : f) on_boundary[v] = 1;
+  // Move a tenth of the interior vertices by up to 0.3 finest sides (they stay valid: checked).
+  const double h = 0.3 * 0.0625;
+  std::uniform_real_distribution<double> u(-h, h);
+  std::vector<std::vector<std::uint32_t>> star(m.vertices.size());
+  for (std::uint32_t c = 0; c < m.cells.size(); ++c)
+    for (auto v : m.cells[c]) star[v].push_back(c);
+  for (std::uint32_t v = 0; v < m.vertices.size(); ++v) {
+    if (on_boundary[v] || v % 10 != 0) continue;
+    const Vec<3> old = m.vertices[v];
+    for (int k = 0; k < 3; ++k) m.vertices[v][k] += u(rng);
+    bool ok = true;
+    for (auto c : star[v]) ok = ok && volume(m, m.cells[c]) > 0;
+    if (!ok) m.vertices[v] = old;
+  }
+  const TetMesh before = m;
+  TetFlipStats st;
+  flip_tets(m, {}, &st);
+  EXPECT_GT(st.flips23 + st.edge_removals, 0u);
+  EXPECT_LT(st.bad_after, st.bad_before);
+  const auto v = is_conforming(m);
+  EXPECT_TRUE(v.ok) << v.message;
+  EXPECT_EQ(m.vertices, before.vertices);
+  EXPECT_EQ(m.boundary, before.boundary);
+  EXPECT_EQ(m.boundary_marker, before.boundary_marker);
+  EXPECT_EQ(m.cell_region.size(), m.cells.size());
+  expect_same_union(before, m);
+  EXPECT_GE(worst_quality(m), worst_quality(before));
+  expect_flips_to(before, m);  // deterministic
+}
+
+TEST(TetFlips, only_active_vertices_flip_and_parameters_are_checked) {
+  const auto s = io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/torus.off");
+  TetMesh m = mesh_surface(s);
+  TetFlipParams p;
+  p.active.assign(m.vertices.size(), 0);
+  const TetMesh before = m;
+  TetFlipStats st;
+  flip_tets(m, p, &st);
+  EXPECT_EQ(m.cells, before.cells);
+  EXPECT_EQ(st.flips23 + st.edge_removals, 0u);
+  p.active.pop_back();
+  EXPECT_THROW(flip_tets(m, p), ParameterError);
+  EXPECT_THROW(flip_tets(m, {.min_target = 70, .max_target = 150, .passes = 1, .active = {}}),
+               ParameterError);
+  EXPECT_THROW(flip_tets(m, {.min_target = 18, .max_target = 150, .passes = -1, .active = {}}),
+               ParameterError);
+}
+
+}  // namespace
+}  // namespace treemesh::mesh
