@@ -300,6 +300,7 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("band_max_dihedral", r.band.max)
       .add("flips_23", ms.flips.flips23)
       .add("edge_removals", ms.flips.edge_removals)
+      .add("boundary_edge_removals", ms.flips.boundary_edge_removals)
       .add("flip_bad_before", ms.flips.bad_before)
       .add("flip_bad_after", ms.flips.bad_after)
       .add("seconds", fm.seconds);
@@ -420,8 +421,9 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
         fm.corners, fm.curves_matched, fm.curves, fm.patches, fm.refused_moves,
         fm.max_move / ms.finest_side);
     if (ms.flips.passes > 0)
-      std::printf("  %-8s %8s    flips: %zu 2-3, %zu edge removals; band tets outside 18-150 deg: %zu -> %zu\n",
-                  "", "", ms.flips.flips23, ms.flips.edge_removals, ms.flips.bad_before,
+      std::printf("  %-8s %8s    flips: %zu 2-3, %zu edge removals (%zu on flat faces); band tets outside 18-150 deg: %zu -> %zu\n",
+                  "", "", ms.flips.flips23, ms.flips.edge_removals, ms.flips.boundary_edge_removals,
+                  ms.flips.bad_before,
                   ms.flips.bad_after);
     for (std::size_t i = 0; i < fm.problems.size() && i < 5; ++i)
       std::printf("  %-8s %8s    %s at %s\n", "", "", fm.problems[i].what.c_str(),

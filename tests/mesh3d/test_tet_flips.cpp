@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 
@@ -54,10 +55,24 @@ void expect_same_union(const TetMesh& before, const TetMesh& after) {
 }
 
 /// flip_tets(from) gives the cells of `to`.
-void expect_flips_to(const TetMesh& from, const TetMesh& to) {
+void expect_flips_to(const TetMesh& from, const TetMesh& to, const TetFlipParams& p = {}) {
   TetMesh again = from;
-  flip_tets(again);
+  flip_tets(again, p);
   EXPECT_EQ(again.cells, to.cells);
+}
+
+/// What every flip keeps: a conforming mesh of the same union, the vertices, the boundary
+/// markers (as a multiset) and the worst quality (not lower).
+void expect_sound_flips(const TetMesh& before, const TetMesh& after) {
+  const auto v = is_conforming(after);
+  EXPECT_TRUE(v.ok) << v.message;
+  EXPECT_EQ(after.vertices, before.vertices);
+  EXPECT_EQ(after.cell_region.size(), after.cells.size());
+  std::multiset<int> m0(before.boundary_marker.begin(), before.boundary_marker.end()),
+      m1(after.boundary_marker.begin(), after.boundary_marker.end());
+  EXPECT_EQ(m0, m1);
+  expect_same_union(before, after);
+  EXPECT_GE(worst_quality(after), worst_quality(before));
 }
 
 TetMesh from_cells(std::vector<Vec<3>> v, std::vector<TetMesh::Cell> cells) {
@@ -104,6 +119,78 @@ TEST(TetFlips, a_cap_and_its_neighbour_across_a_face_become_three) {
   expect_flips_to(m, m);
 }
 
+/// The boundary facets of m's tets (faces of one tet), outward, with `marker` of a face in the
+/// plane z = 0 set to 1 and the others 2.
+void set_boundary(TetMesh& m) {
+  std::map<std::array<std::uint32_t, 3>, std::pair<int, std::array<std::uint32_t, 3>>> faces;
+  for (const auto& c : m.cells)
+    for (int k = 0; k < 4; ++k) {
+      // The face opposite c[k], outward for a positive tet: (c1, c2, c3) opposite c0, etc.
+      static constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+      const std::array<std::uint32_t, 3> f{c[kFace[k][0]], c[kFace[k][1]], c[kFace[k][2]]};
+      auto key = f;
+      std::sort(key.begin(), key.end());
+      auto& e = faces[key];
+      ++e.first;
+      e.second = f;
+    }
+  m.boundary.clear();
+  m.boundary_marker.clear();
+  for (const auto& [key, e] : faces)
+    if (e.first == 1) {
+      m.boundary.push_back(e.second);
+      const bool flat =
+          m.vertices[key[0]][2] == 0 && m.vertices[key[1]][2] == 0 && m.vertices[key[2]][2] == 0;
+      m.boundary_marker.push_back(flat ? 1 : 2);
+    }
+}
+
+TEST(TetFlips, a_long_diagonal_in_a_flat_face_is_flipped_and_the_face_keeps_its_marker) {
+  // A pyramid over the rhombus a c b d in z = 0 split by its long diagonal ab: two flat tets.
+  TetMesh m = from_cells({{0, 0, 0}, {2, 0, 0}, {1, -0.3, 0}, {1, 0.3, 0}, {1, 0, 0.5}},
+                         {{0, 1, 2, 4}, {0, 1, 3, 4}});
+  set_boundary(m);
+  const TetMesh before = m;
+  TetFlipStats st;
+  flip_tets(m, {}, &st);
+  EXPECT_EQ(st.boundary_edge_removals, 1u);
+  ASSERT_EQ(m.cells.size(), 2u);
+  EXPECT_GT(worst_quality(m), worst_quality(before));
+  expect_same_union(before, m);
+  const auto v = is_conforming(m);
+  EXPECT_TRUE(v.ok) << v.message;
+  // The bottom is now split by cd, both halves marker 1, outward (normal -z); the sides stay.
+  TetMesh expected = m;
+  set_boundary(expected);
+  std::multiset<std::pair<std::array<std::uint32_t, 3>, int>> got, want;
+  for (std::size_t k = 0; k < m.boundary.size(); ++k) {
+    got.insert({m.boundary[k], m.boundary_marker[k]});
+    want.insert({expected.boundary[k], expected.boundary_marker[k]});
+  }
+  EXPECT_EQ(got.size(), 6u);
+  for (const auto& [f, mk] : got) {
+    if (mk != 1) continue;
+    EXPECT_TRUE((std::find(f.begin(), f.end(), 2u) != f.end()) &&
+                (std::find(f.begin(), f.end(), 3u) != f.end()))
+        << "the new diagonal cd";
+  }
+  // Rotations of a triangle are the same face: compare as sets of rotated-to-min arrays.
+  auto canon = [](std::array<std::uint32_t, 3> f) {
+    while (f[0] != std::min({f[0], f[1], f[2]})) std::rotate(f.begin(), f.begin() + 1, f.end());
+    return f;
+  };
+  std::multiset<std::pair<std::array<std::uint32_t, 3>, int>> g2, w2;
+  for (const auto& [f, mk] : got) g2.insert({canon(f), mk});
+  for (const auto& [f, mk] : want) w2.insert({canon(f), mk});
+  EXPECT_EQ(g2, w2);
+  // Pinned ends (a feature curve along ab) keep it.
+  TetMesh kept = before;
+  TetFlipParams p;
+  p.pinned = {1, 1, 0, 0, 0};
+  flip_tets(kept, p);
+  EXPECT_EQ(kept.boundary, before.boundary);
+}
+
 TEST(TetFlips, on_a_roughened_stuffed_mesh_keep_everything_but_mend_tets) {
   const auto s = io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/torus.off");
   TetMesh m = mesh_surface(s);
@@ -126,19 +213,26 @@ TEST(TetFlips, on_a_roughened_stuffed_mesh_keep_everything_but_mend_tets) {
     if (!ok) m.vertices[v] = old;
   }
   const TetMesh before = m;
+  // Interior flips only: the boundary list stays as it is.
+  TetFlipParams interior;
+  interior.boundary_flips = false;
   TetFlipStats st;
-  flip_tets(m, {}, &st);
+  flip_tets(m, interior, &st);
   EXPECT_GT(st.flips23 + st.edge_removals, 0u);
+  EXPECT_EQ(st.boundary_edge_removals, 0u);
   EXPECT_LT(st.bad_after, st.bad_before);
-  const auto v = is_conforming(m);
-  EXPECT_TRUE(v.ok) << v.message;
-  EXPECT_EQ(m.vertices, before.vertices);
   EXPECT_EQ(m.boundary, before.boundary);
-  EXPECT_EQ(m.boundary_marker, before.boundary_marker);
-  EXPECT_EQ(m.cell_region.size(), m.cells.size());
-  expect_same_union(before, m);
-  EXPECT_GE(worst_quality(m), worst_quality(before));
-  expect_flips_to(before, m);  // deterministic
+  expect_sound_flips(before, m);
+  expect_flips_to(before, m, interior);  // deterministic
+  // With boundary edge removal (the torus's facets are flat): the same, the boundary changed
+  // only within planes and markers.
+  TetMesh all = before;
+  TetFlipStats st2;
+  flip_tets(all, {}, &st2);
+  EXPECT_GT(st2.boundary_edge_removals, 0u);
+  EXPECT_LE(st2.bad_after, st.bad_after + st.bad_after / 10);
+  EXPECT_EQ(all.boundary.size(), before.boundary.size());
+  expect_sound_flips(before, all);
 }
 
 TEST(TetFlips, only_active_vertices_flip_and_parameters_are_checked) {

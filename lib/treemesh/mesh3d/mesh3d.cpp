@@ -136,11 +136,14 @@ void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
     fp.active.assign(m.vertices.size(), params.smooth ? 1 : 0);
     for (auto v : band) fp.active[v] = 1;
     for (auto v : fc.movable()) fp.active[v] = 1;
+    fp.pinned.assign(m.vertices.size(), 0);
+    for (auto v : fc.pinned()) fp.pinned[v] = 1;
     TetFlipStats fs;
     flip_tets(m, fp, &fs);
     if (round == 0) st.flips.bad_before = fs.bad_before;
     st.flips.flips23 += fs.flips23;
     st.flips.edge_removals += fs.edge_removals;
+    st.flips.boundary_edge_removals += fs.boundary_edge_removals;
     st.flips.passes += fs.passes;
     st.flips.bad_after = fs.bad_after;
     std::vector<std::uint32_t> all;

@@ -47,12 +47,17 @@ struct Flip {
   std::vector<std::uint32_t> old;
   std::vector<Tet> made;
   bool face = false;  ///< a 2-3 flip (else an edge removal)
+  /// A boundary edge removal: the two boundary triangles (indices) and what replaces them.
+  std::array<std::uint32_t, 2> old_boundary{kNone, kNone};
+  std::array<std::array<std::uint32_t, 3>, 2> new_boundary{};
 };
 
 struct Tables {
   std::vector<double> q;          ///< #C quality (active tets only)
   std::vector<std::uint32_t> nb;  ///< 4 #C: the tet across face k (opposite vertex k)
   std::vector<std::array<std::uint32_t, 3>> edges;  ///< (a, b, tet), a < b, sorted
+  /// Boundary triangles with an active vertex: (sorted vertices, index in m.boundary), sorted.
+  std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> boundary;
 };
 
 Tables build_tables(const Flipper& f, const std::vector<char>& tet_active) {
@@ -86,6 +91,14 @@ Tables build_tables(const Flipper& f, const std::vector<char>& tet_active) {
       ++i;
     }
   std::sort(t.edges.begin(), t.edges.end());
+  if (f.p.boundary_flips)
+    for (std::uint32_t k = 0; k < f.m.boundary.size(); ++k) {
+      std::array<std::uint32_t, 3> key = f.m.boundary[k];
+      if (!f.active(key[0]) && !f.active(key[1]) && !f.active(key[2])) continue;
+      std::sort(key.begin(), key.end());
+      t.boundary.push_back({key, k});
+    }
+  std::sort(t.boundary.begin(), t.boundary.end());
   return t;
 }
 
@@ -121,10 +134,10 @@ void try_23(const Flipper& f, const Tables& t, const std::vector<char>& busy, st
 
 constexpr int kMaxRing = 7;
 
-/// The ring of edge ab in cyclic order from the tets around it (sorted range [lo, hi) of the
-/// edge table); empty unless the ring is closed (every other vertex in exactly two tets).
-std::vector<std::uint32_t> edge_ring(const TetMesh& m, std::uint32_t a, std::uint32_t b,
-                                     const std::vector<std::uint32_t>& tets) {
+/// Per tet around edge ab, its two other vertices (the link edges); empty if a tet lacks ab.
+std::vector<std::array<std::uint32_t, 2>> edge_links(const TetMesh& m, std::uint32_t a,
+                                                     std::uint32_t b,
+                                                     const std::vector<std::uint32_t>& tets) {
   std::vector<std::array<std::uint32_t, 2>> links;
   for (auto r : tets) {
     std::array<std::uint32_t, 2> l{kNone, kNone};
@@ -134,6 +147,15 @@ std::vector<std::uint32_t> edge_ring(const TetMesh& m, std::uint32_t a, std::uin
     if (n != 2) return {};
     links.push_back(l);
   }
+  return links;
+}
+
+/// The ring of edge ab in cyclic order from the tets around it (sorted range [lo, hi) of the
+/// edge table); empty unless the ring is closed (every other vertex in exactly two tets).
+std::vector<std::uint32_t> edge_ring(const TetMesh& m, std::uint32_t a, std::uint32_t b,
+                                     const std::vector<std::uint32_t>& tets) {
+  const auto links = edge_links(m, a, b, tets);
+  if (links.empty()) return {};
   std::vector<std::uint32_t> ring{links[0][0], links[0][1]};
   std::vector<char> used(links.size(), 0);
   used[0] = 1;
@@ -166,14 +188,16 @@ std::vector<std::uint32_t> edge_ring(const TetMesh& m, std::uint32_t a, std::uin
 
 /// Edge removal (Shewchuk's): the k tets around edge ab become 2 (k - 2), the best
 /// triangulation of the ring polygon (dynamic programming over its diagonals) coned to a and to
-/// b; sigma is the orientation sign a must have over every ring triangle (b the opposite).
+/// b; sigma is the orientation sign a must have over every ring triangle (b the opposite). For
+/// a boundary edge the ring is the open chain p0 .. pk of its k tets, and the polygon's closing
+/// edge p0 pk becomes the new boundary edge (k + 1 polygon vertices, 2 (k - 1) tets).
 void remove_edge(const Flipper& f, std::uint32_t a, std::uint32_t b,
                  const std::vector<std::uint32_t>& ring, int sigma, double old_q,
                  const std::vector<std::uint32_t>& tets, Flip& best) {
-  const int k = static_cast<int>(ring.size());
+  const int k = static_cast<int>(ring.size());  // polygon vertices
   constexpr double kBad = -std::numeric_limits<double>::infinity();
-  double q[kMaxRing][kMaxRing];
-  int split[kMaxRing][kMaxRing];
+  double q[kMaxRing + 1][kMaxRing + 1];
+  int split[kMaxRing + 1][kMaxRing + 1];
   auto triangle_q = [&](int i, int mid, int j) {
     const Tet ta{ring[i], ring[mid], ring[j], a}, tb{ring[i], ring[mid], ring[j], b};
     if (sign(f.orient(ta)) != sigma || sign(f.orient(tb)) != -sigma) return kBad;
@@ -209,6 +233,102 @@ void remove_edge(const Flipper& f, std::uint32_t a, std::uint32_t b,
   best = std::move(fl);
 }
 
+/// The open chain of boundary edge ab from the tets around it: p0 .. pk with p0 and pk the
+/// apexes of its two boundary triangles; empty when the tets do not form one chain.
+std::vector<std::uint32_t> edge_chain(const TetMesh& m, std::uint32_t a, std::uint32_t b,
+                                      const std::vector<std::uint32_t>& tets) {
+  const auto links = edge_links(m, a, b, tets);
+  if (links.empty()) return {};
+  std::vector<std::uint32_t> ends;
+  for (const auto& l : links) ends.insert(ends.end(), l.begin(), l.end());
+  std::sort(ends.begin(), ends.end());
+  std::uint32_t start = kNone;
+  int once = 0;
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    const bool single =
+        (i == 0 || ends[i - 1] != ends[i]) && (i + 1 == ends.size() || ends[i + 1] != ends[i]);
+    if (single && once++ == 0) start = ends[i];
+  }
+  if (once != 2) return {};
+  std::vector<std::uint32_t> chain{start};
+  std::vector<char> used(links.size(), 0);
+  while (chain.size() <= links.size()) {
+    bool found = false;
+    for (std::size_t k = 0; k < links.size() && !found; ++k)
+      for (int e = 0; e < 2 && !found && !used[k]; ++e)
+        if (links[k][e] == chain.back()) {
+          chain.push_back(links[k][1 - e]);
+          used[k] = 1;
+          found = true;
+        }
+    if (!found) return {};
+  }
+  return chain;
+}
+
+/// Boundary edge removal for edge ab of a bad tet: its two boundary triangles (a, b, p0) and
+/// (a, b, pk) coplanar, of one marker, and ab not between two pinned vertices (a feature curve
+/// edge stays); the new boundary triangles (p0, pk, a) and (p0, pk, b) keep the marker.
+void try_boundary_edge(const Flipper& f, const Tables& t, std::uint32_t a, std::uint32_t b,
+                       const std::vector<std::uint32_t>& tets, double old_q, Flip& best) {
+  if (!f.p.boundary_flips || tets.empty() || tets.size() + 1 > kMaxRing) return;
+  if (!f.p.pinned.empty() && f.p.pinned[a] && f.p.pinned[b]) return;
+  const auto chain = edge_chain(f.m, a, b, tets);
+  if (chain.size() < 3) return;
+  const std::uint32_t c = chain.front(), d = chain.back();
+  std::array<std::uint32_t, 2> faces{kNone, kNone};
+  for (int e = 0; e < 2; ++e) {
+    std::array<std::uint32_t, 3> key{a, b, e == 0 ? c : d};
+    std::sort(key.begin(), key.end());
+    const auto it =
+        std::lower_bound(t.boundary.begin(), t.boundary.end(),
+                         std::pair<std::array<std::uint32_t, 3>, std::uint32_t>{key, 0});
+    if (it == t.boundary.end() || it->first != key) return;
+    faces[e] = it->second;
+  }
+  const auto& m = f.m;
+  if (m.boundary_marker[faces[0]] != m.boundary_marker[faces[1]]) return;
+  // Coplanar: the unit normals of (a, b, c) and (a, b, d) agree to round-off.
+  auto normal = [&](std::uint32_t x) {
+    const auto &pa = m.vertices[a], &pb = m.vertices[b], &px = m.vertices[x];
+    const Vec<3> u{pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    const Vec<3> v{px[0] - pa[0], px[1] - pa[1], px[2] - pa[2]};
+    Vec<3> n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (auto& x : n) x /= l;
+    return n;
+  };
+  const Vec<3> nc = normal(c), nd = normal(d);
+  // (a, b, c) and (a, b, d) as seen from the same side: their normals are opposite.
+  if (!(1 + (nc[0] * nd[0] + nc[1] * nd[1] + nc[2] * nd[2]) <= 1e-12)) return;
+  for (int sigma : {1, -1}) {
+    Flip fl;
+    fl.quality = best.quality;
+    remove_edge(f, a, b, chain, sigma, old_q, tets, fl);
+    if (fl.made.empty()) continue;
+    fl.old_boundary = faces;
+    // Outward: the face of its new tet with the fourth vertex on its negative side.
+    for (int e = 0; e < 2; ++e) {
+      const std::uint32_t apex = e == 0 ? a : b;
+      for (const Tet& x : fl.made) {
+        int hits = 0;
+        std::uint32_t other = kNone;
+        for (auto v : x) {
+          if (v == c || v == d || v == apex)
+            ++hits;
+          else
+            other = v;
+        }
+        if (hits != 3) continue;
+        Tet tri{c, d, apex, other};
+        if (f.orient(tri) > 0) std::swap(tri[0], tri[1]);
+        fl.new_boundary[e] = {tri[0], tri[1], tri[2]};
+      }
+    }
+    best = std::move(fl);
+  }
+}
+
 /// The best edge removal (3-2 flip for a ring of three, 4-4, 5-6, ...) for an edge of tet c.
 void try_edges(const Flipper& f, const Tables& t, const std::vector<char>& busy, std::uint32_t c,
                Flip& best) {
@@ -228,10 +348,15 @@ void try_edges(const Flipper& f, const Tables& t, const std::vector<char>& busy,
         old_q = std::min(old_q, t.q[r]);
         tets.push_back(r);
       }
-      if (!ok || tets.size() < 3 || tets.size() > kMaxRing) continue;
-      const auto ring = edge_ring(f.m, a, b, tets);
-      if (ring.empty()) continue;
-      for (int sigma : {1, -1}) remove_edge(f, a, b, ring, sigma, old_q, tets, best);
+      if (!ok || tets.size() > kMaxRing) continue;
+      if (tets.size() >= 3) {
+        const auto ring = edge_ring(f.m, a, b, tets);
+        if (!ring.empty()) {
+          for (int sigma : {1, -1}) remove_edge(f, a, b, ring, sigma, old_q, tets, best);
+          continue;
+        }
+      }
+      try_boundary_edge(f, t, a, b, tets, old_q, best);
     }
 }
 
@@ -265,6 +390,10 @@ std::size_t flip_pass(const Flipper& f, TetFlipStats& st, std::vector<char>& tou
     if (best.made.empty()) continue;
     const int region = m.cell_region[c];
     for (auto o : best.old) busy[o] = 1;
+    if (best.old_boundary[0] != kNone) {
+      for (int e = 0; e < 2; ++e) m.boundary[best.old_boundary[e]] = best.new_boundary[e];
+      ++st.boundary_edge_removals;
+    }
     for (const Tet& x : best.made) {
       made.push_back(x);
       made_region.push_back(region);
@@ -293,6 +422,8 @@ void flip_tets(TetMesh& m, const TetFlipParams& params, TetFlipStats* stats) {
   if (params.passes < 0) throw ParameterError("flip passes must be >= 0");
   if (!params.active.empty() && params.active.size() != m.vertices.size())
     throw ParameterError("flip_tets: `active` must have one flag per vertex");
+  if (!params.pinned.empty() && params.pinned.size() != m.vertices.size())
+    throw ParameterError("flip_tets: `pinned` must have one flag per vertex");
   TetFlipStats st;
   const Flipper f{m, params};
   std::vector<char> touched(m.vertices.size(), 0);

@@ -12,8 +12,15 @@
 ///        chosen by dynamic programming to maximise the worst quality, coned to a and to b
 ///        (k = 3 is the 3-2 flip, k = 4 the 4-4 flip).
 ///
-/// A flip replaces tets by tets of the same union, so boundary triangles, their markers and the
-/// vertices never change; only interior faces and edges do, and only between tets of one region.
+///   boundary edge removal (with boundary_flips): the same for a boundary edge ab whose two
+///        boundary triangles are coplanar (unit normals equal to 1e-12) and of one marker, and
+///        not both of whose ends are pinned: the open ring p0 .. pk of its k tets is
+///        triangulated as the polygon closed by p0 pk, which becomes the new boundary edge; the
+///        two new boundary triangles keep the marker and the plane (a 2-2 flip on the face).
+///
+/// A flip replaces tets by tets of the same union, so the domain, the vertices and the markers
+/// never change, and boundary triangles only by the coplanar boundary edge removal; all else are
+/// interior faces and edges, and only between tets of one region.
 /// A flip is kept only when the worst quality of the new tets is strictly above the worst of
 /// the old (quality q = min(min dihedral / min_target, (180 - max dihedral) / (180 - max_target)),
 /// so q >= 1 means both targets met): the mesh's worst quality among the tets it touches never
@@ -35,19 +42,27 @@ struct TetFlipParams {
   int passes = 6;           ///< a pass without a flip ends the loop; >= 0
   /// Optional (#V flags): only faces and edges with a vertex flagged here flip. Empty: all.
   std::vector<char> active;
+  /// Remove boundary edges inside flat faces too (see above). (Allowing 5 degrees of bend on
+  /// curved faces was tried: fandisk's band got worse, 12.14 against 13.01 degrees.)
+  bool boundary_flips = true;
+  /// Optional (#V flags): a boundary edge between two pinned vertices (a feature curve's)
+  /// is never removed.
+  std::vector<char> pinned;
 };
 
 struct TetFlipStats {
   std::size_t flips23 = 0, edge_removals = 0;
+  std::size_t boundary_edge_removals = 0;  ///< of the edge removals, on a flat face
   int passes = 0;
   std::size_t bad_before = 0, bad_after = 0;  ///< active tets with q < 1
   /// Every vertex of a tet a flip made, ascending.
   std::vector<std::uint32_t> touched;
 };
 
-/// Flips in place (cells and cell_region change; vertices, boundary and markers do not).
-/// @throws ParameterError for targets outside 0 < min_target < 60 < max_target < 180, passes < 0
-/// or an `active` of the wrong size.
+/// Flips in place (cells and cell_region change, boundary triangles only by boundary edge
+/// removal; vertices and markers do not). @throws ParameterError for targets outside
+/// 0 < min_target < 60 < max_target < 180, passes < 0 or an `active` / `pinned` of the wrong
+/// size.
 void flip_tets(TetMesh& m, const TetFlipParams& params = {}, TetFlipStats* stats = nullptr);
 
 }  // namespace treemesh::mesh
