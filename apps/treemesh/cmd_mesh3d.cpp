@@ -232,6 +232,9 @@ Json smoothing_json(const Mesh3dRun& r) {
       .add("boundary_moved", sm.boundary_moved)
       .add("fixed_vertices", sm.fixed_vertices)
       .add("max_surface_distance", sm.max_surface_distance)
+      .add("flips_23", r.ms.flips.flips23)
+      .add("edge_removals", r.ms.flips.edge_removals)
+      .add("flip_seconds", r.ms.flips.seconds)
       .add("seconds", sm.seconds);
   return sj;
 }
@@ -303,6 +306,8 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("boundary_edge_removals", ms.flips.boundary_edge_removals)
       .add("flip_bad_before", ms.flips.bad_before)
       .add("flip_bad_after", ms.flips.bad_after)
+      .add("flip_seconds", ms.flips.seconds)
+      .add("smooth_seconds", ms.smooth.seconds)
       .add("seconds", fm.seconds);
   if (!o.no_check)
     j.add("contract_ok", r.contract.ok)
@@ -408,10 +413,10 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
   if (o.smooth)
     std::printf(
         "  %-8s %8.3f s  %zu vertices moved (%zu on the surface): dihedral [%.2f, %.2f] -> "
-        "[%.2f, %.2f] deg\n",
-        "smooth", ms.smooth.seconds, ms.smooth.moved, ms.smooth.boundary_moved,
+        "[%.2f, %.2f] deg; %zu 2-3 flips, %zu edge removals\n",
+        "smooth", ms.smooth.seconds + ms.flips.seconds, ms.smooth.moved, ms.smooth.boundary_moved,
         ms.smooth.min_dihedral_before, ms.smooth.max_dihedral_before, ms.smooth.min_dihedral_after,
-        ms.smooth.max_dihedral_after);
+        ms.smooth.max_dihedral_after, ms.flips.flips23, ms.flips.edge_removals);
   if (r.exact) {
     const auto& fm = ms.matching;
     std::printf(

@@ -124,9 +124,16 @@ TEST(Mesh3d, the_smoothing_option_raises_the_minimum_and_keeps_the_rest) {
   p.min_size = 0.1;
   const Checked plain = mesh_and_check(s, p);
   p.smooth = true;
+  p.smooth_flips = false;
+  const Checked moved = mesh_and_check(s, p);  // smoothing alone: the connectivity stays
+  EXPECT_EQ(moved.m.cells, plain.m.cells);
+  EXPECT_EQ(moved.m.boundary, plain.m.boundary);
+  p.smooth_flips = true;
   const Checked smooth = mesh_and_check(s, p);  // conforming, positive, in the proven range
-  EXPECT_EQ(smooth.m.cells, plain.m.cells);
-  EXPECT_EQ(smooth.m.boundary, plain.m.boundary);
+  EXPECT_GT(smooth.st.flips.flips23 + smooth.st.flips.edge_removals, 0u);
+  EXPECT_EQ(smooth.m.boundary.size(), plain.m.boundary.size());
+  EXPECT_GE(smooth.min_dihedral, moved.min_dihedral);
+  EXPECT_LE(smooth.max_dihedral, moved.max_dihedral + 1e-9);
   EXPECT_GT(smooth.min_dihedral, plain.min_dihedral + 5);
   EXPECT_LE(smooth.max_dihedral, plain.max_dihedral + 1e-9);
   EXPECT_DOUBLE_EQ(smooth.st.smooth.min_dihedral_before, plain.min_dihedral);

@@ -101,22 +101,18 @@ void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& inde
   }
 }
 
-/// Exact mode's optimisation: the smoothing pass with corners fixed, curve vertices along their
-/// curves and face vertices on their groups; only in the feature band (the rest keeps the
-/// proven range), or everywhere with `smooth`. The vertices it may move join the band.
-void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
-                    const FeatureConstraints& fc, const Mesh3dParams& params, Mesh3dStats& st) {
-  TetSmoothParams sp = params.smoothing;
-  if (!sp.progress) sp.progress = params.progress;
-  sp.move_boundary = true;
-  sp.fixed = params.smooth ? fc.pinned() : fc.fixed();
-  sp.boundary_projection = [&fc](std::uint32_t v, const Vec<3>& x, Vec<3>* n) {
-    return fc.project(v, x, n);
-  };
-  std::vector<std::uint32_t>& band = st.matching.moved;
-  // Rounds of smoothing, then flips in the band (vertices moved or movable): flips mend tets
-  // whose pinned vertices smoothing cannot move, and give smoothing new room.
-  const int rounds = params.matching.flips ? 2 : 1;
+/// Rounds of smoothing, each followed by flips (tet_flips.h) with the parameters flip_params()
+/// gives after it (no flip_params: one round of smoothing only). Flips mend tets whose pinned
+/// vertices smoothing cannot move and give the next round new room; the later rounds flip only
+/// around the tets the previous flips made (the rest is as good as they left it). Statistics
+/// accumulate in st.smooth and st.flips; the vertices of tets the flips made are merged into
+/// *touched.
+void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
+                     const TetSmoothParams& sp, int rounds,
+                     const std::function<TetFlipParams()>& flip_params, Mesh3dStats& st,
+                     std::vector<std::uint32_t>* touched) {
+  if (!flip_params) rounds = 1;
+  std::vector<std::uint32_t> focus;  // vertices of the tets the last flips made
   for (int round = 0; round < rounds; ++round) {
     TetSmoothStats ss;
     smooth_tets(m, &s, &index, sp, &ss);
@@ -131,26 +127,65 @@ void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
       st.smooth.max_dihedral_after = ss.max_dihedral_after;
       st.smooth.seconds += ss.seconds;
     }
-    if (!params.matching.flips) break;
-    TetFlipParams fp;
-    fp.active.assign(m.vertices.size(), params.smooth ? 1 : 0);
-    for (auto v : band) fp.active[v] = 1;
-    for (auto v : fc.movable()) fp.active[v] = 1;
-    fp.pinned.assign(m.vertices.size(), 0);
-    for (auto v : fc.pinned()) fp.pinned[v] = 1;
+    if (!flip_params) break;
     TetFlipStats fs;
+    TetFlipParams fp = flip_params();
+    // The mesh's range after the smoothing: flips never widen it.
+    fp.min_floor = ss.min_dihedral_after;
+    fp.max_cap = ss.max_dihedral_after;
+    if (round > 0) {
+      std::vector<char> near(m.vertices.size(), 0);
+      for (auto v : focus) near[v] = fp.active.empty() || fp.active[v];
+      fp.active = std::move(near);
+    }
     flip_tets(m, fp, &fs);
+    focus = fs.touched;
     if (round == 0) st.flips.bad_before = fs.bad_before;
     st.flips.flips23 += fs.flips23;
     st.flips.edge_removals += fs.edge_removals;
     st.flips.boundary_edge_removals += fs.boundary_edge_removals;
     st.flips.passes += fs.passes;
+    st.flips.seconds += fs.seconds;
     st.flips.bad_after = fs.bad_after;
+    if (!touched || fs.touched.empty()) continue;
     std::vector<std::uint32_t> all;
-    std::set_union(band.begin(), band.end(), fs.touched.begin(), fs.touched.end(),
+    std::set_union(touched->begin(), touched->end(), fs.touched.begin(), fs.touched.end(),
                    std::back_inserter(all));
-    band = std::move(all);
+    *touched = std::move(all);
   }
+}
+
+/// Exact mode's optimisation: smoothing with corners fixed, curve vertices along their curves
+/// and face vertices on their groups, and flips; only in the feature band (the rest keeps the
+/// proven range), or everywhere with `smooth`. The vertices it may move join the band.
+void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
+                    const FeatureConstraints& fc, const Mesh3dParams& params, Mesh3dStats& st) {
+  TetSmoothParams sp = params.smoothing;
+  if (!sp.progress) sp.progress = params.progress;
+  sp.move_boundary = true;
+  if (!params.smooth) {
+    // The band aims at 18 degrees: vertices whose tets are above 25 need no visit (measured on
+    // fandisk: band minimum 16.3 against 12.6 with the default 35 and 8 passes, in half the time).
+    sp.target_angle = std::min(sp.target_angle, 25.0);
+    sp.passes = std::min(sp.passes, 6);
+  }
+  sp.fixed = params.smooth ? fc.pinned() : fc.fixed();
+  sp.boundary_projection = [&fc](std::uint32_t v, const Vec<3>& x, Vec<3>* n) {
+    return fc.project(v, x, n);
+  };
+  std::vector<std::uint32_t>& band = st.matching.moved;
+  std::function<TetFlipParams()> flips;
+  if (params.matching.flips)
+    flips = [&] {  // the band (vertices moved or movable); curve edges stay
+      TetFlipParams fp;
+      fp.active.assign(m.vertices.size(), params.smooth ? 1 : 0);
+      for (auto v : band) fp.active[v] = 1;
+      for (auto v : fc.movable()) fp.active[v] = 1;
+      fp.pinned.assign(m.vertices.size(), 0);
+      for (auto v : fc.pinned()) fp.pinned[v] = 1;
+      return fp;
+    };
+  smooth_and_flip(m, s, index, sp, 2, flips, st, &band);
   if (params.smooth) {
     band.resize(m.vertices.size());
     for (std::uint32_t v = 0; v < band.size(); ++v) band[v] = v;
@@ -239,7 +274,9 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
   } else if (params.smooth) {
     TetSmoothParams sp = params.smoothing;
     if (!sp.progress) sp.progress = params.progress;
-    smooth_tets(m, &s, &index, sp, &st.smooth);
+    std::function<TetFlipParams()> flips;
+    if (params.smooth_flips) flips = [&] { return params.flipping; };
+    smooth_and_flip(m, s, index, sp, 2, flips, st, nullptr);
   }
   if (stats_out) *stats_out = st;
   return m;

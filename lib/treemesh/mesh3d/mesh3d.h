@@ -63,6 +63,10 @@ struct Mesh3dParams {
   /// rises, the maximum never rises, boundary vertices stay on the surface. Default off.
   bool smooth = false;
   TetSmoothParams smoothing;  ///< its progress defaults to `progress`
+  /// With `smooth` (and the smooth boundary): two rounds of smoothing, each followed by flips
+  /// (tet_flips.h) with `flipping`, which aims at the largest angle.
+  bool smooth_flips = true;
+  TetFlipParams flipping{.min_target = 24, .max_target = 120};
   /// Boundary: `smooth` (default) keeps stuffing's boundary, which rounds creases and corners
   /// within a cell and tags each boundary triangle by its nearest input triangle; `exact`
   /// matches corners, feature curves and boundary groups (feature_match.h), then (with

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -35,6 +36,14 @@ struct Flipper {
     const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
     return std::min(*lo / p.min_target, (180 - *hi) / (180 - p.max_target));
   }
+  /// The quality of a tet a flip would make, -infinity outside [min_floor, max_cap].
+  double new_quality(const Tet& t) const {
+    const auto d =
+        dihedral_angles(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]);
+    const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
+    if (*lo < p.min_floor || *hi > p.max_cap) return -std::numeric_limits<double>::infinity();
+    return std::min(*lo / p.min_target, (180 - *hi) / (180 - p.max_target));
+  }
   double orient(const Tet& t) const {
     return mesh::orient(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]);
   }
@@ -60,16 +69,25 @@ struct Tables {
   std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> boundary;
 };
 
+/// The qualities of the active tets, and the adjacency tables of the tets that share a vertex
+/// with a bad one (which is all a flip of a bad tet looks at: its faces' neighbours and its
+/// edges' rings).
 Tables build_tables(const Flipper& f, const std::vector<char>& tet_active) {
   const auto& cells = f.m.cells;
   Tables t;
   t.q.assign(cells.size(), 0);
   t.nb.assign(4 * cells.size(), kNone);
-  std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> faces;  // key, 4 tet + k
+  std::vector<char> near(f.m.vertices.size(), 0);
   for (std::uint32_t c = 0; c < cells.size(); ++c) {
     if (!tet_active[c]) continue;
+    t.q[c] = f.quality(cells[c]);
+    if (t.q[c] < 1)
+      for (auto v : cells[c]) near[v] = 1;
+  }
+  std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> faces;  // key, 4 tet + k
+  for (std::uint32_t c = 0; c < cells.size(); ++c) {
     const Tet& x = cells[c];
-    t.q[c] = f.quality(x);
+    if (!tet_active[c] || !(near[x[0]] || near[x[1]] || near[x[2]] || near[x[3]])) continue;
     for (int k = 0; k < 4; ++k) {
       std::array<std::uint32_t, 3> key{x[(k + 1) % 4], x[(k + 2) % 4], x[(k + 3) % 4]};
       if (!f.active(key[0]) && !f.active(key[1]) && !f.active(key[2])) continue;
@@ -125,7 +143,7 @@ void try_23(const Flipper& f, const Tables& t, const std::vector<char>& busy, st
       if (i == 0) s0 = s;
       ok = s != 0 && s == s0;
       if (s < 0) std::swap(made[i][0], made[i][1]);
-      if (ok) qn = std::min(qn, f.quality(made[i]));
+      if (ok) qn = std::min(qn, f.new_quality(made[i]));
     }
     if (!ok || qn <= std::min(t.q[c], t.q[u]) + 1e-9 || qn <= best.quality) continue;
     best = {qn, {c, u}, {made.begin(), made.end()}, true};
@@ -201,7 +219,7 @@ void remove_edge(const Flipper& f, std::uint32_t a, std::uint32_t b,
   auto triangle_q = [&](int i, int mid, int j) {
     const Tet ta{ring[i], ring[mid], ring[j], a}, tb{ring[i], ring[mid], ring[j], b};
     if (sign(f.orient(ta)) != sigma || sign(f.orient(tb)) != -sigma) return kBad;
-    return std::min(f.quality(ta), f.quality(tb));
+    return std::min(f.new_quality(ta), f.new_quality(tb));
   };
   for (int len = 1; len < k; ++len)
     for (int i = 0; i + len < k; ++i) {
@@ -424,6 +442,7 @@ void flip_tets(TetMesh& m, const TetFlipParams& params, TetFlipStats* stats) {
     throw ParameterError("flip_tets: `active` must have one flag per vertex");
   if (!params.pinned.empty() && params.pinned.size() != m.vertices.size())
     throw ParameterError("flip_tets: `pinned` must have one flag per vertex");
+  const auto t0 = std::chrono::steady_clock::now();
   TetFlipStats st;
   const Flipper f{m, params};
   std::vector<char> touched(m.vertices.size(), 0);
@@ -437,6 +456,7 @@ void flip_tets(TetMesh& m, const TetFlipParams& params, TetFlipStats* stats) {
       ++st.bad_after;
   for (std::uint32_t v = 0; v < touched.size(); ++v)
     if (touched[v]) st.touched.push_back(v);
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (stats) *stats = st;
 }
 

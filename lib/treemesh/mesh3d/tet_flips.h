@@ -40,6 +40,9 @@ struct TetFlipParams {
   double min_target = 18;   ///< degrees; tets below it (or above max_target) are visited
   double max_target = 150;  ///< degrees
   int passes = 6;           ///< a pass without a flip ends the loop; >= 0
+  /// No flip makes a tet with a dihedral angle below min_floor or above max_cap (degrees), so
+  /// with the mesh's own extremes the mesh's range never widens.
+  double min_floor = 0, max_cap = 180;
   /// Optional (#V flags): only faces and edges with a vertex flagged here flip. Empty: all.
   std::vector<char> active;
   /// Remove boundary edges inside flat faces too (see above). (Allowing 5 degrees of bend on
@@ -55,6 +58,7 @@ struct TetFlipStats {
   std::size_t boundary_edge_removals = 0;  ///< of the edge removals, on a flat face
   int passes = 0;
   std::size_t bad_before = 0, bad_after = 0;  ///< active tets with q < 1
+  double seconds = 0;
   /// Every vertex of a tet a flip made, ascending.
   std::vector<std::uint32_t> touched;
 };
