@@ -1,10 +1,10 @@
 #!/usr/bin/python3
-"""Renders the boundary of one or more tet meshes (the OUT.boundary.vtu files `treemesh mesh`
+"""Renders the boundary of one or more tet meshes (the OUT_boundary.vtu files `treemesh mesh`
 writes) side by side to one PNG, offscreen with VTK's own Python module (Debian python3-vtk9):
 triangles coloured by their CellData 'marker' (one flat colour per boundary group) or plain grey,
 edges drawn thin and dark, all panels from the same camera. Run it under a virtual X server:
 
-  xvfb-run -a /usr/bin/python3 scripts/render_boundary.py OUT.png A.boundary.vtu [B.boundary.vtu ...]
+  xvfb-run -a /usr/bin/python3 scripts/render_boundary.py OUT.png A_boundary.vtu [B_boundary.vtu ...]
       [--titles "A" "B"] [--view X Y Z] [--up X Y Z] [--focus X Y Z] [--zoom F] [--grey]
       [--no-edges] [--size W H]
 

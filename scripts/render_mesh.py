@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Renders a 2D triangle mesh .vtu (as written by `treemesh mesh`) to PNG offscreen with VTK's own
 Python module (Debian python3-vtk9; no ParaView). Faces are coloured by a CellData array, the
-triangle edges drawn thin and dark; optionally the OUT.boundary.vtu lines (CellData 'marker') are
+triangle edges drawn thin and dark; optionally the OUT_boundary.vtu lines (CellData 'marker') are
 drawn on top, thicker, in a contrasting colour. Run it under a virtual X server:
 
   xvfb-run -a /usr/bin/python3 scripts/render_mesh.py MESH.vtu OUT.png
@@ -11,7 +11,7 @@ drawn on top, thicker, in a contrasting colour. Run it under a virtual X server:
 
 --color      region: one flat colour per region value with a legend; the others continuous
              (low min_angle / quality red, high blue; max_angle the other way) with a colour bar
---boundary   overlay the boundary lines; without a path, MESH.vtu's MESH.boundary.vtu
+--boundary   overlay the boundary lines; without a path, MESH.vtu's MESH_boundary.vtu
 --window     show only this box of model coordinates (zoom); default the whole mesh
 --size       the PNG's size in pixels; default 900 pixels wide for the mesh and the height
              that fits the shown box's aspect (plus the legend strip and the title line)
@@ -286,7 +286,7 @@ def main():
     ren.AddActor(actor)
 
     if a.boundary is not None:
-        bpath = a.boundary or (a.mesh[:-4] if a.mesh.endswith(".vtu") else a.mesh) + ".boundary.vtu"
+        bpath = a.boundary or (a.mesh[:-4] if a.mesh.endswith(".vtu") else a.mesh) + "_boundary.vtu"
         bm = vtk.vtkDataSetMapper()
         bm.SetInputData(read_grid(bpath))
         bm.ScalarVisibilityOff()

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Renders a 2D tree .vtu (and its .points.vtu) to PNG offscreen with VTK's own Python module
+"""Renders a 2D tree .vtu (and its _points.vtu) to PNG offscreen with VTK's own Python module
 (Debian python3-vtk9; no ParaView). Leaves are coloured by CellData 'level', edges drawn.
 
   scripts/render_tree.py TREE.vtu OUT.png [--points POINTS.vtu] [--size 900]

@@ -35,6 +35,13 @@ if(Python3_Interpreter_FOUND)
                    $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/duct_fem)
   set_tests_properties(duct_fem_exact_boundary PROPERTIES SKIP_RETURN_CODE 77)
+  # Every .vtu kind (and the .pvd collections) opened by ParaView's own pvbatch; skipped unless
+  # ParaView is already installed (installing it removes libvtk9-dev).
+  add_test(NAME outputs_open_in_paraview
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_paraview.py
+                   $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/paraview_check)
+  set_tests_properties(outputs_open_in_paraview PROPERTIES SKIP_RETURN_CODE 77)
   # `treemesh mesh` in every format (and ../shared/tools/check_mesh.py on the .vtu, if present).
   add_test(NAME mesh_files_read_by_meshio
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mesh_files.py

@@ -239,7 +239,8 @@ void print_summary(const MeshOptions& o, const mesh::Pslg& pslg, const Mesh2dRun
   if (r.ok) {
     std::printf("  %-8s %8.3f s ", "output", r.write_s);
     for (const auto& f : r.outs) std::printf(" %s", f.c_str());
-    std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", r.total_s, o.output.c_str());
+    std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", r.total_s,
+                paraview_file(o).c_str());
   }
 }
 
@@ -285,7 +286,7 @@ std::function<int()> add_mesh_command(CLI::App& app) {
                 "(.off .obj .stl .ply)")
       ->required();
   c->add_option("-o,--output", o->output,
-                "output mesh: .vtu (+ OUT.boundary.vtu), .msh (Gmsh 4.1), .node (+ .ele .edge), "
+                "output mesh: .vtu (+ OUT_boundary.vtu, OUT.pvd), .msh (Gmsh 4.1), .node (+ .ele .edge), "
                 ".mesh (Medit)")
       ->required();
   c->add_option("-s,--max-size", o->max_size,

@@ -467,7 +467,8 @@ void print_check_summary(const MeshOptions& o, const Mesh3dRun& r) {
   if (r.conf.ok) {
     std::printf("  %-8s %8.3f s ", "output", r.write_s);
     for (const auto& f : r.outs) std::printf(" %s", f.c_str());
-    std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", r.total_s, o.output.c_str());
+    std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", r.total_s,
+                paraview_file(o).c_str());
   }
 }
 

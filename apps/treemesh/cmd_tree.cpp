@@ -1,5 +1,5 @@
 // `treemesh tree INPUT -o OUT.vtu`: point set -> quadtree/octree -> optional 2:1 balance ->
-// validators -> .vtu (leaves) + .points.vtu (points), with a summary and optional JSON stats.
+// validators -> .vtu (leaves) + _points.vtu (points) + .pvd (both), with a summary and optional JSON stats.
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -8,6 +8,7 @@
 #include "cli_support.h"
 #include "commands.h"
 #include "treemesh/io/point_reader.h"
+#include "treemesh/io/vtk_collection.h"
 #include "treemesh/io/vtu_tree_writer.h"
 #include "treemesh/tree/balance.h"
 #include "treemesh/tree/orthtree.h"
@@ -88,10 +89,12 @@ int run_tree(const TreeOptions& o, const io::PointSet& ps, double read_s) {
                   valid.ok ? "ok" : "FAILED", balanced ? ", is_balanced " : "",
                   balanced ? (bal.ok ? "ok" : "FAILED") : "");
     if (valid.ok && bal.ok) {
-      std::printf("  %-8s %8.3f s  %s%s%s\n", "output", write_s, o.output.c_str(),
-                  points_out.empty() ? "" : " + ", points_out.c_str());
-      std::printf("  total %.3f s. Open in ParaView: paraview %s%s%s\n", total_s,
-                  o.output.c_str(), points_out.empty() ? "" : " ", points_out.c_str());
+      const std::string pvd = points_out.empty() ? std::string() : io::collection_path_for(o.output);
+      std::printf("  %-8s %8.3f s  %s%s%s%s%s\n", "output", write_s, o.output.c_str(),
+                  points_out.empty() ? "" : " + ", points_out.c_str(), pvd.empty() ? "" : " + ",
+                  pvd.c_str());
+      std::printf("  total %.3f s. Open in ParaView: paraview %s\n", total_s,
+                  (pvd.empty() ? o.output : pvd).c_str());
     }
   }
   if (!o.stats.empty()) {
@@ -114,7 +117,10 @@ int run_tree(const TreeOptions& o, const io::PointSet& ps, double read_s) {
     std::vector<std::string> outs;
     if (valid.ok && bal.ok) {
       outs.push_back(o.output);
-      if (!points_out.empty()) outs.push_back(points_out);
+      if (!points_out.empty()) {
+        outs.push_back(points_out);
+        outs.push_back(io::collection_path_for(o.output));
+      }
     }
     j.add("outputs", outs).add("seconds", sec);
     write_text_file(o.stats, j.str() + "\n");
@@ -134,7 +140,7 @@ std::function<int()> add_tree_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "tree", "Build a quadtree/octree of a point set, optionally 2:1 balance it, write .vtu");
   c->add_option("INPUT", o->input, "point file: .xyz .txt .csv .node .ply")->required();
-  c->add_option("-o,--output", o->output, "output .vtu (leaves); points go to OUT.points.vtu")
+  c->add_option("-o,--output", o->output, "output .vtu (leaves); points go to OUT_points.vtu, both into OUT.pvd")
       ->required();
   c->add_option("-k,--capacity", o->capacity, "bucket capacity k: max points per leaf")
       ->capture_default_str()->check(CLI::Range(1u, 1u << 30));
@@ -144,7 +150,7 @@ std::function<int()> add_tree_command(CLI::App& app) {
       ->capture_default_str()->check(CLI::IsMember({"none", "face", "face_edge", "corner"}));
   c->add_option("--stats", o->stats, "write the summary as JSON to this file");
   c->add_flag("-q,--quiet", o->quiet, "no summary and no progress");
-  c->add_flag("--no-points", o->no_points, "do not write the .points.vtu file");
+  c->add_flag("--no-points", o->no_points, "do not write OUT_points.vtu (nor OUT.pvd)");
   c->add_flag("--no-check", o->no_check, "skip the validators is_valid / is_balanced");
   return [o]() {
     // Fail before any work when an output cannot be written (nothing is left half-written).

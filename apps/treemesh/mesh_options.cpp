@@ -10,6 +10,7 @@
 #include "treemesh/fem/dof_map.h"
 #include "treemesh/io/mesh_file.h"
 #include "treemesh/io/quadratic_mesh_writer.h"
+#include "treemesh/io/vtk_collection.h"
 
 namespace treemesh::cli {
 
@@ -61,12 +62,18 @@ std::vector<std::string> output_files(const std::string& path, int dim, int orde
     }
     return {path};
   }
-  if (ends_with(path, ".vtu")) return {path, io::boundary_vtu_path_for(path)};
+  if (ends_with(path, ".vtu"))
+    return {path, io::boundary_vtu_path_for(path), io::collection_path_for(path)};
   if (ends_with(path, ".node") || ends_with(path, ".ele")) {
     const std::string base = path.substr(0, path.rfind('.'));
     return {base + ".node", base + ".ele", base + (dim == 2 ? ".edge" : ".face")};
   }
   return {path};
+}
+
+std::string paraview_file(const MeshOptions& o) {
+  if (o.order == 1 && ends_with(o.output, ".vtu")) return io::collection_path_for(o.output);
+  return o.output;
 }
 
 void check_outputs(const MeshOptions& o, int dim) {

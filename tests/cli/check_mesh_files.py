@@ -86,7 +86,7 @@ def main():
         if ext == ".vtu":
             m = meshio.read(out)
             tris, region = blocks(m, "triangle", "region")
-            b = meshio.read(str(out)[: -len(".vtu")] + ".boundary.vtu")
+            b = meshio.read(str(out)[: -len(".vtu")] + "_boundary.vtu")
             assert len(b.points) == len(m.points)  # same numbering
             edges, marker = blocks(b, "line", "marker")
             pts = m.points[:, :2]

@@ -32,7 +32,7 @@ def main():
             ext = pts[c].max(axis=0) - pts[c].min(axis=0)
             side = s["root_side"] / 2.0 ** int(lv)
             assert all(abs(e - side) <= 1e-12 * s["root_side"] for e in ext), (ext, side)
-        p = meshio.read(str(out).replace(".vtu", ".points.vtu"))
+        p = meshio.read(str(out)[: -len(".vtu")] + "_points.vtu")
         assert len(p.points) == s["points"], (len(p.points), s["points"])
         print(f"{name}: {len(cells)} {cell_type} cells, {len(p.points)} points: ok")
     return 0

@@ -243,7 +243,7 @@ struct Format {
   const char* ext;
   std::vector<std::string> files;  // the suffixes written besides the base name
 };
-const std::vector<Format> kFormats = {{".vtu", {".vtu", ".boundary.vtu"}},
+const std::vector<Format> kFormats = {{".vtu", {".vtu", "_boundary.vtu", ".pvd"}},
                                       {".msh", {".msh"}},
                                       {".node", {".node", ".ele", ".edge"}},
                                       {".mesh", {".mesh"}}};
@@ -271,7 +271,9 @@ class CliMesh : public treemesh::testing::TempDirTest {
       const auto r = run("mesh " + in + " -o " + out + " --stats " + stats + " " + args);
       EXPECT_EQ(r.code, 0) << r.out << r.err;
       EXPECT_NE(r.out.find("is_conforming ok, respects_input ok"), std::string::npos) << r.out;
-      EXPECT_NE(r.out.find("paraview " + out), std::string::npos) << r.out;
+      // A .vtu opens in ParaView as its collection (volume + boundary), the others as they are.
+      const std::string open = f.files.back() == ".pvd" ? path("out.pvd") : out;
+      EXPECT_NE(r.out.find("paraview " + open + "\n"), std::string::npos) << r.out;
       for (const auto& suffix : f.files)
         EXPECT_TRUE(fs::exists(path("out" + suffix))) << "out" << suffix;
       const FlatJson j(slurp(stats));
@@ -525,7 +527,8 @@ TEST_F(CliMesh, open_polyline_needs_convex_hull) {
   const TriMesh m = treemesh::io::read_mesh<2>(path("o.vtu"));
   EXPECT_EQ(double(m.cells.size()), j.num("triangles"));
   EXPECT_NEAR(total_area(m), 0.25, 1e-12);  // the hull triangle (0,0) (1,0.1) (2,0.7)
-  EXPECT_TRUE(fs::exists(path("o.boundary.vtu")));
+  EXPECT_TRUE(fs::exists(path("o_boundary.vtu")));
+  EXPECT_TRUE(fs::exists(path("o.pvd")));
 }
 
 TEST_F(CliMesh, small_input_angle_is_reported_and_quality_holds_away_from_it) {

@@ -50,7 +50,9 @@ TEST_F(CliTree, writes_tree_points_and_stats_and_reports_checks) {
   EXPECT_NE(r.out.find("is_valid ok, is_balanced ok"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("paraview"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(path("t.vtu")));
-  EXPECT_TRUE(fs::exists(path("t.points.vtu")));
+  EXPECT_TRUE(fs::exists(path("t_points.vtu")));
+  EXPECT_TRUE(fs::exists(path("t.pvd")));
+  EXPECT_NE(r.out.find("paraview " + path("t.pvd")), std::string::npos) << r.out;
   std::stringstream js;
   js << std::ifstream(path("t.json")).rdbuf();
   for (const char* key : {"\"is_valid\": true", "\"is_balanced\": true", "\"points\": 2000",
@@ -90,7 +92,7 @@ TEST_F(CliTree, invalid_input_exits_3_naming_file_and_line_and_writes_nothing) {
   r = run("tree " + empty + " -o " + path("o.vtu"));
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_FALSE(fs::exists(path("o.vtu")));
-  EXPECT_FALSE(fs::exists(path("o.points.vtu")));
+  EXPECT_FALSE(fs::exists(path("o_points.vtu")));
   EXPECT_EQ(files_in_dir(), 3u);  // only the three inputs: no temporary left behind
 }
 

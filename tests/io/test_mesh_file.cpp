@@ -319,8 +319,8 @@ TYPED_TEST(MeshIoBothDims, every_format_reads_back_exactly) {
     EXPECT_EQ(mesh_file_dimension(p), D) << ext;
   }
   expect_same_mesh(read_mesh<D>(this->path("out.ele")), m, ".ele");
-  std::vector<std::string> expected{"out.boundary.vtu", D == 2 ? "out.edge" : "out.face", "out.ele",
-                                    "out.mesh", "out.msh", "out.node", "out.vtu"};
+  std::vector<std::string> expected{"out_boundary.vtu", D == 2 ? "out.edge" : "out.face", "out.ele",
+                                    "out.mesh", "out.msh", "out.node", "out.pvd", "out.vtu"};
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(this->files(), expected);
 }
@@ -377,7 +377,7 @@ TYPED_TEST(MeshIoBothDims, each_format_writes_its_files_and_no_temporaries) {
   const std::string facet = D == 2 ? "a.edge" : "a.face";
   write_mesh(m, this->path("a.node"));
   write_mesh(m, this->path("b.vtu"));
-  std::vector<std::string> expected{"a.ele", "a.node", "b.boundary.vtu", "b.vtu", facet};
+  std::vector<std::string> expected{"a.ele", "a.node", "b.pvd", "b.vtu", "b_boundary.vtu", facet};
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(this->files(), expected);
   for (const auto& f : this->files()) fs::remove(this->path(f));
@@ -425,7 +425,7 @@ TYPED_TEST(MeshIoBothDims, meshio_reads_the_vtu_and_its_cell_data) {
     EXPECT_EQ(r.data.at("max_angle")[0].at(c), q.max_angle);
     EXPECT_EQ(r.data.at("quality")[0].at(c), q.radius_ratio);
   }
-  const MeshioMesh b = meshio_read(this->dir(), this->path("m.boundary.vtu"));
+  const MeshioMesh b = meshio_read(this->dir(), this->path("m_boundary.vtu"));
   expect_points(b, m);
   ASSERT_EQ(b.block_type, (std::vector<std::string>{D == 2 ? "line" : "triangle"}));
   ASSERT_EQ(b.block_cells[0].size(), m.boundary.size());
@@ -603,16 +603,16 @@ TEST_F(MeshIo, a_missing_directory_is_an_io_error_and_leaves_nothing) {
 
 TEST_F(MeshIo, a_failing_second_file_leaves_the_first_unwritten) {
   const auto m = sample2();
-  fs::create_directory(path("x.boundary.vtu"));
+  fs::create_directory(path("x_boundary.vtu"));
   expect_throw_with<IoError>([&] { write_mesh(m, path("x.vtu")); },
-                             {"cannot write", "x.boundary.vtu", "is a directory"});
+                             {"cannot write", "x_boundary.vtu", "is a directory"});
   fs::create_directory(path("y.edge"));
   expect_throw_with<IoError>([&] { write_mesh(m, path("y.node")); }, {"y.edge", "is a directory"});
-  EXPECT_EQ(files(), (std::vector<std::string>{"x.boundary.vtu", "y.edge"}));
+  EXPECT_EQ(files(), (std::vector<std::string>{"x_boundary.vtu", "y.edge"}));
   // Without the boundary file the same targets are fine.
   write_mesh(m, path("x.vtu"), {.boundary_file = false});
   write_mesh(m, path("y.node"), {.boundary_file = false});
-  EXPECT_EQ(files(), (std::vector<std::string>{"x.boundary.vtu", "x.vtu", "y.edge", "y.ele", "y.node"}));
+  EXPECT_EQ(files(), (std::vector<std::string>{"x.vtu", "x_boundary.vtu", "y.edge", "y.ele", "y.node"}));
 }
 
 TEST_F(MeshIo, an_unwritable_file_is_an_io_error) {
@@ -748,9 +748,9 @@ TEST_F(MeshIo, a_broken_vtu_is_an_input_error_and_vtk_prints_nothing) {
 TEST_F(MeshIo, a_boundary_vtu_of_another_mesh_is_an_input_error) {
   write_mesh(sample2(), path("a.vtu"));
   write_mesh(sample3(), path("b.vtu"));
-  fs::rename(path("b.boundary.vtu"), path("a.boundary.vtu"));
+  fs::rename(path("b_boundary.vtu"), path("a_boundary.vtu"));
   expect_throw_with<InputError>([&] { read_mesh<2>(path("a.vtu")); },
-                                {"a.boundary.vtu has 8 points but its mesh file has 6"});
+                                {"a_boundary.vtu has 8 points but its mesh file has 6"});
 }
 
 }  // namespace

@@ -12,7 +12,9 @@
 
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/io/atomic_file.h"
 #include "treemesh/io/detail/mesh_formats.h"
+#include "treemesh/io/vtk_collection.h"
 
 namespace treemesh::io {
 
@@ -147,13 +149,38 @@ SimplexMesh<Dim> to_mesh(const std::string& path, RawMesh&& raw) {
 
 }  // namespace
 
-using detail::lower_extension;
-using detail::strip_extension;
 
 std::string boundary_vtu_path_for(const std::string& vtu_path) {
-  if (lower_extension(vtu_path) == ".vtu") return strip_extension(vtu_path) + ".boundary.vtu";
-  return vtu_path + ".boundary.vtu";
+  return companion_vtu_path(vtu_path, "_boundary");
 }
+
+namespace {
+
+/// OUT.vtu + OUT_boundary.vtu, and OUT.pvd naming both when options.collection_file: the .pvd
+/// is written to its temporary name first and renamed after the two .vtu files; should that
+/// rename fail, the .vtu files are removed again, so the three appear together or not at all.
+template <int Dim>
+void write_vtu_with_collection(const SimplexMesh<Dim>& m, const std::string& path,
+                               const MeshWriteOptions& options) {
+  if (!options.boundary_file || !options.collection_file) {
+    detail::write_vtu(m, path, options);
+    return;
+  }
+  OutputTransaction tx;
+  const std::string pvd = collection_path_for(path);
+  write_collection(tx.add(pvd), pvd, {{"volume", path}, {"boundary", boundary_vtu_path_for(path)}});
+  detail::write_vtu(m, path, options);
+  try {
+    tx.commit();
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(path, ec);
+    fs::remove(boundary_vtu_path_for(path), ec);
+    throw;
+  }
+}
+
+}  // namespace
 
 template <int Dim>
 void write_mesh(const SimplexMesh<Dim>& m, const std::string& path,
@@ -161,7 +188,7 @@ void write_mesh(const SimplexMesh<Dim>& m, const std::string& path,
   const Format f = detail::format_of(path, "write");
   check_writable(m, path);
   switch (f) {
-    case Format::kVtu: detail::write_vtu(m, path, options); break;
+    case Format::kVtu: write_vtu_with_collection(m, path, options); break;
     case Format::kMsh: detail::write_msh(m, path); break;
     case Format::kNode: detail::write_node(m, path, options); break;
     case Format::kMedit: detail::write_medit(m, path); break;

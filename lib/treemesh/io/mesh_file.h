@@ -5,7 +5,8 @@
 ///
 /// | extension     | format                   | files written                                   |
 /// |---------------|--------------------------|-------------------------------------------------|
-/// | .vtu          | VTK XML UnstructuredGrid | OUT.vtu, and OUT.boundary.vtu (boundary_file)   |
+/// | .vtu          | VTK XML UnstructuredGrid | OUT.vtu, and OUT_boundary.vtu (boundary_file)   |
+/// |               |                          | with OUT.pvd naming both (collection_file)      |
 /// | .msh          | Gmsh MSH 4.1 ASCII       | OUT.msh                                         |
 /// | .node / .ele  | Triangle (2D) / TetGen   | BASE.node, BASE.ele, and BASE.edge (2D) or      |
 /// |               | (3D)                     | BASE.face (3D) (boundary_file)                  |
@@ -16,13 +17,15 @@
 /// - .vtu: points (x, y, 0) in 2D; cells VTK_TRIANGLE (5) / VTK_TETRA (10) in mesh order; Int32
 ///   CellData `region`; Float64 CellData `min_angle`, `max_angle` (degrees: interior angles in 2D,
 ///   dihedral angles in 3D) and `quality` (the radius ratio Dim r / R, 1 = equilateral / regular,
-///   0 = degenerate: quality.h) when quality_data. OUT.boundary.vtu has all the vertices (same
+///   0 = degenerate: quality.h) when quality_data. OUT_boundary.vtu has all the vertices (same
 ///   numbering as OUT.vtu) and the boundary facets as VTK_LINE (3) / VTK_TRIANGLE (5) cells in
 ///   `boundary` order with Int32 CellData `marker`. Binary appended data, zlib-compressed.
 ///   Named tags: one Int32 FieldData array per name, called by the name, holding (tag, dim):
 ///   dim = Dim for a region, Dim - 1 for a marker (what meshio calls field_data for Gmsh's
 ///   physical groups; a name used by a region and a marker gets " (marker)" the second time).
-///   The boundary file carries the markers' arrays.
+///   The boundary file carries the markers' arrays. OUT.pvd is a ParaView collection of the
+///   two (blocks "volume" and "boundary": vtk_collection.h); the boundary file's name has one
+///   dot only, as ParaView picks a reader by everything after the first dot.
 /// - .msh (MSH 4.1, ASCII, `$MeshFormat 4.1 0 8`): the tag scheme, chosen so that meshio (and
 ///   Gmsh) keep both tags as `gmsh:physical` and `gmsh:geometrical`:
 ///
@@ -58,7 +61,7 @@
 /// cell is the checkers' business: conformity.h, quality.h). Region and marker, per format:
 ///
 ///     .vtu    CellData `region` (cells) / `marker` (facets), else the other one, else 0; the
-///             facets come from OUT.vtu itself and from OUT.boundary.vtu when that file exists
+///             facets come from OUT.vtu itself and from OUT_boundary.vtu when that file exists
 ///     .msh    physical tag - 1, or entity (elementary) tag - 1 when the element has none;
 ///             elements sorted by element tag (stable), nodes in file order
 ///     .node   first regional attribute of .ele rounded (0 without); marker of .edge / .face
@@ -80,12 +83,15 @@ namespace treemesh::io {
 
 /// Options of `write_mesh`.
 struct MeshWriteOptions {
-  /// Also write the boundary facets to their own file: OUT.boundary.vtu beside a .vtu,
+  /// Also write the boundary facets to their own file: OUT_boundary.vtu beside a .vtu,
   /// BASE.edge (2D) / BASE.face (3D) beside a .node (default true). .msh and .mesh always hold
   /// the boundary facets.
   bool boundary_file = true;
   /// .vtu: write the cell data min_angle, max_angle and quality besides region (default true).
   bool quality_data = true;
+  /// .vtu with boundary_file: also write OUT.pvd, the ParaView collection of OUT.vtu and
+  /// OUT_boundary.vtu (default true).
+  bool collection_file = true;
 };
 
 /// Writes `m` to `path` in the format of its extension (table above), all or nothing
@@ -99,8 +105,8 @@ template <int Dim>
 void write_mesh(const mesh::SimplexMesh<Dim>& m, const std::string& path,
                 const MeshWriteOptions& options = {});
 
-/// The boundary companion of a .vtu mesh: "DIR/OUT.vtu" -> "DIR/OUT.boundary.vtu" (any other
-/// extension is kept and ".boundary.vtu" appended).
+/// The boundary companion of a .vtu mesh: "DIR/OUT.vtu" -> "DIR/OUT_boundary.vtu" (any other
+/// extension is kept and "_boundary.vtu" appended; vtk_collection.h says why not a dot).
 std::string boundary_vtu_path_for(const std::string& vtu_path);
 
 /// Reads a mesh of dimension Dim from `path` (.vtu, .msh 4.1 / 2.2 ASCII, .node or .ele, .mesh).

@@ -23,15 +23,12 @@
 
 #include "treemesh/core/error.h"
 #include "treemesh/io/atomic_file.h"
+#include "treemesh/io/vtk_collection.h"
 
 namespace treemesh::io {
 
 std::string points_path_for(const std::string& tree_path) {
-  const std::string ext = ".vtu";
-  if (tree_path.size() > ext.size() &&
-      tree_path.compare(tree_path.size() - ext.size(), ext.size(), ext) == 0)
-    return tree_path.substr(0, tree_path.size() - ext.size()) + ".points.vtu";
-  return tree_path + ".points.vtu";
+  return companion_vtu_path(tree_path, "_points");
 }
 
 namespace {
@@ -99,6 +96,10 @@ void write_tree_vtu(const tree::Orthtree<Dim>& t, const std::string& tree_path,
   OutputTransaction tx;
   const std::string tree_tmp = tx.add(tree_path);
   const std::string points_tmp = points_path.empty() ? std::string() : tx.add(points_path);
+  if (!points_path.empty()) {
+    const std::string pvd = collection_path_for(tree_path);
+    write_collection(tx.add(pvd), pvd, {{"leaves", tree_path}, {"points", points_path}});
+  }
 
   const int depth = t.depth();
   const std::size_t leaves = t.leaf_count();
