@@ -42,6 +42,11 @@ if(Python3_Interpreter_FOUND)
                    $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/paraview_check)
   set_tests_properties(outputs_open_in_paraview PROPERTIES SKIP_RETURN_CODE 77)
+  # The Python package: pip install . into a fresh venv, then pytest python/tests (and the
+  # examples); skipped without nanobind / scikit-build-core (scripts/install-deps installs them).
+  add_test(NAME python_package COMMAND ${PROJECT_SOURCE_DIR}/scripts/python_test)
+  set_tests_properties(python_package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+                       ENVIRONMENT "PYTHON=${Python3_EXECUTABLE};TREEMESH_CLI=$<TARGET_FILE:treemesh_cli>")
   # `treemesh mesh` in every format (and ../shared/tools/check_mesh.py on the .vtu, if present).
   add_test(NAME mesh_files_read_by_meshio
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mesh_files.py

@@ -1,0 +1,154 @@
+"""treemesh.mesh_surface: the 3D mesher from numpy arrays and from files, its guarantees, its
+errors (the CLI's messages), progress, size functions and the GIL."""
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+import treemesh
+from conftest import MESHES, cli, cube_surface, tet_volumes
+
+
+def test_cube_mesh_is_conforming_positive_and_inside_the_proven_range():
+    v, f, g = cube_surface()
+    m = treemesh.mesh_surface(v, f, groups=g, min_size=0.125)
+    assert m.dim == 3 and m.cells.shape[1] == 4 and m.boundary.shape[1] == 3
+    assert m.is_conforming() == ""
+    vol = tet_volumes(m.points, m.cells)
+    assert np.all(vol > 0)
+    assert abs(vol.sum() - 1.0) < 0.05  # smooth boundary: the cube within a cell
+    q = m.quality()
+    lo, hi = treemesh.PRESETS["min_dihedral_safe"]
+    assert q["min_angle"] >= lo - 1e-9 and q["max_angle"] <= hi + 1e-9
+    assert q["inverted"] == 0 and q["degenerate"] == 0
+    assert set(np.unique(m.boundary_tags)) <= set(range(6))
+    assert np.array_equal(m.cell_data["region"], np.zeros(len(m.cells)))
+    assert np.all(m.cell_data["min_angle"] >= lo - 1e-9)
+    assert m.stats["finest_side"] == 0.125
+
+
+def test_exact_boundary_keeps_the_cube_and_its_named_groups():
+    v, f, g = cube_surface()
+    names = ["xmin", "xmax", "ymin", "ymax", "zmin", "zmax"]
+    m = treemesh.mesh_surface(v, f, groups=g, group_names=names, boundary="exact", min_size=0.25)
+    assert abs(tet_volumes(m.points, m.cells).sum() - 1.0) < 1e-9
+    assert m.tag_names == dict(enumerate(names))
+    # Every boundary triangle of group xmin lies in the plane x = 0, and so on.
+    for tag, (axis, value) in enumerate([(0, 0), (0, 1), (1, 0), (1, 1), (2, 0), (2, 1)]):
+        tri = m.boundary_facets(names[tag])
+        assert len(tri) > 0
+        assert np.allclose(m.points[tri][:, :, axis], value, atol=1e-12)
+
+
+def test_a_surface_read_from_a_file_meshes_as_the_cli_meshes_it(tmp_path):
+    s = treemesh.read(MESHES / "duct.obj")
+    assert isinstance(s, treemesh.Surface)
+    assert sorted(n for n in s.group_names if n) == ["inlet", "outlet", "wall"]
+    m = treemesh.mesh_surface(s, boundary="exact", min_size=0.125)
+    assert sorted(m.tag_names.values()) == ["inlet", "outlet", "wall"]
+    assert m.is_conforming() == ""
+    if cli():
+        out = tmp_path / "duct.msh"
+        subprocess.run([cli(), "mesh", str(MESHES / "duct.obj"), "--boundary", "exact",
+                        "--min-size", "0.125", "-o", str(out), "-q"], check=True)
+        c = treemesh.read(out)
+        assert len(c.cells) == len(m.cells) and np.array_equal(c.points, m.points)
+
+
+def test_presets_set_the_range_and_an_unknown_one_is_a_parameter_error():
+    v, f, _ = cube_surface()
+    m = treemesh.mesh_surface(v, f, min_size=0.25, preset="max_dihedral_safe")
+    lo, hi = treemesh.PRESETS["max_dihedral_safe"]
+    assert m.quality()["max_angle"] <= hi + 1e-9 and m.quality()["min_angle"] >= lo - 1e-9
+    with pytest.raises(treemesh.ParameterError, match="unknown preset 'nope'"):
+        treemesh.mesh_surface(v, f, preset="nope")
+    with pytest.raises(treemesh.ParameterError, match="boundary must be"):
+        treemesh.mesh_surface(v, f, boundary="round")
+
+
+def test_bad_arrays_are_input_errors_naming_the_problem():
+    v, f, _ = cube_surface()
+    with pytest.raises(treemesh.InputError, match=r"faces\[3\] refers to vertex 8, but there are 8"):
+        treemesh.mesh_surface(v, np.vstack([f[:3], [[0, 1, 8]], f[4:]]))
+    with pytest.raises(treemesh.InputError, match="must be an \\(n, 3\\) array"):
+        treemesh.mesh_surface(v[:, :2], f)
+    with pytest.raises(treemesh.InputError, match="integer vertex indices"):
+        treemesh.mesh_surface(v, f + 0.5)
+    assert issubclass(treemesh.InputError, ValueError) and issubclass(treemesh.InputError, treemesh.Error)
+    bad = v.copy()
+    bad[3, 1] = np.nan
+    with pytest.raises(treemesh.InputError, match="vertex 3"):
+        treemesh.mesh_surface(bad, f)
+
+
+def test_an_open_surface_gives_the_cli_message(tmp_path):
+    v, f, _ = cube_surface()
+    off = tmp_path / "open.off"
+    off.write_text("OFF\n8 11 0\n" + "".join(f"{x} {y} {z}\n" for x, y, z in v) +
+                   "".join(f"3 {a} {b} {c}\n" for a, b, c in f[1:]))
+    with pytest.raises(treemesh.InputError) as e:
+        treemesh.mesh_surface(treemesh.read(off))
+    assert "belongs to one triangle only" in str(e.value) and str(off) in str(e.value)
+    if cli():
+        p = subprocess.run([cli(), "mesh", str(off), "-o", str(tmp_path / "o.vtu")],
+                           capture_output=True, text=True)
+        assert p.returncode == 3
+        assert p.stderr.strip() == "treemesh: error: invalid input: " + str(e.value)
+
+
+def test_progress_reports_the_stages_and_its_exceptions_come_through():
+    v, f, _ = cube_surface()
+    seen = []
+    treemesh.mesh_surface(v, f, min_size=0.0625,
+                          progress=lambda stage, done, total: seen.append((stage, done, total)))
+    stages = {s for s, _, _ in seen}
+    assert {"tree", "stuffing"} <= stages
+    assert all(total == 0 or done <= total for _, done, total in seen)
+
+    def stop(stage, done, total):
+        raise KeyError("stop here")
+
+    with pytest.raises(KeyError, match="stop here"):
+        treemesh.mesh_surface(v, f, min_size=0.0625, progress=stop)
+
+
+def test_a_size_function_refines_where_it_is_small():
+    v, f, _ = cube_surface(0.0, 32.0)  # 32 finest cells across, graded inside
+    plain = treemesh.mesh_surface(v, f, min_size=1)
+    m = treemesh.mesh_surface(v, f, min_size=1, size_function=lambda p: 1 if p[0] < 16 else np.inf)
+    assert m.is_conforming() == ""
+
+    def halves(mesh):
+        x = mesh.points[mesh.cells].mean(axis=1)[:, 0]
+        return np.sum(x < 16), np.sum(x >= 16)
+
+    (left, right), (plain_left, plain_right) = halves(m), halves(plain)
+    assert left > 1.4 * plain_left  # finer where the function asks
+    assert abs(right - plain_right) < 0.05 * plain_right  # as before elsewhere
+    with pytest.raises(TypeError, match="size_function must return a number"):
+        treemesh.mesh_surface(v, f, min_size=0.25, size_function=lambda p: "small")
+
+
+def test_the_gil_is_released_while_meshing():
+    v, f, _ = cube_surface()
+    done = threading.Event()
+    result = {}
+
+    def work():
+        t0 = time.perf_counter()
+        result["mesh"] = treemesh.mesh_surface(v, f, min_size=1 / 64)
+        result["seconds"] = time.perf_counter() - t0
+        done.set()
+
+    t = threading.Thread(target=work)
+    ticks = 0
+    t.start()
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    t.join()
+    # With the GIL held by the mesher the loop would not run at all while it works.
+    assert result["seconds"] > 0.05
+    assert ticks >= 0.3 * result["seconds"] / 0.0011, (ticks, result["seconds"])
+    assert len(result["mesh"].cells) > 10000
