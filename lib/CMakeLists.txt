@@ -16,4 +16,10 @@ install(TARGETS treemesh EXPORT treemeshTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY treemesh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+# The public headers only (docs/api.md): not io/detail/ and the io and lattice helpers that only
+# the library's sources include. tree/object_tree_nodes.h is installed: it is the base of the
+# public templates ObjectOrthtree and LooseOrthtree (namespace tree::detail, not API).
+install(DIRECTORY treemesh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h"
+        PATTERN detail EXCLUDE
+        PATTERN text_tokens.h EXCLUDE PATTERN ply_header.h EXCLUDE PATTERN ply_scalar.h EXCLUDE
+        PATTERN flat_index.h EXCLUDE)
