@@ -12,6 +12,14 @@ target_include_directories(treemesh PUBLIC
 target_link_libraries(treemesh PRIVATE ${VTK_LIBRARIES} CGAL::CGAL Eigen3::Eigen $<BUILD_INTERFACE:treemesh_tetgen>
                       $<BUILD_INTERFACE:treemesh_warnings>)
 
+# Exported symbols: those of the treemesh API only (treemesh.map); CGAL's, VTK's and the standard
+# library's instantiations compiled into the library stay local (a link-time rule: the compile
+# flags stay as they are).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+  target_link_options(treemesh PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/treemesh.map")
+  set_property(TARGET treemesh APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/treemesh.map)
+endif()
+
 install(TARGETS treemesh EXPORT treemeshTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
