@@ -14,10 +14,12 @@
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/quality.h"
 #include "treemesh/check/respects_input.h"
+#include "treemesh/fem/dof_map.h"
 #include "treemesh/geometry/surface_edges.h"
 #include "treemesh/io/mesh_file.h"
 #include "treemesh/io/point_reader.h"
 #include "treemesh/io/poly_reader.h"
+#include "treemesh/io/quadratic_mesh_writer.h"
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/mesh2d/mesh2d.h"
 #include "treemesh/mesh3d/mesh3d.h"
@@ -301,16 +303,27 @@ nb::dict read_points_py(const std::string& path) {
   return d;
 }
 
+/// Order 1: io::write_mesh; order 2: the 6/10-node mesh with straight edge midpoints
+/// (io::write_quadratic_mesh; the CLI also curves 3D boundary midpoints onto its input surface,
+/// which a Mesh does not keep).
+template <int Dim>
+void write_order(const SimplexMesh<Dim>& m, const std::string& path, int order,
+                 const io::MeshWriteOptions& opt) {
+  if (order != 1 && order != 2)
+    throw ParameterError("order must be 1 or 2, not " + std::to_string(order));
+  without_gil([&] {
+    if (order == 1) return io::write_mesh(m, path, opt);
+    io::write_quadratic_mesh<Dim>(m, fem::make_dof_map(m, 2), path);
+  });
+}
+
 void write_mesh_py(const std::string& path, const MeshArrays& a, bool boundary_file,
-                   bool quality_data) {
+                   bool quality_data, int order) {
   const io::MeshWriteOptions opt{.boundary_file = boundary_file, .quality_data = quality_data};
-  if (a.points.shape(1) == 2) {
-    const auto m = a.to_mesh<2>();
-    without_gil([&] { io::write_mesh(m, path, opt); });
-  } else {
-    const auto m = a.to_mesh<3>();
-    without_gil([&] { io::write_mesh(m, path, opt); });
-  }
+  if (a.points.shape(1) == 2)
+    write_order(a.to_mesh<2>(), path, order, opt);
+  else
+    write_order(a.to_mesh<3>(), path, order, opt);
 }
 
 // ---- quality ----------------------------------------------------------------------------------
@@ -403,7 +416,7 @@ void bind_mesh(nb::module_& m) {
       [](const std::string& p) { return without_gil([&] { return io::mesh_file_dimension(p); }); },
       nb::arg("path"));
   m.def("write_mesh", &write_mesh_py, nb::arg("path"), nb::arg("mesh"), nb::arg("boundary_file"),
-        nb::arg("quality_data"));
+        nb::arg("quality_data"), nb::arg("order"));
   m.def("quality", &quality_py, nb::arg("mesh"));
   m.def("conformity", &conformity_py, nb::arg("mesh"));
 }

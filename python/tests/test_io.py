@@ -96,3 +96,21 @@ def test_a_mesh_built_in_python_is_checked_before_it_is_written(tmp_path):
     inverted = treemesh.Mesh(np.array([[0.0, 0], [1, 0], [0, 1]]), [[0, 2, 1]])
     assert inverted.quality()["inverted"] == 1
     assert "orient" in inverted.is_conforming() or inverted.is_conforming() != ""
+
+
+def test_order_2_writes_the_edge_midpoints(tmp_path, square_with_hole):
+    v, s, markers, holes = square_with_hole
+    m = treemesh.mesh_pslg(v, s, holes=holes)
+    m.write(tmp_path / "p2.msh", order=2)
+    meshio = pytest.importorskip("meshio")
+    r = meshio.read(tmp_path / "p2.msh")
+    tri6 = r.cells_dict["triangle6"]
+    assert len(tri6) == len(m.cells)
+    corners, mids = r.points[tri6[:, :3], :2], r.points[tri6[:, 3:], :2]
+    # Gmsh order: midpoints of edges 01, 12, 20.
+    for k, (a, b) in enumerate([(0, 1), (1, 2), (2, 0)]):
+        assert np.allclose(mids[:, k], (corners[:, a] + corners[:, b]) / 2, atol=1e-15)
+    with pytest.raises(treemesh.ParameterError, match="order must be 1 or 2"):
+        m.write(tmp_path / "p3.msh", order=3)
+    with pytest.raises(treemesh.ParameterError):
+        m.write(tmp_path / "p2.mesh", order=2)  # Medit has no second-order cells here

@@ -152,3 +152,19 @@ def test_the_gil_is_released_while_meshing():
     assert result["seconds"] > 0.05
     assert ticks >= 0.3 * result["seconds"] / 0.0011, (ticks, result["seconds"])
     assert len(result["mesh"].cells) > 10000
+
+
+def test_ctrl_c_interrupts_a_run_at_its_next_progress_report():
+    import os
+    import signal
+
+    v, f, _ = cube_surface()
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        treemesh.mesh_surface(v, f, min_size=1 / 128)  # no Python callback: the library's own
+    timer.join()
+    # The signal came while the library worked (the Python part takes milliseconds), and the
+    # run stopped at its next report instead of finishing (which takes far longer).
+    assert 0.3 <= time.perf_counter() - t0 < 5

@@ -101,12 +101,13 @@ class Mesh:
         """The library's validator (check/conformity.h): "" when conforming, else why not."""
         return _core.conformity(self._arrays())
 
-    def write(self, path, *, boundary_file=True, quality_data=True):
+    def write(self, path, *, boundary_file=True, quality_data=True, order=1):
         """Writes the mesh in the format of the extension, as the CLI does: .vtu (+ OUT_boundary.vtu
         and OUT.pvd), .msh (Gmsh 4.1), .node (+ .ele, .edge / .face), .mesh (Medit); all or
-        nothing. Group names go to every format."""
+        nothing. Group names go to every format. order=2: 6-node triangles / 10-node tets
+        (.vtu, .msh, .node/.ele; straight edge midpoints, cells only)."""
         path = str(path)
-        _core.write_mesh(path, self._arrays(), boundary_file, quality_data)
+        _core.write_mesh(path, self._arrays(), boundary_file, quality_data, int(order))
 
     def to_meshio(self):
         """A meshio.Mesh as meshio reads the .msh we write: cells and boundary facets as two
