@@ -70,8 +70,8 @@ def stage_tree(cli, corpus, out):
     files = sorted(p for d in ("points2d", "points3d") for p in (corpus / d).glob("*") if p.is_file())
     failures = 0
     for f in files:
-        vtu = out / (f.stem + ".tree.vtu")
-        stats = out / (f.stem + ".tree.json")
+        vtu = out / (f.stem + "_tree.vtu")
+        stats = out / (f.stem + "_tree.json")
         p, secs = run([str(cli), "tree", str(f), "-o", str(vtu), "--balance", "face",
                        "--stats", str(stats), "--quiet"])
         ok = p.returncode == 0 and stats.exists()
@@ -109,7 +109,7 @@ def stage_mesh2d(cli, corpus, out):
     for f in files:
         for sized in (False, True):
             cases += 1
-            tag = f.stem + (".sized" if sized else "")
+            tag = f.stem + ("_sized" if sized else "")
             vtu = out / (tag + ".vtu")
             stats = out / (tag + ".mesh.json")
             cmd = [str(cli), "mesh", str(f), "-o", str(vtu), "--stats", str(stats), "--quiet"]
@@ -165,8 +165,8 @@ def stage_mesh3d(cli, corpus, out):
     failures = 0
     for f in surfaces + bad:
         is_bad = f in bad
-        vtu = out / (f.stem + ".3d.vtu")
-        stats = out / (f.stem + ".3d.json")
+        vtu = out / (f.stem + "_3d.vtu")
+        stats = out / (f.stem + "_3d.json")
         try:
             p, secs = run([str(cli), "mesh", str(f), "-o", str(vtu), "--stats", str(stats), "--quiet"],
                           timeout=300)
@@ -218,7 +218,7 @@ def stage_points3d(cli, corpus, out):
     failures = 0
     for f in files:
         for vertices in (False, True):
-            tag = f.stem + (".pv" if vertices else ".box")
+            tag = f.stem + ("_pv" if vertices else "_box")
             vtu, stats = out / (tag + ".vtu"), out / (tag + ".json")
             cmd = [str(cli), "mesh", str(f), "-o", str(vtu), "--stats", str(stats), "--quiet"]
             p, secs = run(cmd + (["--points-as-vertices"] if vertices else []), timeout=300)
@@ -258,7 +258,7 @@ def stage_smooth3d(cli, corpus, out):
     failures = 0
     for name in SMOOTH3D:
         f = corpus / "surfaces" / name
-        vtu, stats = out / (f.stem + ".smooth.vtu"), out / (f.stem + ".smooth.json")
+        vtu, stats = out / (f.stem + "_smooth.vtu"), out / (f.stem + "_smooth.json")
         p, secs = run([str(cli), "mesh", str(f), "-o", str(vtu), "--stats", str(stats), "--quiet", "--smooth"],
                       timeout=300)
         s = json.loads(stats.read_text()) if stats.exists() else {}
@@ -306,8 +306,8 @@ def stage_exact3d(cli, corpus, out):
     models += [ROOT / "meshes" / "duct.obj", ROOT / "meshes" / "bracket.off"]
     failures = 0
     for f in models:
-        msh = out / (f.stem + ".exact.msh")
-        stats = out / (f.stem + ".exact.json")
+        msh = out / (f.stem + "_exact.msh")
+        stats = out / (f.stem + "_exact.json")
         try:
             p, secs = run([str(cli), "mesh", str(f), "-o", str(msh), "--boundary", "exact",
                            "--stats", str(stats), "--quiet"], timeout=300)
