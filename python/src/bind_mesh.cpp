@@ -230,10 +230,19 @@ nb::dict mesh2d_run(const mesh::Pslg& pslg, const Mesh2dOptions& o, nb::handle s
   return d;
 }
 
+/// Where the PSLG came from, for the messages of check_pslg: the file, its numbering and the
+/// source line of each element (read_poly_py hands them out); for arrays, the label
+/// "mesh_pslg" and 0-based numbers.
+struct PslgSource {
+  std::string source = "mesh_pslg";
+  int first_index = 0;
+  std::vector<std::size_t> vertex_line, segment_line, hole_line, region_line;
+};
+
 nb::dict mesh_pslg_py(const DoubleMatrix& vertices, const IndexMatrix& segments,
                       std::optional<IntVector> segment_markers, std::optional<DoubleMatrix> holes,
-                      std::optional<DoubleMatrix> regions, const Mesh2dOptions& o,
-                      nb::handle size_function, nb::handle progress) {
+                      std::optional<DoubleMatrix> regions, const PslgSource& from,
+                      const Mesh2dOptions& o, nb::handle size_function, nb::handle progress) {
   mesh::Pslg p;
   p.vertices = points_from<2>(vertices, "vertices");
   p.vertex_markers.assign(p.vertices.size(), 0);
@@ -254,6 +263,15 @@ nb::dict mesh_pslg_py(const DoubleMatrix& vertices, const IndexMatrix& segments,
     }
   }
   p.region_line.assign(p.regions.size(), 0);
+  p.source = from.source;
+  p.first_index = from.first_index;
+  const auto lines = [](std::vector<std::size_t>& to, const std::vector<std::size_t>& given) {
+    if (given.size() == to.size()) to = given;
+  };
+  lines(p.vertex_line, from.vertex_line);
+  lines(p.segment_line, from.segment_line);
+  lines(p.hole_line, from.hole_line);
+  lines(p.region_line, from.region_line);
   return mesh2d_run(p, o, size_function, progress);
 }
 
@@ -292,6 +310,13 @@ nb::dict read_poly_py(const std::string& path) {
   d["segment_markers"] = to_numpy(std::move(p.segment_markers));
   d["holes"] = to_numpy(std::move(p.holes));
   d["regions"] = to_numpy(std::move(regions));
+  PslgSource from{p.source,
+                  p.first_index,
+                  std::move(p.vertex_line),
+                  std::move(p.segment_line),
+                  std::move(p.hole_line),
+                  std::move(p.region_line)};
+  d["source"] = from;
   return d;
 }
 
@@ -387,6 +412,10 @@ void bind_mesh(nb::module_& m) {
       .def_rw("min_angle", &Mesh2dOptions::min_angle)
       .def_rw("convex_hull", &Mesh2dOptions::convex_hull)
       .def_rw("check", &Mesh2dOptions::check);
+  nb::class_<PslgSource>(m, "_PslgSource")
+      .def(nb::init<>())
+      .def_ro("source", &PslgSource::source)
+      .def_ro("first_index", &PslgSource::first_index);
   nb::class_<MeshArrays>(m, "_MeshArrays")
       .def(nb::init<>())
       .def_rw("points", &MeshArrays::points)
@@ -404,7 +433,8 @@ void bind_mesh(nb::module_& m) {
         nb::arg("cavity_tetgen"), nb::arg("options"), nb::arg("progress").none());
   m.def("mesh_pslg", &mesh_pslg_py, nb::arg("vertices"), nb::arg("segments"),
         nb::arg("segment_markers").none(), nb::arg("holes").none(), nb::arg("regions").none(),
-        nb::arg("options"), nb::arg("size_function").none(), nb::arg("progress").none());
+        nb::arg("source"), nb::arg("options"), nb::arg("size_function").none(),
+        nb::arg("progress").none());
   m.def("mesh_points2", &mesh_points2_py, nb::arg("points"), nb::arg("margin"), nb::arg("options"),
         nb::arg("progress").none());
   m.def("read_mesh", &read_mesh_py, nb::arg("path"));

@@ -1,9 +1,11 @@
 """treemesh.mesh_pslg and the 2D side of mesh_points: the domain exactly, the input kept, the
 angle targets, markers and regions, and the errors."""
+import subprocess
+
 import numpy as np
 import pytest
 import treemesh
-from conftest import MESHES, tri_areas
+from conftest import MESHES, cli, tri_areas
 
 
 def test_square_with_hole_covers_the_domain_and_keeps_the_markers(square_with_hole):
@@ -74,7 +76,7 @@ def test_bad_pslgs_and_parameters_raise_with_the_library_message(square_with_hol
     with pytest.raises(treemesh.InputError, match=r"segments\[8\] refers to vertex 9"):
         treemesh.mesh_pslg(v, np.vstack([s, [[0, 9]]]))
     crossing = np.array([[0, 0], [1, 1], [0, 1], [1, 0]], dtype=float)
-    with pytest.raises(treemesh.InputError, match="cross"):
+    with pytest.raises(treemesh.InputError, match=r"^mesh_pslg: segment 0 crosses segment 1 at \(0.5, 0.5\)"):
         treemesh.mesh_pslg(crossing, np.array([[0, 1], [2, 3], [0, 2], [1, 3]]))
     with pytest.raises(treemesh.ParameterError, match="min_angle"):
         treemesh.mesh_pslg(v, s, holes=holes, min_angle=40)
@@ -82,3 +84,17 @@ def test_bad_pslgs_and_parameters_raise_with_the_library_message(square_with_hol
         treemesh.mesh_pslg(np.zeros((3, 3)), s[:2])
     with pytest.raises(treemesh.InputError, match="markers has 2 entries, expected 8"):
         treemesh.mesh_pslg(v, s, segment_markers=[1, 2])
+
+
+def test_a_bad_poly_file_gives_the_cli_message(tmp_path):
+    poly = tmp_path / "cross.poly"
+    poly.write_text("4 2 0 0\n1 0 0\n2 1 1\n3 0 1\n4 1 0\n"
+                    "4 0\n1 1 2\n2 3 4\n3 1 3\n4 2 4\n0\n")
+    with pytest.raises(treemesh.InputError) as e:
+        treemesh.mesh_pslg(treemesh.read(poly))
+    assert str(e.value).startswith(f"{poly}:7: segment 1 crosses segment 2 (line 8)")  # file numbers
+    if cli():
+        p = subprocess.run([cli(), "mesh", str(poly), "-o", str(tmp_path / "o.vtu")],
+                           capture_output=True, text=True)
+        assert p.returncode == 3
+        assert p.stderr.strip() == "treemesh: error: invalid input: " + str(e.value)

@@ -128,8 +128,11 @@ def mesh_pslg(vertices, segments=None, *, holes=None, regions=None, segment_mark
     convex_hull      mesh the convex hull (Triangle's -c); hull edges get marker 1
     size_function    callable(point (2,) array) -> local size bound
     progress, check  as mesh_surface (check: is_conforming and respects_input)"""
+    source = _core._PslgSource()
     if isinstance(vertices, Pslg):
         p = vertices
+        if p.source is not None:
+            source = p.source
         vertices, segments = p.vertices, p.segments
         holes = p.holes if holes is None else holes
         regions = p.regions if regions is None else regions
@@ -142,7 +145,7 @@ def mesh_pslg(vertices, segments=None, *, holes=None, regions=None, segment_mark
     h = None if holes is None or len(holes) == 0 else _arrays.coords(holes, "holes", (2,))
     r = None if regions is None or len(regions) == 0 else _arrays.coords(regions, "regions", (4,))
     m = _arrays.optional(segment_markers, _arrays.ints, "segment_markers", len(s))
-    return Mesh._from_core(_core.mesh_pslg(v, s, m, h, r, o, size_function, progress))
+    return Mesh._from_core(_core.mesh_pslg(v, s, m, h, r, source, o, size_function, progress))
 
 
 def _options2d(max_size, min_angle, convex_hull, check):

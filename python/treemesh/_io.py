@@ -33,6 +33,7 @@ class Pslg:
     segment_markers: np.ndarray = None
     holes: np.ndarray = None
     regions: np.ndarray = None
+    source: object = None  # the file it came from (messages then say "FILE:LINE: ...")
 
 
 def _surface(path):
@@ -80,7 +81,8 @@ def read(path, kind=None):
         return _surface(path)
     if kind == "pslg":
         d = _core.read_poly(path)
-        return Pslg(d["vertices"], d["segments"], d["segment_markers"], d["holes"], d["regions"])
+        return Pslg(d["vertices"], d["segments"], d["segment_markers"], d["holes"], d["regions"],
+                    d["source"])
     if kind == "points":
         d = _core.read_points(path)
         return d["points"][:, : d["dim"]]
