@@ -137,7 +137,7 @@ def test_the_gil_is_released_while_meshing():
 
     def work():
         t0 = time.perf_counter()
-        result["mesh"] = treemesh.mesh_surface(v, f, min_size=1 / 64)
+        result["mesh"] = treemesh.mesh_surface(v, f, min_size=1 / 32)
         result["seconds"] = time.perf_counter() - t0
         done.set()
 
