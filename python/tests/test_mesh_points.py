@@ -47,6 +47,10 @@ def test_smoothing_raises_the_smallest_dihedral_angle():
     s = treemesh.read(MESHES / "torus.off")
     plain = treemesh.mesh_surface(s, min_size=0.1)
     smooth = treemesh.mesh_surface(s, min_size=0.1, smooth=True)
-    assert len(smooth.cells) == len(plain.cells)
+    # Smoothing moves vertices; its flips (tet_flips.h) may change the tet count a little, never
+    # the vertices or the boundary.
+    assert len(smooth.points) == len(plain.points)
+    assert len(smooth.boundary) == len(plain.boundary)
+    assert abs(len(smooth.cells) - len(plain.cells)) <= 0.01 * len(plain.cells)
     assert smooth.quality()["min_angle"] >= plain.quality()["min_angle"]
     assert smooth.quality()["max_angle"] <= plain.quality()["max_angle"] + 1e-9
