@@ -1,23 +1,26 @@
-// Conformity validators (see conformity.h). Facets are matched by sorting (sorted vertex triple or
-// pair, then the cell), which keeps the reported violation deterministic; the orientation of a
-// facet relative to its sorted key is one parity bit, and two cells use a shared facet in
-// opposite orientations exactly when their bits differ. Hanging vertices are found by
-// intersecting vertex boxes with edge / face bounding boxes (CGAL's box_intersection_d); all
-// geometric decisions are CGAL's exact predicates. Deliberately independent of the meshers.
+// Conformity validators (see conformity.h). Facets are matched by a counting sort on their
+// smallest vertex and small sorts of the buckets, which puts them in the order of (sorted key,
+// cell) and keeps the reported violation deterministic; the orientation of a facet relative to
+// its sorted key is one parity bit, and two cells use a shared facet in opposite orientations
+// exactly when their bits differ. In 3D the boundary surface, when it is one closed embedded
+// surface, proves that no vertex hangs (conformity.h); otherwise, and in 2D, hanging vertices
+// are found by intersecting vertex boxes with edge / face bounding boxes (CGAL's
+// box_intersection_d). All geometric decisions are CGAL's exact predicates. Deliberately
+// independent of the meshers.
 #include "treemesh/check/conformity.h"
 
-#include <CGAL/box_intersection_d.h>
-
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/box_intersection_d.h>
+#include <CGAL/intersections.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
-#include <type_traits>
-#include <unordered_map>
 #include <vector>
 
 #include "treemesh/core/format.h"
@@ -106,21 +109,6 @@ struct Describe {
   }
 };
 
-/// One cell's facet: sorted vertex key, the cell, the local facet number and the parity of the
-/// cell's orientation of it relative to the key.
-template <int Dim>
-struct FacetRec {
-  std::array<std::uint32_t, Dim> key;
-  std::uint32_t cell;
-  std::uint8_t local;
-  bool odd;
-  bool operator<(const FacetRec& o) const {
-    for (int i = 0; i < Dim; ++i)
-      if (key[i] != o.key[i]) return key[i] < o.key[i];
-    return cell < o.cell;
-  }
-};
-
 /// A necessary condition for p to lie in the relative interior of the simplex f, exact and free
 /// of arithmetic: a combination with positive weights is strictly between the corners' extreme
 /// coordinates on every axis where they differ, and equal to them where they agree. It spares
@@ -167,8 +155,10 @@ void near_pairs(const SimplexMesh<Dim>& m, const std::vector<char>& used,
         hi[a] = std::max(hi[a], m.vertices[simplices[k][i]][a]);
       }
     for (int a = 0; a < Dim; ++a) {
-      if (lo[a] == hi[a]) hi[a] = next(hi[a]);
-      else lo[a] = next(lo[a]);
+      if (lo[a] == hi[a])
+        hi[a] = next(hi[a]);
+      else
+        lo[a] = next(lo[a]);
     }
     boxes.emplace_back(lo, hi, k);
   }
@@ -177,18 +167,6 @@ void near_pairs(const SimplexMesh<Dim>& m, const std::vector<char>& used,
       points.begin(), points.end(), boxes.begin(), boxes.end(),
       [&](const IBox& p, const IBox& b) { f(p.info(), b.info()); }, std::ptrdiff_t{1000},
       CGAL::Box_intersection_d::HALF_OPEN);
-}
-
-
-template <int Dim, std::size_t N>
-void bbox(const SimplexMesh<Dim>& m, const std::array<std::uint32_t, N>& f,
-          std::type_identity_t<Vec<Dim>>& lo, std::type_identity_t<Vec<Dim>>& hi) {
-  lo = hi = m.vertices[f[0]];
-  for (std::size_t i = 1; i < N; ++i)
-    for (int a = 0; a < Dim; ++a) {
-      lo[a] = std::min(lo[a], m.vertices[f[i]][a]);
-      hi[a] = std::max(hi[a], m.vertices[f[i]][a]);
-    }
 }
 
 /// True when p lies strictly between a and b on their line (exact).
@@ -207,56 +185,138 @@ bool inside_face(const Vec<3>& a, const Vec<3>& b, const Vec<3>& c, const Vec<3>
          CGAL::coplanar_orientation(pc, pa, pb, pp) == CGAL::POSITIVE;
 }
 
+/// The cells' facets grouped by their sorted vertex key (a, b[, c]), in the order of (key,
+/// cell) that a comparison sort would give, without one: a counting sort on the smallest vertex
+/// a, then each bucket (the facets whose smallest vertex is a, about 4 #C / #V of them) sorted
+/// by the other vertices and the cell. A record keeps the key's other vertices and the cell;
+/// the local facet number and the orientation parity are derived from the cell when needed.
+/// Linear in #C (plus the sorts of the small buckets); 4 (Dim + 1) bytes per facet and 8 per
+/// vertex. The table checks 5, 7, 8, 10 and 11 read.
 template <int Dim>
-struct CoordHash {
-  std::size_t operator()(const Vec<Dim>& p) const {
-    std::size_t h = 0;
-    for (double x : p) h = h * 0x9E3779B97F4A7C15ull + std::hash<double>()(x + 0.0);  // -0 == +0
-    return h;
-  }
-};
-
-/// The cells' facets sorted by key and grouped by equal keys: the table checks 5, 7, 8, 10 and
-/// 11 read.
-template <int Dim>
-struct FacetTable {
+class FacetTable {
+ public:
   using Facet = std::array<std::uint32_t, Dim>;
   static constexpr auto kLocal = local_facets<Dim>();
+  /// The key without its smallest vertex, packed so that integer order is key order (2D: b,
+  /// 3D: b << 32 | c), and the cell.
+  struct Rec {
+    std::array<std::uint32_t, Dim - 1> other;
+    std::uint32_t code;  // cell << 1 | parity of the cell's orientation of the facet
+    std::uint32_t cell() const { return code >> 1; }
+    bool odd() const { return code & 1; }
+    std::uint64_t rest() const {
+      if constexpr (Dim == 2)
+        return other[0];
+      else
+        return std::uint64_t(other[0]) << 32 | other[1];
+    }
+  };
+  static constexpr std::size_t npos = std::size_t(-1);
 
   const SimplexMesh<Dim>& m;
-  std::vector<FacetRec<Dim>> facets;
-  std::vector<std::size_t> group_start;  // start of each group of equal keys, plus the end
 
   explicit FacetTable(const SimplexMesh<Dim>& mesh) : m(mesh) {
     const std::size_t nc = m.cells.size();
-    facets.reserve((Dim + 1) * nc);
+    start_.assign(m.vertices.size() + 1, 0);
+    for (std::size_t c = 0; c < nc; ++c)
+      for (int f = 0; f <= Dim; ++f) ++start_[smallest(m.cells[c], f) + 1];
+    for (std::size_t v = 1; v < start_.size(); ++v) start_[v] += start_[v - 1];
+    recs_.resize((Dim + 1) * nc);
     for (std::size_t c = 0; c < nc; ++c)
       for (int f = 0; f <= Dim; ++f) {
-        FacetRec<Dim> r;
-        for (int i = 0; i < Dim; ++i) r.key[i] = m.cells[c][kLocal[f][i]];
-        r.odd = sort_with_parity(r.key);
-        r.cell = static_cast<std::uint32_t>(c);
-        r.local = static_cast<std::uint8_t>(f);
-        facets.push_back(r);
+        Facet key = facet_of(static_cast<std::uint32_t>(c), f);
+        const bool odd = sort_with_parity(key);
+        Rec r;
+        for (int i = 1; i < Dim; ++i) r.other[i - 1] = key[i];
+        r.code = static_cast<std::uint32_t>(c) << 1 | std::uint32_t(odd);
+        recs_[start_[key[0]]++] = r;  // start_[v] walks to the start of bucket v + 1
       }
-    std::sort(facets.begin(), facets.end());
-    for (std::size_t i = 0; i < facets.size(); ++i)
-      if (i == 0 || facets[i].key != facets[i - 1].key) group_start.push_back(i);
-    group_start.push_back(facets.size());
+    for (std::size_t v = start_.size() - 1; v > 0; --v) start_[v] = start_[v - 1];
+    start_[0] = 0;
+    for (std::size_t v = 0; v + 1 < start_.size(); ++v) sort_bucket(start_[v], start_[v + 1]);
   }
-  /// The facet as its cell orients it.
-  Facet oriented(const FacetRec<Dim>& r) const {
-    Facet f;
-    for (int i = 0; i < Dim; ++i) f[i] = m.cells[r.cell][kLocal[r.local][i]];
-    return f;
+
+  std::size_t size() const { return recs_.size(); }
+  const Rec& rec(std::size_t i) const { return recs_[i]; }
+  static Facet key(std::uint32_t a, const Rec& r) {
+    Facet k;
+    k[0] = a;
+    for (int i = 1; i < Dim; ++i) k[i] = r.other[i - 1];
+    return k;
   }
-  /// The group number of a sorted key, or npos.
-  std::size_t find_group(const Facet& key) const {
-    auto it = std::lower_bound(group_start.begin(), group_start.end() - 1, key,
-                               [&](std::size_t s, const Facet& k) { return facets[s].key < k; });
-    if (it == group_start.end() - 1 || facets[*it].key != key) return std::size_t(-1);
-    return static_cast<std::size_t>(it - group_start.begin());
+  /// Local facet f of cell c as the cell orients it.
+  Facet facet_of(std::uint32_t c, int f) const {
+    Facet out;
+    for (int i = 0; i < Dim; ++i) out[i] = m.cells[c][kLocal[f][i]];
+    return out;
   }
+  /// The local facet number of record r of key k: the cell's vertex not in k (facet i is
+  /// opposite vertex i).
+  int local(const Facet& k, const Rec& r) const {
+    const auto& cell = m.cells[r.cell()];
+    for (int i = 0; i < Dim; ++i)
+      if (std::find(k.begin(), k.end(), cell[i]) == k.end()) return i;
+    return Dim;
+  }
+  /// The facet of record r (key k) as its cell orients it.
+  Facet oriented(const Facet& k, const Rec& r) const { return facet_of(r.cell(), local(k, r)); }
+
+  /// Calls f(key, first record, count) for every group of equal keys in key order while it
+  /// returns true.
+  template <class F>
+  void for_each_group(F&& f) const {
+    for (std::size_t a = 0; a + 1 < start_.size(); ++a)
+      for (std::size_t i = start_[a], e = start_[a + 1]; i < e;) {
+        std::size_t j = i + 1;
+        while (j < e && recs_[j].rest() == recs_[i].rest()) ++j;
+        if (!f(key(static_cast<std::uint32_t>(a), recs_[i]), i, j - i)) return;
+        i = j;
+      }
+  }
+  /// The first record of a sorted key and the size of its group, or {npos, 0}.
+  std::pair<std::size_t, std::size_t> find_group(const Facet& k) const {
+    if (k[0] + 1 >= start_.size()) return {npos, 0};
+    const std::uint64_t rest = pack(k);
+    const auto b = recs_.begin() + static_cast<std::ptrdiff_t>(start_[k[0]]);
+    const auto e = recs_.begin() + static_cast<std::ptrdiff_t>(start_[k[0] + 1]);
+    auto it =
+        std::lower_bound(b, e, rest, [](const Rec& r, std::uint64_t x) { return r.rest() < x; });
+    auto last = it;
+    while (last != e && last->rest() == rest) ++last;
+    if (it == last) return {npos, 0};
+    return {static_cast<std::size_t>(it - recs_.begin()), static_cast<std::size_t>(last - it)};
+  }
+
+ private:
+  static std::uint64_t pack(const Facet& key) {
+    if constexpr (Dim == 2)
+      return key[1];
+    else
+      return std::uint64_t(key[1]) << 32 | key[2];
+  }
+  /// The smallest vertex of local facet f of cell t.
+  static std::uint32_t smallest(const std::array<std::uint32_t, Dim + 1>& t, int f) {
+    std::uint32_t lo = std::numeric_limits<std::uint32_t>::max();
+    for (int i = 0; i <= Dim; ++i)
+      if (i != f) lo = std::min(lo, t[i]);
+    return lo;
+  }
+  void sort_bucket(std::size_t b, std::size_t e) {
+    auto less = [](const Rec& x, const Rec& y) {
+      return x.rest() != y.rest() ? x.rest() < y.rest() : x.code < y.code;
+    };
+    if (e - b > 32) {
+      std::sort(recs_.begin() + static_cast<std::ptrdiff_t>(b),
+                recs_.begin() + static_cast<std::ptrdiff_t>(e), less);
+      return;
+    }
+    for (std::size_t i = b + 1; i < e; ++i)
+      for (std::size_t j = i; j > b && less(recs_[j], recs_[j - 1]); --j)
+        std::swap(recs_[j], recs_[j - 1]);
+  }
+
+  std::vector<std::size_t> start_;  // bucket v (smallest vertex v): [start_[v], start_[v + 1])
+  std::vector<Rec> recs_;
 };
 
 /// Check 1: the per-cell and per-facet arrays have one entry each.
@@ -266,6 +326,10 @@ Validation check_sizes(const SimplexMesh<Dim>& m) {
   if (m.cell_region.size() != nc)
     return fail("cell_region has " + std::to_string(m.cell_region.size()) + " entries for " +
                 std::to_string(nc) + " cells");
+  if (nc >= (std::size_t(1) << 31))
+    return fail("the mesh has " + std::to_string(nc) +
+                " cells, more than the 2^31 - 1 that "
+                "is_conforming's facet table holds");
   if (m.boundary_marker.size() != m.boundary.size())
     return fail("boundary_marker has " + std::to_string(m.boundary_marker.size()) +
                 " entries for " + std::to_string(m.boundary.size()) + " boundary facets");
@@ -294,7 +358,8 @@ Validation check_indices(const SimplexMesh<Dim>& m, const Describe<Dim>& d,
         return fail(d.cell(c, false) + " refers to vertex " + std::to_string(v) +
                     ", but the mesh has " + std::to_string(nv) + " vertices");
       for (int j = 0; j < i; ++j)
-        if (m.cells[c][j] == v) return fail(d.cell(c) + " uses vertex " + std::to_string(v) + " twice");
+        if (m.cells[c][j] == v)
+          return fail(d.cell(c) + " uses vertex " + std::to_string(v) + " twice");
       used[v] = 1;
     }
   return {};
@@ -325,41 +390,64 @@ Validation check_orientation(const SimplexMesh<Dim>& m, const Describe<Dim>& d) 
 /// Check 5: a facet is shared by at most two cells, in opposite orientations.
 template <int Dim>
 Validation check_facet_sharing(const FacetTable<Dim>& ft, const Describe<Dim>& d) {
-  const auto& facets = ft.facets;
-  const auto& group_start = ft.group_start;
   const char* cnames = cells_name<Dim>();
   const char* fname = facet_name<Dim>();
-  for (std::size_t g = 0; g + 1 < group_start.size(); ++g) {
-    const std::size_t b = group_start[g], e = group_start[g + 1];
-    if (e - b > 2) {
+  Validation out;
+  ft.for_each_group([&](const auto& key, std::size_t b, std::size_t n) {
+    if (n > 2) {
       std::string cells;
-      for (std::size_t i = b; i < e; ++i)
-        cells += (i > b ? ", " : "") + std::to_string(facets[i].cell);
-      return fail(std::string(fname) + " " + d.simplex(facets[b].key) + " is shared by " +
-                  std::to_string(e - b) + " " + cnames + " " + cells +
-                  " (at most 2 allowed)");
+      for (std::size_t i = b; i < b + n; ++i)
+        cells += (i > b ? ", " : "") + std::to_string(ft.rec(i).cell());
+      out = fail(std::string(fname) + " " + d.simplex(key) + " is shared by " + std::to_string(n) +
+                 " " + cnames + " " + cells + " (at most 2 allowed)");
+      return false;
     }
-    if (e - b == 2 && facets[b].odd == facets[b + 1].odd)
-      return fail(std::string(cnames) + " " + std::to_string(facets[b].cell) + " and " +
-                  std::to_string(facets[b + 1].cell) + " share " + fname + " " +
-                  d.simplex(ft.oriented(facets[b])) +
-                  " with the same orientation (they overlap or are inconsistently oriented)");
-  }
-  return {};
+    if (n == 2 && ft.rec(b).odd() == ft.rec(b + 1).odd()) {
+      out = fail(std::string(cnames) + " " + std::to_string(ft.rec(b).cell()) + " and " +
+                 std::to_string(ft.rec(b + 1).cell()) + " share " + fname + " " +
+                 d.simplex(ft.oriented(key, ft.rec(b))) +
+                 " with the same orientation (they overlap or are inconsistently oriented)");
+      return false;
+    }
+    return true;
+  });
+  return out;
 }
 
-/// Check 6: no two used vertices have the same coordinates.
+/// A hash of a point's coordinates (-0 and +0 alike).
+template <int Dim>
+std::uint64_t coord_hash(const Vec<Dim>& p) {
+  std::uint64_t h = 0;
+  for (double x : p) {
+    std::uint64_t bits;
+    const double y = x + 0.0;
+    std::memcpy(&bits, &y, sizeof bits);
+    h = (h ^ bits) * 0x9E3779B97F4A7C15ull;
+    h ^= h >> 29;
+  }
+  return h;
+}
+
+/// Check 6: no two used vertices have the same coordinates (an open-addressing table of vertex
+/// indices, 8 bytes a vertex; the first pair in vertex order is reported).
 template <int Dim>
 Validation check_duplicate_vertices(const SimplexMesh<Dim>& m, const std::vector<char>& used) {
   const std::size_t nv = m.vertices.size();
-  std::unordered_map<Vec<Dim>, std::uint32_t, CoordHash<Dim>> first;
-  first.reserve(nv);
+  std::size_t cap = 16;
+  while (cap < 2 * nv) cap *= 2;
+  constexpr std::uint32_t kEmpty = 0xffffffffu;
+  std::vector<std::uint32_t> slot(cap, kEmpty);
   for (std::uint32_t v = 0; v < nv; ++v) {
     if (!used[v]) continue;
-    auto [it, fresh] = first.try_emplace(m.vertices[v], v);
-    if (!fresh)
-      return fail("vertices " + std::to_string(it->second) + " and " + std::to_string(v) +
-                  " coincide at " + to_string<Dim>(m.vertices[v]) + " (a crack)");
+    for (std::size_t h = coord_hash<Dim>(m.vertices[v]) & (cap - 1);; h = (h + 1) & (cap - 1)) {
+      if (slot[h] == kEmpty) {
+        slot[h] = v;
+        break;
+      }
+      if (m.vertices[slot[h]] == m.vertices[v])
+        return fail("vertices " + std::to_string(slot[h]) + " and " + std::to_string(v) +
+                    " coincide at " + to_string<Dim>(m.vertices[v]) + " (a crack)");
+    }
   }
   return {};
 }
@@ -373,8 +461,10 @@ std::vector<std::pair<std::array<std::uint32_t, 2>, std::uint32_t>> unique_edges
   const std::size_t nc = m.cells.size();
   std::vector<std::pair<std::array<std::uint32_t, 2>, std::uint32_t>> edges;
   if constexpr (Dim == 2) {
-    for (std::size_t g = 0; g + 1 < ft.group_start.size(); ++g)
-      edges.push_back({ft.facets[ft.group_start[g]].key, ft.facets[ft.group_start[g]].cell});
+    ft.for_each_group([&](const auto& key, std::size_t b, std::size_t) {
+      edges.push_back({key, ft.rec(b).cell()});
+      return true;
+    });
   } else {
     // Sorted unique edges as 64-bit keys; the cell named in a message (the smallest holding
     // the edge) is looked up only when one is needed.
@@ -435,10 +525,11 @@ Validation check_hanging_faces(const FacetTable<3>& ft, const Describe<3>& d,
   constexpr std::uint32_t kNone = 0xffffffffu;
   std::vector<std::array<std::uint32_t, 3>> faces;
   std::vector<std::uint32_t> face_cell;
-  for (std::size_t g = 0; g + 1 < ft.group_start.size(); ++g) {
-    faces.push_back(ft.facets[ft.group_start[g]].key);
-    face_cell.push_back(ft.facets[ft.group_start[g]].cell);
-  }
+  ft.for_each_group([&](const auto& key, std::size_t b, std::size_t) {
+    faces.push_back(key);
+    face_cell.push_back(ft.rec(b).cell());
+    return true;
+  });
   std::uint32_t bad_face = kNone, bad_vertex = 0;
   near_pairs(m, used, faces, [&](std::uint32_t v, std::uint32_t k) {
     const auto& f = faces[k];
@@ -453,46 +544,210 @@ Validation check_hanging_faces(const FacetTable<3>& ft, const Describe<3>& d,
   return {};
 }
 
-/// Check 8 (3D): the boundary faces form a closed, consistently oriented surface.
-Validation check_boundary_surface(const FacetTable<3>& ft, const Describe<3>& d) {
+/// The boundary surface (faces of exactly one tetrahedron, as their tetrahedra orient them, in
+/// key order) and its edges: three per face, sorted by (edge, direction, tetrahedron), the table
+/// of check 8 and of boundary_rules_out_hanging.
+struct BoundaryTable {
   struct Ridge {
-    std::array<std::uint32_t, 2> key;
+    std::uint64_t key;  // lo << 32 | hi
     bool odd;
     std::uint32_t cell;
+    std::uint32_t face;
+    std::array<std::uint32_t, 2> edge() const {
+      return {static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key)};
+    }
     bool operator<(const Ridge& o) const {
-      return key != o.key ? key < o.key : odd != o.odd ? odd < o.odd : cell < o.cell;
+      if (key != o.key) return key < o.key;
+      if (odd != o.odd) return odd < o.odd;
+      return cell != o.cell ? cell < o.cell : face < o.face;
     }
   };
-  const auto& group_start = ft.group_start;
+  std::vector<std::array<std::uint32_t, 3>> faces;
+  std::vector<std::uint32_t> cells;
   std::vector<Ridge> ridges;
-  for (std::size_t g = 0; g + 1 < group_start.size(); ++g) {
-    if (group_start[g + 1] - group_start[g] != 1) continue;
-    const auto& r = ft.facets[group_start[g]];
-    const FacetTable<3>::Facet f = ft.oriented(r);
-    for (int i = 0; i < 3; ++i) {
-      Ridge rd{{f[i], f[(i + 1) % 3]}, false, r.cell};
-      rd.odd = sort_with_parity(rd.key);
-      ridges.push_back(rd);
-    }
+
+  explicit BoundaryTable(const FacetTable<3>& ft) {
+    ft.for_each_group([&](const auto& key, std::size_t b, std::size_t n) {
+      if (n == 1) {
+        faces.push_back(ft.oriented(key, ft.rec(b)));
+        cells.push_back(ft.rec(b).cell());
+      }
+      return true;
+    });
+    ridges.reserve(3 * faces.size());
+    for (std::size_t k = 0; k < faces.size(); ++k)
+      for (int i = 0; i < 3; ++i) {
+        const std::uint32_t a = faces[k][i], b = faces[k][(i + 1) % 3];
+        ridges.push_back({a < b ? std::uint64_t(a) << 32 | b : std::uint64_t(b) << 32 | a, a > b,
+                          cells[k], static_cast<std::uint32_t>(k)});
+      }
+    std::sort(ridges.begin(), ridges.end());
   }
-  std::sort(ridges.begin(), ridges.end());
+};
+
+/// Check 8 (3D): the boundary faces form a closed, consistently oriented surface.
+Validation check_boundary_surface(const BoundaryTable& bt, const Describe<3>& d) {
+  const auto& ridges = bt.ridges;
   for (std::size_t b = 0; b < ridges.size();) {
     std::size_t e = b;
     while (e < ridges.size() && ridges[e].key == ridges[b].key) ++e;
-    std::string faces;
-    for (std::size_t i = b; i < e; ++i)
-      faces += (i > b ? ", " : "") + std::to_string(ridges[i].cell);
-    if (e - b != 2)
-      return fail("the boundary surface is not closed and manifold: its edge " +
-                  d.simplex(ridges[b].key) + " is used by " + std::to_string(e - b) +
-                  " boundary faces (of tetrahedra " + faces + "), not 2");
-    if (ridges[b].odd == ridges[b + 1].odd)
-      return fail(
-          "the boundary surface is inconsistently oriented: its edge " + d.simplex(ridges[b].key) +
-          " is used twice in the same direction (boundary faces of tetrahedra " + faces + ")");
+    if (e - b != 2 || ridges[b].odd == ridges[b + 1].odd) {
+      std::string faces;
+      for (std::size_t i = b; i < e; ++i)
+        faces += (i > b ? ", " : "") + std::to_string(ridges[i].cell);
+      if (e - b != 2)
+        return fail("the boundary surface is not closed and manifold: its edge " +
+                    d.simplex(ridges[b].edge()) + " is used by " + std::to_string(e - b) +
+                    " boundary faces (of tetrahedra " + faces + "), not 2");
+      return fail("the boundary surface is inconsistently oriented: its edge " +
+                  d.simplex(ridges[b].edge()) +
+                  " is used twice in the same direction (boundary faces of tetrahedra " + faces +
+                  ")");
+    }
     b = e;
   }
   return {};
+}
+
+// ---- the boundary surface embedded: two faces meet only in the vertices and edge they share --
+
+using P3 = K::Point_3;
+using P2 = K::Point_2;
+
+/// The projections of the points to the first coordinate plane (yz, zx, xy) on which the
+/// triangle (p[0], p[1], p[2]) stays non-degenerate; false when there is none.
+template <std::size_t N>
+bool project(const std::array<P3, N>& p, std::array<P2, N>& q) {
+  for (int drop = 0; drop < 3; ++drop) {
+    const int i = (drop + 1) % 3, j = (drop + 2) % 3;
+    for (std::size_t k = 0; k < N; ++k) q[k] = P2(p[k][i], p[k][j]);
+    if (CGAL::orientation(q[0], q[1], q[2]) != CGAL::COLLINEAR) return true;
+  }
+  return false;
+}
+
+/// Triangles u w p and w u q (sharing the edge u w) meet beyond it: they are coplanar with p
+/// and q on the same side of u w. The side is decided first in a projection (exact, and cheap
+/// when the triangles are coplanar on opposite sides, the common case), so that coplanarity,
+/// a degenerate decision, is tested only for pairs that could fold.
+bool fold(const P3& u, const P3& w, const P3& p, const P3& q) {
+  std::array<P2, 4> r;
+  if (!project(std::array<P3, 4>{u, w, p, q}, r)) return true;  // not reached: p is off u w
+  if (CGAL::orientation(r[0], r[1], r[3]) != CGAL::orientation(r[0], r[1], r[2])) return false;
+  return CGAL::orientation(u, w, p, q) == CGAL::COPLANAR;
+}
+
+/// Coplanar triangles (as 2D projections) a = (a0, a1, a2) and b meet other than in their shared
+/// vertex a0 = b0 (shared = 1) or not at all (shared = 0).
+bool coplanar_meet(const std::array<P2, 6>& q, int shared) {
+  const K::Triangle_2 ta(q[0], q[1], q[2]), tb(q[3], q[4], q[5]);
+  if (shared == 0) return CGAL::do_intersect(ta, tb);
+  return CGAL::do_intersect(K::Segment_2(q[1], q[2]), tb) ||
+         CGAL::do_intersect(K::Segment_2(q[4], q[5]), ta);
+}
+
+/// Triangles a and b, reordered so that shared vertices come first (a[0] = b[0] for one shared
+/// vertex), meet other than in what they share. A plane through one triangle that has the other's
+/// free corners strictly on one side separates them; coplanar pairs are decided in a projection.
+bool faces_meet(const std::array<P3, 3>& a, const std::array<P3, 3>& b, int shared) {
+  const int first = shared;  // the free corners of each start here
+  for (int pass = 0; pass < 2; ++pass) {
+    const auto& x = pass ? b : a;
+    const auto& y = pass ? a : b;
+    CGAL::Orientation side = CGAL::COPLANAR;
+    bool separated = true;
+    for (int k = first; k < 3 && separated; ++k) {
+      const CGAL::Orientation o = CGAL::orientation(x[0], x[1], x[2], y[k]);
+      if (o == CGAL::COPLANAR || (side != CGAL::COPLANAR && o != side)) separated = false;
+      side = o;
+    }
+    if (separated) return false;
+  }
+  bool coplanar = true;
+  for (int k = first; k < 3; ++k)
+    coplanar = coplanar && CGAL::orientation(a[0], a[1], a[2], b[k]) == CGAL::COPLANAR;
+  if (coplanar) {
+    // The plane that keeps a non-degenerate keeps b, which lies in the same plane.
+    std::array<P2, 6> q;
+    if (!project(std::array<P3, 6>{a[0], a[1], a[2], b[0], b[1], b[2]}, q)) return true;
+    return coplanar_meet(q, shared);
+  }
+  const K::Triangle_3 ta(a[0], a[1], a[2]), tb(b[0], b[1], b[2]);
+  if (shared == 0) return CGAL::do_intersect(ta, tb);
+  return CGAL::do_intersect(K::Segment_3(a[1], a[2]), tb) ||
+         CGAL::do_intersect(K::Segment_3(b[1], b[2]), ta);
+}
+
+/// Boundary faces f and g (distinct) meet other than in the vertices and the edge they share.
+bool boundary_faces_meet(const SimplexMesh<3>& m, const std::array<std::uint32_t, 3>& f,
+                         const std::array<std::uint32_t, 3>& g) {
+  int sf[3] = {-1, -1, -1}, shared = 0;  // sf[i]: the corner of g equal to f[i]
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (f[i] == g[j]) sf[i] = j, ++shared;
+  auto pt = [&](std::uint32_t v) { return point<3>(m.vertices[v]); };
+  if (shared == 3) return true;
+  if (shared == 2) {
+    int i = 0;
+    while (sf[i] >= 0) ++i;  // f = (u, w, p) from its free corner p
+    const std::uint32_t u = f[(i + 1) % 3], w = f[(i + 2) % 3];
+    const std::uint32_t q = g[0] != u && g[0] != w ? g[0] : g[1] != u && g[1] != w ? g[1] : g[2];
+    return fold(pt(u), pt(w), pt(f[i]), pt(q));
+  }
+  std::array<P3, 3> a, b;
+  if (shared == 1) {
+    int i = 0;
+    while (sf[i] < 0) ++i;
+    const int j = sf[i];
+    for (int k = 0; k < 3; ++k) a[k] = pt(f[(i + k) % 3]), b[k] = pt(g[(j + k) % 3]);
+  } else {
+    for (int k = 0; k < 3; ++k) a[k] = pt(f[k]), b[k] = pt(g[k]);
+  }
+  return faces_meet(a, b, shared);
+}
+
+/// True when the boundary surface alone proves that no vertex hangs (check 7 cannot fail):
+/// it passed check 8 and is one edge-connected surface whose faces meet only in the vertices
+/// and edges they share (exact; candidate pairs from box_self_intersection_d). The argument is
+/// in conformity.h. O(B log B + K) for B boundary faces and K pairs of touching boxes.
+bool boundary_rules_out_hanging(const SimplexMesh<3>& m, const BoundaryTable& bt) {
+  const std::size_t nb = bt.faces.size();
+  if (nb == 0) return false;
+  // One component: union-find over the faces through their shared edges.
+  std::vector<std::uint32_t> parent(nb);
+  for (std::uint32_t k = 0; k < nb; ++k) parent[k] = k;
+  auto root = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::size_t components = nb;
+  for (std::size_t i = 0; i + 1 < bt.ridges.size(); i += 2) {
+    const std::uint32_t x = root(bt.ridges[i].face), y = root(bt.ridges[i + 1].face);
+    if (x != y) parent[x] = y, --components;
+  }
+  if (components != 1) return false;
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::uint32_t>;
+  std::vector<Box> boxes;
+  boxes.reserve(nb);
+  for (std::uint32_t k = 0; k < nb; ++k) {
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = hi[a] = m.vertices[bt.faces[k][0]][a];
+      for (int i = 1; i < 3; ++i) {
+        lo[a] = std::min(lo[a], m.vertices[bt.faces[k][i]][a]);
+        hi[a] = std::max(hi[a], m.vertices[bt.faces[k][i]][a]);
+      }
+    }
+    boxes.emplace_back(lo, hi, k);
+  }
+  bool meet = false;
+  CGAL::box_self_intersection_d(
+      boxes.begin(), boxes.end(),
+      [&](const Box& x, const Box& y) {
+        if (!meet) meet = boundary_faces_meet(m, bt.faces[x.info()], bt.faces[y.info()]);
+      },
+      std::ptrdiff_t{1000});
+  return !meet;
 }
 
 /// Check 9: every vertex is used by a cell.
@@ -509,18 +764,17 @@ Validation check_unreferenced(const Describe<Dim>& d, const std::vector<char>& u
 }
 
 /// Check 10: each listed boundary facet is a facet of the mesh, listed once, oriented as its
-/// cell and (unless allowed) not interior; records in `listed_by` which entry lists each group.
+/// cell and (unless allowed) not interior; marks in `listed` the first record of each group
+/// listed.
 template <int Dim>
 Validation check_listed_boundary(const FacetTable<Dim>& ft, const Describe<Dim>& d,
-                                 const ConformityParams& params,
-                                 std::vector<std::uint32_t>& listed_by) {
+                                 const ConformityParams& params, std::vector<bool>& listed) {
   using Facet = typename FacetTable<Dim>::Facet;
   const auto& m = ft.m;
-  const auto& facets = ft.facets;
   const std::size_t nv = m.vertices.size();
   const char* cname = cell_name<Dim>();
   const char* cnames = cells_name<Dim>();
-  listed_by.assign(ft.group_start.size(), std::uint32_t(-1));
+  listed.assign(ft.size(), false);
   for (std::size_t b = 0; b < m.boundary.size(); ++b) {
     const Facet& f = m.boundary[b];
     const std::string what = "boundary facet " + std::to_string(b);
@@ -533,25 +787,31 @@ Validation check_listed_boundary(const FacetTable<Dim>& ft, const Describe<Dim>&
     }
     Facet key = f;
     const bool odd = sort_with_parity(key);
-    const std::size_t g = ft.find_group(key);
-    if (g == std::size_t(-1))
+    const auto [first, count] = ft.find_group(key);
+    if (first == FacetTable<Dim>::npos)
       return fail(what + " " + d.simplex(f) + " is not " + (Dim == 2 ? "an edge" : "a face") +
                   " of any " + cname);
-    if (listed_by[g] != std::uint32_t(-1))
+    if (listed[first]) {
+      std::size_t earlier = 0;  // the entry that listed it first (all before b are valid)
+      for (;; ++earlier) {
+        Facet k = m.boundary[earlier];
+        sort_with_parity(k);
+        if (k == key) break;
+      }
       return fail(what + " " + d.simplex(f) + " is listed again (first as boundary facet " +
-                  std::to_string(listed_by[g]) + ")");
-    listed_by[g] = static_cast<std::uint32_t>(b);
-    const std::size_t first = ft.group_start[g], count = ft.group_start[g + 1] - first;
-    if (count == 1 && facets[first].odd != odd)
+                  std::to_string(earlier) + ")");
+    }
+    listed[first] = true;
+    const auto& r = ft.rec(first);
+    if (count == 1 && r.odd() != odd)
       return fail(
           what + " " + d.simplex(f) + " is oriented against its " + cname + " " +
-          std::to_string(facets[first].cell) + ", which uses it as " +
-          d.simplex(ft.oriented(facets[first])) +
+          std::to_string(r.cell()) + ", which uses it as " + d.simplex(ft.oriented(key, r)) +
           (Dim == 2 ? " (the domain must lie to its left)" : " (the normal must point outward)"));
     if (count == 2 && !params.allow_interior_facets)
       return fail(what + " " + d.simplex(f) + " is interior: " + cnames + " " +
-                  std::to_string(facets[first].cell) + " and " +
-                  std::to_string(facets[first + 1].cell) + " share it");
+                  std::to_string(r.cell()) + " and " + std::to_string(ft.rec(first + 1).cell()) +
+                  " share it");
   }
   return {};
 }
@@ -559,18 +819,21 @@ Validation check_listed_boundary(const FacetTable<Dim>& ft, const Describe<Dim>&
 /// Check 11: every boundary facet of the mesh is in the boundary list.
 template <int Dim>
 Validation check_complete_boundary(const FacetTable<Dim>& ft, const Describe<Dim>& d,
-                                   const std::vector<std::uint32_t>& listed_by) {
-  const auto& group_start = ft.group_start;
-  for (std::size_t g = 0; g + 1 < group_start.size(); ++g)
-    if (group_start[g + 1] - group_start[g] == 1 && listed_by[g] == std::uint32_t(-1)) {
-      const auto& r = ft.facets[group_start[g]];
-      return fail("boundary " + std::string(facet_name<Dim>()) + " " + d.simplex(ft.oriented(r)) +
-                  " of " + d.cell(r.cell, false) + " is missing from the boundary list");
-    }
-  return {};
+                                   const std::vector<bool>& listed) {
+  Validation out;
+  ft.for_each_group([&](const auto& key, std::size_t b, std::size_t n) {
+    if (n != 1 || listed[b]) return true;
+    const auto& r = ft.rec(b);
+    out = fail("boundary " + std::string(facet_name<Dim>()) + " " + d.simplex(ft.oriented(key, r)) +
+               " of " + d.cell(r.cell(), false) + " is missing from the boundary list");
+    return false;
+  });
+  return out;
 }
 
-/// Checks 1-11 in order; the first violation found.
+/// Checks 1-11 in order; the first violation found. In 3D the geometric search of check 7 runs
+/// only when the boundary surface cannot rule hanging vertices out
+/// (boundary_rules_out_hanging).
 template <int Dim>
 Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
   const Describe<Dim> d{m};
@@ -582,19 +845,26 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
   const FacetTable<Dim> ft(m);
   if (Validation v = check_facet_sharing(ft, d); !v) return v;
   if (Validation v = check_duplicate_vertices(m, used); !v) return v;
+  std::optional<BoundaryTable> bt;
+  if constexpr (Dim == 3) bt.emplace(ft);
   if (!m.cells.empty()) {
-    if (Validation v = check_hanging_edges(ft, d, used); !v) return v;
+    bool ruled_out = false;
     if constexpr (Dim == 3)
-      if (Validation v = check_hanging_faces(ft, d, used); !v) return v;
+      ruled_out = check_boundary_surface(*bt, d).ok && boundary_rules_out_hanging(m, *bt);
+    if (!ruled_out) {
+      if (Validation v = check_hanging_edges(ft, d, used); !v) return v;
+      if constexpr (Dim == 3)
+        if (Validation v = check_hanging_faces(ft, d, used); !v) return v;
+    }
   }
   if constexpr (Dim == 3)
-    if (Validation v = check_boundary_surface(ft, d); !v) return v;
+    if (Validation v = check_boundary_surface(*bt, d); !v) return v;
   if (!params.allow_unreferenced_vertices)
     if (Validation v = check_unreferenced(d, used); !v) return v;
-  std::vector<std::uint32_t> listed_by;
-  if (Validation v = check_listed_boundary(ft, d, params, listed_by); !v) return v;
+  std::vector<bool> listed;
+  if (Validation v = check_listed_boundary(ft, d, params, listed); !v) return v;
   if (!m.boundary.empty() && params.require_complete_boundary)
-    if (Validation v = check_complete_boundary(ft, d, listed_by); !v) return v;
+    if (Validation v = check_complete_boundary(ft, d, listed); !v) return v;
   return {};
 }
 

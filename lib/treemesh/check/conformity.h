@@ -17,9 +17,19 @@
 ///     share it use it in opposite orientations;
 ///  6. no two used vertices have the same coordinates;
 ///  7. no used vertex lies in the relative interior of an edge (2D and 3D) or of a face (3D) of
-///     the mesh: hanging nodes / T-junctions. The candidates are the vertices in each edge's or
-///     face's bounding box, found by CGAL's box_intersection_d (O(n log^Dim n + k), graded or
-///     not, instead of #facets x #V);
+///     the mesh: hanging nodes / T-junctions. In 3D, when the boundary surface (faces of exactly
+///     one tetrahedron) is closed, consistently oriented (check 8), edge-connected and embedded
+///     (two boundary faces meet only in the vertices and the edge they share; exact, on the
+///     boundary faces alone), no vertex can hang and the search below is skipped: with checks
+///     4-5 passed, the number of tetrahedra covering a point is the winding number of the
+///     boundary surface around it (interior faces cancel in pairs), which such a surface keeps
+///     at 0 or 1; a vertex inside an interior face or edge, or an interior vertex inside any
+///     face or edge, would then cover some points twice (the cells around that face or edge, or
+///     around that vertex, cover a whole neighbourhood), and a boundary vertex inside a boundary
+///     face or edge makes two boundary faces meet outside what they share. Otherwise (and in
+///     2D) the candidates are the vertices in each edge's or face's bounding box, found by
+///     CGAL's box_intersection_d (O(n log^Dim n + k), graded or not, instead of #facets x #V);
+///     the reported violation is the same either way;
 ///  8. 3D only: the boundary surface (faces of exactly one tetrahedron) is closed and consistently
 ///     oriented: every edge of it is used by exactly two boundary faces, in opposite directions
 ///     (fails at non-manifold edges, where tetrahedra meet along an edge only);
@@ -38,7 +48,10 @@
 ///
 /// Not checked: vertices inside a cell's interior, and overlaps of cells that share no facet.
 ///
-/// Complexity: O(F log F) for the facet sort (F = (Dim + 1) #C) plus the grid queries of check 7.
+/// Complexity: O(F) for the facet table (F = (Dim + 1) #C; a counting sort by the smallest vertex,
+/// 12 bytes a facet in 3D), O(B log B + K) for the boundary surface in 3D (B boundary faces, K
+/// pairs of touching boxes), and the box search of check 7 only when the boundary cannot rule
+/// hanging vertices out. At most 2^31 - 1 cells (more is reported as a violation).
 
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/tree/validate.h"
