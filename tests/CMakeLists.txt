@@ -40,4 +40,10 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mesh_files.py
                    $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/mesh_files_check)
+  # The binary 3D outputs (raw and zlib .vtu, binary and ASCII .msh) through meshio, our reader
+  # and ../shared/tools/check_mesh.py (if present).
+  add_test(NAME mesh3d_binary_files_read_by_meshio
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mesh3d_files.py
+                   $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/mesh3d_files_check)
 endif()

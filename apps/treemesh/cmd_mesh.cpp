@@ -333,6 +333,9 @@ std::function<int()> add_mesh_command(CLI::App& app) {
       ->capture_default_str()->check(CLI::IsMember({1, 2}));
   c->add_flag("-q,--quiet", o->quiet, "no summary and no progress");
   c->add_flag("--no-check", o->no_check, "skip the validators is_conforming / respects_input");
+  c->add_flag("--compress", o->compress,
+              ".vtu: zlib-compressed appended data (default: raw binary)");
+  c->add_flag("--msh-ascii", o->msh_ascii, ".msh: ASCII MSH 4.1 (default: binary MSH 4.1)");
   return [o]() { return run_mesh(*o); };
 }
 

@@ -55,6 +55,7 @@ struct Mesh3dRun {
   mesh::ExactBoundaryReport contract;  // exact: the contract's validator (unless --no-check)
   AngleRange far, band;  // exact: tets away from every moved vertex, and the feature band
   std::vector<std::string> outs;
+  std::vector<std::array<double, 3>> cell_quality;  // min, max dihedral, radius ratio (.vtu)
   double read_s = 0, mesh_s = 0, check_s = 0, quality_s = 0, fidelity_s = 0, write_s = 0;
   double total_s = 0;
 };
@@ -114,17 +115,11 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   progress.done();
 }
 
-/// Exact mode: the dihedral ranges of the tets around a vertex the matching moved (the feature
-/// band) and of the others (which keep the preset's proven range).
-void split_populations(const mesh::TetMesh& m, const std::vector<mesh::CellQuality>& cq,
-                       Mesh3dRun& r) {
-  std::vector<char> moved(m.vertices.size(), 0);
+/// Exact mode: the vertices the matching moved; the tets around them are the feature band.
+std::vector<char> moved_vertices(const mesh::TetMesh& m, const Mesh3dRun& r) {
+  std::vector<char> moved(r.exact ? m.vertices.size() : 0, 0);
   for (auto v : r.ms.matching.moved) moved[v] = 1;
-  for (std::size_t c = 0; c < cq.size(); ++c) {
-    bool in_band = false;
-    for (auto v : m.cells[c]) in_band = in_band || moved[v];
-    (in_band ? r.band : r.far).add(cq[c].min_angle, cq[c].max_angle);
-  }
+  return moved;
 }
 
 /// Exact mode: the contract's validator (check/exact_boundary.h) at 1e-12 of the diagonal.
@@ -155,20 +150,26 @@ void evaluate_mesh(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
     r.check_s = sw.seconds();
   }
   progress.stage("quality", tets_text);
+  // One pass: the report, the dihedral ranges of the populations (template / cavity; exact:
+  // feature band / far) and the per-cell values the .vtu writes.
   Stopwatch sw_q;
-  r.q = mesh::quality_report(m);
+  const std::vector<char> moved = moved_vertices(m, r);
+  const bool keep = o.order == 1 && ends_with(o.output, ".vtu");
+  if (keep) r.cell_quality.resize(m.cells.size());
+  r.q = mesh::quality_report(m, {}, [&](std::size_t c, const mesh::CellQuality& q) {
+    if (keep) r.cell_quality[c] = {q.min_angle, q.max_angle, q.radius_ratio};
+    (c < n_template ? r.tmpl : r.cavity).add(q.min_angle, q.max_angle);
+    if (!r.exact) return;
+    bool in_band = false;
+    for (auto v : m.cells[c]) in_band = in_band || moved[v];
+    (in_band ? r.band : r.far).add(q.min_angle, q.max_angle);
+  });
   r.quality_s = sw_q.seconds();
   const auto& pre = r.params.stuffing.preset;
   progress.stage("fidelity", std::to_string(m.boundary.size()) + " boundary triangles");
   Stopwatch sw_fid;
   r.fid = mesh::boundary_distance(m, r.s);
   r.fidelity_s = sw_fid.seconds();
-  {
-    const auto cq = mesh::cell_qualities(m);
-    for (std::size_t c = 0; c < cq.size(); ++c)
-      (c < n_template ? r.tmpl : r.cavity).add(cq[c].min_angle, cq[c].max_angle);
-    if (r.exact) split_populations(m, cq, r);
-  }
   const AngleRange& proven = r.exact ? r.far : r.tmpl;
   r.in_range = proven.min >= pre.min_dihedral - 1e-9 && proven.max <= pre.max_dihedral + 1e-9;
   if (r.exact && !o.no_check) check_contract(progress, r);
@@ -179,7 +180,8 @@ void write_outputs(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
   Stopwatch sw_write;
   if (r.conf.ok) {
     progress.stage("output", o.output);
-    r.outs = write_mesh_output(r.m, o, &r.s, &r.curved);
+    r.outs = write_mesh_output(r.m, o, &r.s, &r.curved,
+                               r.cell_quality.empty() ? nullptr : &r.cell_quality);
   }
   r.write_s = sw_write.seconds();
   progress.done();

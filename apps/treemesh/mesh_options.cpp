@@ -87,7 +87,8 @@ void check_outputs(const MeshOptions& o, int dim) {
 template <int Dim>
 std::vector<std::string> write_mesh_output(const mesh::SimplexMesh<Dim>& m, const MeshOptions& o,
                                            const mesh::TriangleSurface* surface,
-                                           fem::CurvedBoundaryStats* curved) {
+                                           fem::CurvedBoundaryStats* curved,
+                                           const std::vector<std::array<double, 3>>* cell_quality) {
   if (o.order == 2) {
     fem::DofMap<Dim> d = fem::make_dof_map(m, 2);
     if constexpr (Dim == 3) {
@@ -98,15 +99,21 @@ std::vector<std::string> write_mesh_output(const mesh::SimplexMesh<Dim>& m, cons
     }
     io::write_quadratic_mesh<Dim>(m, d, o.output);
   } else {
-    io::write_mesh(m, o.output);
+    io::MeshWriteOptions w;
+    w.cell_quality = cell_quality;
+    w.compress = o.compress;
+    w.binary = !o.msh_ascii;
+    io::write_mesh(m, o.output, w);
   }
   return output_files(o.output, Dim, o.order);
 }
 template std::vector<std::string> write_mesh_output<2>(const mesh::TriMesh&, const MeshOptions&,
                                                        const mesh::TriangleSurface*,
-                                                       fem::CurvedBoundaryStats*);
+                                                       fem::CurvedBoundaryStats*,
+                                                       const std::vector<std::array<double, 3>>*);
 template std::vector<std::string> write_mesh_output<3>(const mesh::TetMesh&, const MeshOptions&,
                                                        const mesh::TriangleSurface*,
-                                                       fem::CurvedBoundaryStats*);
+                                                       fem::CurvedBoundaryStats*,
+                                                       const std::vector<std::array<double, 3>>*);
 
 }  // namespace treemesh::cli

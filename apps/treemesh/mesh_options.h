@@ -2,13 +2,14 @@
 // Options of `treemesh mesh` (2D: cmd_mesh.cpp, 3D: cmd_mesh3d.cpp) and the helpers both use:
 // which files an output name stands for, and the checks made before any work.
 
+#include <array>
 #include <string>
 #include <vector>
 
 #include "treemesh/fem/curved_boundary.h"
-#include "treemesh/io/point_reader.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
+#include "treemesh/io/point_reader.h"
 
 namespace treemesh::cli {
 
@@ -27,6 +28,8 @@ struct MeshOptions {
   std::string boundary;        // 3D: "smooth" or "exact" ("": not given, smooth)
   double feature_angle = 30;   // 3D exact: crease threshold, degrees (0: off)
   std::string feature_edges;   // 3D exact: file of extra feature edges
+  bool compress = false;       // .vtu: zlib-compressed through VTK (default: raw binary)
+  bool msh_ascii = false;      // .msh: ASCII (default: binary MSH 4.1)
 };
 
 /// Case-insensitive suffix test (suffix in lower case).
@@ -48,10 +51,13 @@ void check_outputs(const MeshOptions& o, int dim);
 /// Writes m to o.output at o.order (1: io::write_mesh; 2: io::write_quadratic_mesh of the P2
 /// dof map, in 3D with the boundary midpoints on `surface` when given: fem/curved_boundary.h,
 /// reported in `curved`) and returns the files written.
+/// `cell_quality`: the .vtu's min_angle, max_angle and quality per cell when the caller has them
+/// (io::MeshWriteOptions::cell_quality).
 template <int Dim>
-std::vector<std::string> write_mesh_output(const mesh::SimplexMesh<Dim>& m, const MeshOptions& o,
-                                           const mesh::TriangleSurface* surface = nullptr,
-                                           fem::CurvedBoundaryStats* curved = nullptr);
+std::vector<std::string> write_mesh_output(
+    const mesh::SimplexMesh<Dim>& m, const MeshOptions& o,
+    const mesh::TriangleSurface* surface = nullptr, fem::CurvedBoundaryStats* curved = nullptr,
+    const std::vector<std::array<double, 3>>* cell_quality = nullptr);
 
 /// Runs the 3D mesher (cmd_mesh3d.cpp) on the surface file o.input (points == nullptr) or on a
 /// 3D point set already read from it in read_s seconds; returns the exit code.

@@ -708,8 +708,9 @@ TEST_F(CliQuality, json_on_stdout_and_to_a_file) {
 
 TEST_F(CliQuality, malformed_mesh_exits_3_naming_file_and_line) {
   mesh_regions();
-  // A node tag that is not a number, in an otherwise good .msh: the first node reference of
-  // the first element.
+  // A node tag that is not a number, in an otherwise good ASCII .msh: the first node reference
+  // of the first element.
+  ASSERT_EQ(run("mesh " + path("regions.poly") + " -q --msh-ascii -o " + path("out.msh")).code, 0);
   std::string msh = slurp(path("out.msh"));
   const auto el = msh.find("$Elements\n");
   ASSERT_NE(el, std::string::npos);

@@ -685,7 +685,12 @@ TEST_F(MeshIo, malformed_files_are_parse_errors_with_the_line) {
       ADD_FAILURE() << name << ": expected ParseError, got: " << e.what();
     }
   };
-  expect_parse("bin.msh", "$MeshFormat\n4.1 1 8\n", 2, {"binary .msh files are not supported"});
+  expect_parse("bin22.msh", "$MeshFormat\n2.2 1 8\n", 2,
+               {"binary .msh files are not supported but in MSH 4.1"});
+  expect_parse("bin41.msh", "$MeshFormat\n4.1 1 8\n", 2, {"expected the byte-order int"});
+  expect_parse("big.msh", std::string("$MeshFormat\n4.1 1 8\n\0\0\0\1\n", 25), 2,
+               {"big-endian byte order is not supported"});
+  expect_parse("bin4.msh", "$MeshFormat\n4.1 1 4\n", 2, {"data size 4 is not supported"});
   expect_parse("v40.msh", "$MeshFormat\n4 0 8\n$EndMeshFormat\n", 2,
                {"MSH version 4 is not supported", "4.1 and 2.2"});
   expect_parse("node.msh",

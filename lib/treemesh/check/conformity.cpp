@@ -216,21 +216,31 @@ class FacetTable {
   const SimplexMesh<Dim>& m;
 
   explicit FacetTable(const SimplexMesh<Dim>& mesh) : m(mesh) {
+    // With the cell's vertices sorted (s, permutation parity p), the facet opposite s[i] has
+    // the sorted key s without s[i], its smallest vertex s[0] (s[1] for i = 0), and the cell
+    // orients it with parity p ^ (i odd): facet f is (-1)^f (the cell without vertex f).
     const std::size_t nc = m.cells.size();
     start_.assign(m.vertices.size() + 1, 0);
-    for (std::size_t c = 0; c < nc; ++c)
-      for (int f = 0; f <= Dim; ++f) ++start_[smallest(m.cells[c], f) + 1];
+    for (std::size_t c = 0; c < nc; ++c) {
+      auto s = m.cells[c];
+      sort_with_parity(s);
+      start_[s[0] + 1] += Dim;
+      ++start_[s[1] + 1];
+    }
     for (std::size_t v = 1; v < start_.size(); ++v) start_[v] += start_[v - 1];
     recs_.resize((Dim + 1) * nc);
-    for (std::size_t c = 0; c < nc; ++c)
-      for (int f = 0; f <= Dim; ++f) {
-        Facet key = facet_of(static_cast<std::uint32_t>(c), f);
-        const bool odd = sort_with_parity(key);
+    for (std::size_t c = 0; c < nc; ++c) {
+      auto s = m.cells[c];
+      const std::uint32_t p = sort_with_parity(s);
+      const auto code = static_cast<std::uint32_t>(c) << 1;
+      for (int i = 0; i <= Dim; ++i) {
         Rec r;
-        for (int i = 1; i < Dim; ++i) r.other[i - 1] = key[i];
-        r.code = static_cast<std::uint32_t>(c) << 1 | std::uint32_t(odd);
-        recs_[start_[key[0]]++] = r;  // start_[v] walks to the start of bucket v + 1
+        for (int k = 0, j = 0; k <= Dim; ++k)
+          if (k != i && j++ > 0) r.other[j - 2] = s[k];
+        r.code = code | (p ^ std::uint32_t(i & 1));
+        recs_[start_[s[i == 0 ? 1 : 0]]++] = r;  // start_[v] walks to the start of bucket v + 1
       }
+    }
     for (std::size_t v = start_.size() - 1; v > 0; --v) start_[v] = start_[v - 1];
     start_[0] = 0;
     for (std::size_t v = 0; v + 1 < start_.size(); ++v) sort_bucket(start_[v], start_[v + 1]);
@@ -293,13 +303,6 @@ class FacetTable {
       return key[1];
     else
       return std::uint64_t(key[1]) << 32 | key[2];
-  }
-  /// The smallest vertex of local facet f of cell t.
-  static std::uint32_t smallest(const std::array<std::uint32_t, Dim + 1>& t, int f) {
-    std::uint32_t lo = std::numeric_limits<std::uint32_t>::max();
-    for (int i = 0; i <= Dim; ++i)
-      if (i != f) lo = std::min(lo, t[i]);
-    return lo;
   }
   void sort_bucket(std::size_t b, std::size_t e) {
     auto less = [](const Rec& x, const Rec& y) {
@@ -637,13 +640,28 @@ bool fold(const P3& u, const P3& w, const P3& p, const P3& q) {
   return CGAL::orientation(u, w, p, q) == CGAL::COPLANAR;
 }
 
-/// Coplanar triangles (as 2D projections) a = (a0, a1, a2) and b meet other than in their shared
-/// vertex a0 = b0 (shared = 1) or not at all (shared = 0).
+/// The ray from v through x lies in the closed sector from ray v p to ray v q (counter-clockwise,
+/// less than a half-turn).
+bool in_sector(const P2& v, const P2& p, const P2& q, const P2& x) {
+  return CGAL::orientation(v, p, x) != CGAL::RIGHT_TURN &&
+         CGAL::orientation(v, x, q) != CGAL::RIGHT_TURN;
+}
+
+/// Coplanar triangles (as 2D projections) a = (q0, q1, q2) and b = (q3, q4, q5) meet other
+/// than in their shared vertex q0 = q3 (shared = 1) or at all (shared = 0). Sharing a vertex,
+/// they meet beyond it exactly when their angular sectors there overlap, i.e. when a boundary
+/// ray of one lies in the other's closed sector.
 bool coplanar_meet(const std::array<P2, 6>& q, int shared) {
-  const K::Triangle_2 ta(q[0], q[1], q[2]), tb(q[3], q[4], q[5]);
-  if (shared == 0) return CGAL::do_intersect(ta, tb);
-  return CGAL::do_intersect(K::Segment_2(q[1], q[2]), tb) ||
-         CGAL::do_intersect(K::Segment_2(q[4], q[5]), ta);
+  if (shared == 0)
+    return CGAL::do_intersect(K::Triangle_2(q[0], q[1], q[2]), K::Triangle_2(q[3], q[4], q[5]));
+  const P2& v = q[0];
+  auto ccw = [&](const P2& x, const P2& y) {
+    return CGAL::orientation(v, x, y) == CGAL::LEFT_TURN ? std::pair(x, y) : std::pair(y, x);
+  };
+  const auto [a1, a2] = ccw(q[1], q[2]);
+  const auto [b1, b2] = ccw(q[4], q[5]);
+  return in_sector(v, b1, b2, a1) || in_sector(v, b1, b2, a2) || in_sector(v, a1, a2, b1) ||
+         in_sector(v, a1, a2, b2);
 }
 
 /// Triangles a and b, reordered so that shared vertices come first (a[0] = b[0] for one shared

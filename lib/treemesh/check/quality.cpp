@@ -214,6 +214,12 @@ std::vector<double> uniform_edges(double w, double hi) {
 
 template <int Dim>
 QualityReport quality_report(const SimplexMesh<Dim>& m, const QualityParams& params) {
+  return quality_report(m, params, {});
+}
+
+template <int Dim>
+QualityReport quality_report(const SimplexMesh<Dim>& m, const QualityParams& params,
+                             const std::function<void(std::size_t, const CellQuality&)>& each) {
   if (!(params.angle_bin_width > 0) || !(params.angle_bin_width <= 180))
     throw ParameterError("angle_bin_width must be in (0, 180] degrees, got " +
                          std::to_string(params.angle_bin_width));
@@ -226,6 +232,7 @@ QualityReport quality_report(const SimplexMesh<Dim>& m, const QualityParams& par
   double sum_min = 0, sum_rr = 0;
   for (std::size_t c = 0; c < m.cells.size(); ++c) {
     const CellQuality q = cell_quality(m, c);
+    if (each) each(c, q);
     if (q.orientation == 0) ++r.degenerate;
     if (q.orientation < 0) ++r.inverted;
     if (c == 0 || q.min_angle < r.min_angle) {
@@ -257,5 +264,11 @@ template std::vector<CellQuality> cell_qualities<2>(const SimplexMesh<2>&);
 template std::vector<CellQuality> cell_qualities<3>(const SimplexMesh<3>&);
 template QualityReport quality_report<2>(const SimplexMesh<2>&, const QualityParams&);
 template QualityReport quality_report<3>(const SimplexMesh<3>&, const QualityParams&);
+template QualityReport quality_report<2>(
+    const SimplexMesh<2>&, const QualityParams&,
+    const std::function<void(std::size_t, const CellQuality&)>&);
+template QualityReport quality_report<3>(
+    const SimplexMesh<3>&, const QualityParams&,
+    const std::function<void(std::size_t, const CellQuality&)>&);
 
 }  // namespace treemesh::mesh

@@ -28,6 +28,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <vector>
@@ -140,5 +141,11 @@ struct QualityReport {
 /// angle_bin_width outside (0, 180]. O(#C).
 template <int Dim>
 QualityReport quality_report(const SimplexMesh<Dim>& m, const QualityParams& params = {});
+
+/// The same report, calling each(c, quality of cell c) for every cell on the way: one pass over
+/// the cells for callers that also need the per-cell values (without a vector of them all).
+template <int Dim>
+QualityReport quality_report(const SimplexMesh<Dim>& m, const QualityParams& params,
+                             const std::function<void(std::size_t, const CellQuality&)>& each);
 
 }  // namespace treemesh::mesh

@@ -162,7 +162,7 @@ void write_mesh(const SimplexMesh<Dim>& m, const std::string& path,
   check_writable(m, path);
   switch (f) {
     case Format::kVtu: detail::write_vtu(m, path, options); break;
-    case Format::kMsh: detail::write_msh(m, path); break;
+    case Format::kMsh: detail::write_msh(m, path, options.binary); break;
     case Format::kNode: detail::write_node(m, path, options); break;
     case Format::kMedit: detail::write_medit(m, path); break;
   }

@@ -1,12 +1,13 @@
 #pragma once
 /// @file mesh_file.h
 /// Simplex meshes to and from files: the front door of the mesh formats (one file each:
-/// vtu_mesh_format.cpp, msh_format.cpp, node_format.cpp, medit_format.cpp). The format is chosen by the extension (case-insensitive):
+/// vtu_mesh_format.cpp, msh_format.cpp, node_format.cpp, medit_format.cpp). The format is chosen by
+/// the extension (case-insensitive):
 ///
 /// | extension     | format                   | files written                                   |
 /// |---------------|--------------------------|-------------------------------------------------|
 /// | .vtu          | VTK XML UnstructuredGrid | OUT.vtu, and OUT.boundary.vtu (boundary_file)   |
-/// | .msh          | Gmsh MSH 4.1 ASCII       | OUT.msh                                         |
+/// | .msh          | Gmsh MSH 4.1 (binary)    | OUT.msh                                         |
 /// | .node / .ele  | Triangle (2D) / TetGen   | BASE.node, BASE.ele, and BASE.edge (2D) or      |
 /// |               | (3D)                     | BASE.face (3D) (boundary_file)                  |
 /// | .mesh         | Medit ASCII              | OUT.mesh                                        |
@@ -18,17 +19,21 @@
 ///   dihedral angles in 3D) and `quality` (the radius ratio Dim r / R, 1 = equilateral / regular,
 ///   0 = degenerate: quality.h) when quality_data. OUT.boundary.vtu has all the vertices (same
 ///   numbering as OUT.vtu) and the boundary facets as VTK_LINE (3) / VTK_TRIANGLE (5) cells in
-///   `boundary` order with Int32 CellData `marker`. Binary appended data, zlib-compressed.
+///   `boundary` order with Int32 CellData `marker`. Raw appended binary data (header_type
+///   UInt64; Int32 connectivity and offsets, Int64 beyond 2^31 - 1) written directly, or with
+///   MeshWriteOptions::compress zlib-compressed through VTK's writer.
 ///   Named tags: one Int32 FieldData array per name, called by the name, holding (tag, dim):
 ///   dim = Dim for a region, Dim - 1 for a marker (what meshio calls field_data for Gmsh's
 ///   physical groups; a name used by a region and a marker gets " (marker)" the second time).
 ///   The boundary file carries the markers' arrays.
-/// - .msh (MSH 4.1, ASCII, `$MeshFormat 4.1 0 8`): the tag scheme, chosen so that meshio (and
+/// - .msh (MSH 4.1, binary `$MeshFormat 4.1 1 8`, little-endian, or with MeshWriteOptions::binary
+///   false ASCII `4.1 0 8`): the tag scheme, chosen so that meshio (and
 ///   Gmsh) keep both tags as `gmsh:physical` and `gmsh:geometrical`:
 ///
 ///     what                      entity (dim, tag)          physical group (dim, tag)  name
-///     cells of region r         (Dim, r + 1)               (Dim, r + 1)               name or "region_r"
-///     facets of marker k        (Dim - 1, k + 1)           (Dim - 1, k + 1)           name or "marker_k"
+///     cells of region r         (Dim, r + 1)               (Dim, r + 1)               name or
+///     "region_r" facets of marker k        (Dim - 1, k + 1)           (Dim - 1, k + 1) name or
+///     "marker_k"
 ///
 ///   so regions and markers must be >= 0 (tags are positive). The name is the mesh's
 ///   region_names / marker_names entry (simplex_mesh.h). Nodes: one block on the first
@@ -52,7 +57,8 @@
 /// Coordinates in the text formats are the shortest decimal strings that read back to the same
 /// doubles (std::to_chars), so every format round-trips coordinates exactly.
 ///
-/// Reading (`read_mesh`, for meshes that are ours or not) accepts all four formats and MSH 2.2
+/// Reading (`read_mesh`, for meshes that are ours or not) accepts all four formats (.vtu raw,
+/// base64 or compressed; .msh 4.1 ASCII or binary little-endian with 8-byte size_t) and MSH 2.2
 /// ASCII: triangles and tetrahedra become cells, the facets of dimension Dim - 1 (lines in 2D,
 /// triangles in 3D) become the boundary; cell orientation is kept as in the file (an inverted
 /// cell is the checkers' business: conformity.h, quality.h). Region and marker, per format:
@@ -72,7 +78,9 @@
 /// Elements of other kinds (points, quadrilaterals, hexahedra, quadratic elements, ...) are
 /// skipped unless they have the mesh's dimension, which is an InputError.
 
+#include <array>
 #include <string>
+#include <vector>
 
 #include "treemesh/geometry/simplex_mesh.h"
 
@@ -86,6 +94,14 @@ struct MeshWriteOptions {
   bool boundary_file = true;
   /// .vtu: write the cell data min_angle, max_angle and quality besides region (default true).
   bool quality_data = true;
+  /// .vtu: those three values per cell when the caller has them already (#cells entries, in that
+  /// order; nullptr: the writer computes them, check/quality.h).
+  const std::vector<std::array<double, 3>>* cell_quality = nullptr;
+  /// .vtu: zlib-compressed appended data through VTK's writer (default false: raw appended
+  /// binary, written directly).
+  bool compress = false;
+  /// .msh: binary MSH 4.1 (default true; false: ASCII).
+  bool binary = true;
 };
 
 /// Writes `m` to `path` in the format of its extension (table above), all or nothing
@@ -103,14 +119,15 @@ void write_mesh(const mesh::SimplexMesh<Dim>& m, const std::string& path,
 /// extension is kept and ".boundary.vtu" appended).
 std::string boundary_vtu_path_for(const std::string& vtu_path);
 
-/// Reads a mesh of dimension Dim from `path` (.vtu, .msh 4.1 / 2.2 ASCII, .node or .ele, .mesh).
+/// Reads a mesh of dimension Dim from `path` (.vtu, .msh 4.1 ASCII or binary / 2.2 ASCII, .node
+/// or .ele, .mesh).
 /// In 2D the file's z coordinates must all be equal (they are dropped).
 /// @throws ParameterError for an unknown extension; IoError when a file cannot be opened or
 /// read; ParseError ("FILE:LINE: what") for malformed content (bad numbers, counts, indices,
-/// binary .msh, an unsupported MSH version); InputError when the file holds a mesh of the other
-/// dimension, a surface (2D triangles whose z varies), elements of dimension Dim that are not
-/// simplices, or no cells of dimension Dim at all while it has some of another.
-/// O(file size) (plus the element sort for .msh).
+/// binary .msh other than 4.1 little-endian, an unsupported MSH version); InputError when the file
+/// holds a mesh of the other dimension, a surface (2D triangles whose z varies), elements of
+/// dimension Dim that are not simplices, or no cells of dimension Dim at all while it has some of
+/// another. O(file size) (plus the element sort for .msh).
 template <int Dim>
 mesh::SimplexMesh<Dim> read_mesh(const std::string& path);
 

@@ -1,4 +1,7 @@
-// Gmsh .msh: MSH 4.1 ASCII written, 4.1 and 2.2 ASCII read (mesh_file.h has the format).
+// Gmsh .msh: MSH 4.1 written binary (the default) or ASCII; 4.1 binary (little-endian, data
+// size 8) and ASCII, and 2.2 ASCII read (mesh_file.h has the format).
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -40,95 +43,186 @@ void check_msh_tags(const SimplexMesh<Dim>& m, const std::string& path) {
 
 }  // namespace
 
-template <int Dim>
-void write_msh(const SimplexMesh<Dim>& m, const std::string& path) {
-  check_msh_tags(m, path);
-  // Cells and facets by tag, in mesh order within a tag.
-  std::map<int, std::vector<std::size_t>> regions, markers;
-  for (std::size_t c = 0; c < m.cells.size(); ++c) regions[m.cell_region[c]].push_back(c);
-  for (std::size_t b = 0; b < m.boundary.size(); ++b) markers[m.boundary_marker[b]].push_back(b);
-  if (regions.empty()) regions[0];  // the nodes need an entity to live on
+namespace {
 
-  OutputTransaction tx;
-  TextOut out(tx.add(path), path);
-  out.put("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
-  out.put("$PhysicalNames\n").num(regions.size() + markers.size()).put('\n');
-  for (const auto& [r, cells] : regions)
-    out.num(Dim).put(' ').num(r + 1).put(" \"").put(safe_name(region_name(m, r))).put("\"\n");
-  for (const auto& [k, facets] : markers)
-    out.num(Dim - 1).put(' ').num(k + 1).put(" \"").put(safe_name(marker_name(m, k))).put("\"\n");
-  out.put("$EndPhysicalNames\n");
+/// The MSH 4.1 sections after $MeshFormat, ASCII or binary (`$MeshFormat 4.1 1 8`: the section
+/// headers and $PhysicalNames stay text, the rest is raw little-endian: int = int32, size_t =
+/// uint64, double; each binary block ends with '\n' before its $End line).
+template <int Dim>
+class MshWriter {
+ public:
+  MshWriter(const SimplexMesh<Dim>& m, TextOut& out, bool binary)
+      : m_(m), out_(out), binary_(binary) {
+    for (std::size_t c = 0; c < m.cells.size(); ++c) regions_[m.cell_region[c]].push_back(c);
+    for (std::size_t b = 0; b < m.boundary.size(); ++b) markers_[m.boundary_marker[b]].push_back(b);
+    if (regions_.empty()) regions_[0];  // the nodes need an entity to live on
+  }
+
+  void write() {
+    out_.put("$MeshFormat\n4.1 ").put(binary_ ? "1" : "0").put(" 8\n");
+    if (binary_) {
+      const std::int32_t one = 1;
+      out_.bytes(&one, sizeof one).put('\n');
+    }
+    out_.put("$EndMeshFormat\n");
+    physical_names();
+    entities();
+    nodes();
+    elements();
+  }
+
+ private:
+  // One value: text with a separator after it, or raw bytes.
+  void sz(std::uint64_t x, char sep = ' ') {
+    if (binary_)
+      out_.bytes(&x, sizeof x);
+    else
+      out_.num(x).put(sep);
+  }
+  void i32(std::int32_t x, char sep = ' ') {
+    if (binary_)
+      out_.bytes(&x, sizeof x);
+    else
+      out_.num(x).put(sep);
+  }
+  void dbl(double x, char sep = ' ') {
+    if (binary_)
+      out_.bytes(&x, sizeof x);
+    else
+      out_.num(x).put(sep);
+  }
+  void end(const char* section) {
+    if (binary_) out_.put('\n');
+    out_.put("$End").put(section).put('\n');
+  }
+
+  void physical_names() {
+    out_.put("$PhysicalNames\n").num(regions_.size() + markers_.size()).put('\n');
+    for (const auto& [r, cells] : regions_)
+      out_.num(Dim).put(' ').num(r + 1).put(" \"").put(safe_name(region_name(m_, r))).put("\"\n");
+    for (const auto& [k, facets] : markers_)
+      out_.num(Dim - 1)
+          .put(' ')
+          .num(k + 1)
+          .put(" \"")
+          .put(safe_name(marker_name(m_, k)))
+          .put("\"\n");
+    out_.put("$EndPhysicalNames\n");
+  }
 
   // $Entities: numPoints numCurves numSurfaces numVolumes, then each entity by dimension:
   // tag minX minY minZ maxX maxY maxZ numPhysicalTags physicalTag numBounding(0).
-  auto entity = [&](int tag, const auto& simplices, const std::vector<std::size_t>& ids) {
+  template <class Simplices>
+  void entity(int tag, const Simplices& simplices, const std::vector<std::size_t>& ids) {
     std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
     bool first = true;
     for (std::size_t i : ids)
       for (auto v : simplices[i]) {
         for (int a = 0; a < Dim; ++a) {
-          const double x = m.vertices[v][a];
+          const double x = m_.vertices[v][a];
           lo[a] = first ? x : std::min(lo[a], x);
           hi[a] = first ? x : std::max(hi[a], x);
         }
         first = false;
       }
-    out.num(tag);
-    for (double x : lo) out.put(' ').num(x);
-    for (double x : hi) out.put(' ').num(x);
-    out.put(" 1 ").num(tag).put(" 0\n");
-  };
-  out.put("$Entities\n");
-  std::array<std::size_t, 4> counts{0, 0, 0, 0};
-  counts[Dim] = regions.size();
-  counts[Dim - 1] = markers.size();
-  for (int d = 0; d < 4; ++d) out.num(counts[d]).put(d < 3 ? ' ' : '\n');
-  for (const auto& [k, facets] : markers) entity(k + 1, m.boundary, facets);
-  for (const auto& [r, cells] : regions) entity(r + 1, m.cells, cells);
-  out.put("$EndEntities\n");
+    i32(tag);
+    for (double x : lo) dbl(x);
+    for (double x : hi) dbl(x);
+    sz(1);
+    i32(tag);
+    sz(0, '\n');
+  }
+  void entities() {
+    out_.put("$Entities\n");
+    std::array<std::size_t, 4> counts{0, 0, 0, 0};
+    counts[Dim] = regions_.size();
+    counts[Dim - 1] = markers_.size();
+    for (int d = 0; d < 4; ++d) sz(counts[d], d < 3 ? ' ' : '\n');
+    for (const auto& [k, facets] : markers_) entity(k + 1, m_.boundary, facets);
+    for (const auto& [r, cells] : regions_) entity(r + 1, m_.cells, cells);
+    end("Entities");
+  }
 
-  const std::size_t nv = m.vertices.size();
-  out.put("$Nodes\n");
-  if (nv == 0) {
-    out.put("0 0 0 0\n");
-  } else {
-    out.put("1 ").num(nv).put(" 1 ").num(nv).put('\n');
-    out.num(Dim).put(' ').num(regions.begin()->first + 1).put(" 0 ").num(nv).put('\n');
-    for (std::size_t v = 0; v < nv; ++v) out.num(v + 1).put('\n');
-    for (const auto& p : m.vertices) {
-      for (int a = 0; a < 3; ++a) out.num(a < Dim ? p[a] : 0.0).put(a < 2 ? ' ' : '\n');
+  void nodes() {
+    const std::size_t nv = m_.vertices.size();
+    out_.put("$Nodes\n");
+    if (nv == 0) {
+      for (int k = 0; k < 4; ++k) sz(0, k < 3 ? ' ' : '\n');
+    } else {
+      sz(1);
+      sz(nv);
+      sz(1);
+      sz(nv, '\n');
+      i32(Dim);
+      i32(regions_.begin()->first + 1);
+      i32(0);
+      sz(nv, '\n');
+      if (binary_) {
+        out_.values<std::uint64_t>(nv, [](std::size_t v) { return v + 1; });
+        const auto& p = m_.vertices;
+        out_.values<double>(3 * nv,
+                            [&](std::size_t i) { return i % 3 < Dim ? p[i / 3][i % 3] : 0.0; });
+      } else {
+        for (std::size_t v = 0; v < nv; ++v) out_.num(v + 1).put('\n');
+        for (const auto& p : m_.vertices)
+          for (int a = 0; a < 3; ++a) out_.num(a < Dim ? p[a] : 0.0).put(a < 2 ? ' ' : '\n');
+      }
     }
+    end("Nodes");
   }
-  out.put("$EndNodes\n");
 
-  const std::size_t nc = m.cells.size(), ne = nc + m.boundary.size();
-  std::size_t blocks = markers.size();
-  for (const auto& [r, cells] : regions) blocks += !cells.empty();
-  out.put("$Elements\n").num(blocks).put(' ').num(ne).put(' ');
-  if (ne == 0)
-    out.put("0 0\n");
-  else
-    out.put("1 ").num(ne).put('\n');
-  for (const auto& [r, cells] : regions) {
-    if (cells.empty()) continue;
-    out.num(Dim).put(' ').num(r + 1).put(' ').num(Dim == 2 ? 2 : 4).put(' ').num(cells.size());
-    out.put('\n');
-    for (std::size_t c : cells) {
-      out.num(c + 1);
-      for (auto v : m.cells[c]) out.put(' ').num(v + 1);
-      out.put('\n');
+  /// One block of elements: tag `first + id + 1` and the simplices' vertices + 1 each.
+  template <class Simplices>
+  void block(int dim, int tag, int type, const Simplices& simplices,
+             const std::vector<std::size_t>& ids, std::size_t first) {
+    i32(dim);
+    i32(tag);
+    i32(type);
+    sz(ids.size(), '\n');
+    constexpr std::size_t n = std::tuple_size_v<typename Simplices::value_type>;
+    if (binary_) {
+      out_.values<std::uint64_t>((n + 1) * ids.size(), [&](std::size_t i) {
+        const std::size_t e = ids[i / (n + 1)], k = i % (n + 1);
+        return std::uint64_t(k == 0 ? first + e + 1 : simplices[e][k - 1] + 1);
+      });
+      return;
+    }
+    for (std::size_t e : ids) {
+      out_.num(first + e + 1);
+      for (auto v : simplices[e]) out_.put(' ').num(v + 1);
+      out_.put('\n');
     }
   }
-  for (const auto& [k, facets] : markers) {
-    out.num(Dim - 1).put(' ').num(k + 1).put(' ').num(Dim == 2 ? 1 : 2).put(' ');
-    out.num(facets.size()).put('\n');
-    for (std::size_t b : facets) {
-      out.num(nc + b + 1);
-      for (auto v : m.boundary[b]) out.put(' ').num(v + 1);
-      out.put('\n');
-    }
+  void elements() {
+    const std::size_t nc = m_.cells.size(), ne = nc + m_.boundary.size();
+    std::size_t blocks = markers_.size();
+    for (const auto& [r, cells] : regions_) blocks += !cells.empty();
+    out_.put("$Elements\n");
+    sz(blocks);
+    sz(ne);
+    sz(ne == 0 ? 0 : 1);
+    sz(ne, '\n');
+    for (const auto& [r, cells] : regions_)
+      if (!cells.empty()) block(Dim, r + 1, Dim == 2 ? 2 : 4, m_.cells, cells, 0);
+    for (const auto& [k, facets] : markers_)
+      block(Dim - 1, k + 1, Dim == 2 ? 1 : 2, m_.boundary, facets, nc);
+    end("Elements");
   }
-  out.put("$EndElements\n");
+
+  const SimplexMesh<Dim>& m_;
+  TextOut& out_;
+  bool binary_;
+  std::map<int, std::vector<std::size_t>> regions_, markers_;  // by tag, in mesh order
+};
+
+}  // namespace
+
+template <int Dim>
+void write_msh(const SimplexMesh<Dim>& m, const std::string& path, bool binary) {
+  check_msh_tags(m, path);
+  OutputTransaction tx;
+  TextOut out(tx.add(path), path);
+  MshWriter<Dim>(m, out, binary).write();
   out.close();
   tx.commit();
 }
@@ -303,6 +397,156 @@ void read_msh41(TokenReader& in, RawMesh& raw) {
   }
 }
 
+/// MSH 4.1 binary (`4.1 1 8`, little-endian): the sections of read_msh41 with their data as raw
+/// int32 / uint64 / double values after the header line.
+class Msh41Binary {
+ public:
+  Msh41Binary(TokenReader& in, RawMesh& raw) : in_(in), raw_(raw) {}
+
+  void read() {
+    while (!in_.at_end()) {
+      const std::string section(in_.token("a section"));
+      if (section.empty() || section[0] != '$')
+        in_.fail("expected a $Section, got '" + section + "'");
+      if (section == "$PhysicalNames") {
+        read_physical_names(in_, raw_);
+        continue;
+      }
+      if (section == "$Entities") {
+        entities();
+      } else if (section == "$Nodes") {
+        nodes();
+      } else if (section == "$Elements") {
+        elements();
+      }
+      in_.skip_to("$End" + section.substr(1));
+    }
+  }
+
+ private:
+  int i32(const char* what) { return in_.binary<std::int32_t>(what); }
+  std::uint64_t sz(const char* what, std::uint64_t max = std::uint64_t(1) << 32) {
+    const auto x = in_.binary<std::uint64_t>(what);
+    if (x > max) in_.fail(std::string(what) + " " + std::to_string(x) + " is out of range");
+    return x;
+  }
+  double dbl(const char* what) {
+    const double x = in_.binary<double>(what);
+    if (!std::isfinite(x)) in_.fail(std::string(what) + " is not finite");
+    return x;
+  }
+  static constexpr std::uint64_t kTagMax = std::numeric_limits<std::int64_t>::max();
+
+  void entities() {
+    in_.end_line();
+    std::array<std::uint64_t, 4> n;
+    for (auto& x : n) x = sz("an entity count");
+    for (int d = 0; d < 4; ++d)
+      for (std::uint64_t i = 0; i < n[d]; ++i) {
+        const int tag = i32("an entity tag");
+        for (int k = 0; k < (d == 0 ? 3 : 6); ++k) in_.binary<double>("an entity bounding box");
+        const std::uint64_t np = sz("a number of physical tags");
+        int first = 0;
+        for (std::uint64_t k = 0; k < np; ++k) {
+          const int p = i32("a physical tag");
+          if (k == 0) first = std::abs(p);
+        }
+        physical_[d][tag] = first;
+        if (d > 0) {
+          const std::uint64_t nb = sz("a number of bounding entities");
+          for (std::uint64_t k = 0; k < nb; ++k) i32("a bounding entity tag");
+        }
+      }
+  }
+
+  void nodes() {
+    in_.end_line();
+    const std::uint64_t blocks = sz("a number of node blocks");
+    const std::uint64_t total = sz("a number of nodes");
+    sz("the minimum node tag", kTagMax);
+    sz("the maximum node tag", kTagMax);
+    raw_.points.reserve(total);
+    for (std::uint64_t b = 0; b < blocks; ++b) {
+      const int dim = i32("an entity dimension");
+      i32("an entity tag");
+      const int parametric = i32("the parametric flag");
+      const std::uint64_t n = sz("a number of nodes in the block");
+      std::vector<std::uint64_t> tags(n);
+      for (auto& t : tags) t = sz("a node tag", kTagMax);
+      for (std::uint64_t i = 0; i < n; ++i) {
+        Vec<3> p;
+        for (auto& x : p) x = dbl("a node coordinate");
+        if (parametric)
+          for (int k = 0; k < dim; ++k) in_.binary<double>("a parametric coordinate");
+        if (!node_index_.try_emplace(tags[i], static_cast<std::uint32_t>(raw_.points.size()))
+                 .second)
+          in_.fail("node tag " + std::to_string(tags[i]) + " appears twice");
+        raw_.points.push_back(p);
+      }
+    }
+    if (raw_.points.size() != total)
+      in_.fail("$Nodes announced " + std::to_string(total) + " nodes but has " +
+               std::to_string(raw_.points.size()));
+    have_nodes_ = true;
+  }
+
+  template <std::size_t N>
+  std::array<std::uint32_t, N> refs(std::uint64_t etag) {
+    std::array<std::uint32_t, N> e;
+    for (std::size_t i = 0; i < N; ++i) {
+      const std::uint64_t t = sz("a node tag", kTagMax);
+      auto it = node_index_.find(t);
+      if (it == node_index_.end())
+        in_.fail("element " + std::to_string(etag) + " refers to node " + std::to_string(t) +
+                 ", which is not in $Nodes");
+      e[i] = it->second;
+    }
+    return e;
+  }
+
+  void elements() {
+    if (!have_nodes_) in_.fail("$Elements before $Nodes");
+    in_.end_line();
+    const std::uint64_t blocks = sz("a number of element blocks");
+    sz("a number of elements", kTagMax);
+    sz("the minimum element tag", kTagMax);
+    sz("the maximum element tag", kTagMax);
+    for (std::uint64_t b = 0; b < blocks; ++b) {
+      const int dim = i32("an entity dimension");
+      const int entity = i32("an entity tag");
+      const int type = i32("an element type");
+      const std::uint64_t n = sz("a number of elements in the block", kTagMax);
+      if (dim < 0 || dim > 3) in_.fail("entity dimension " + std::to_string(dim) + " is not 0-3");
+      const auto [tdim, nodes] = gmsh_type(type);
+      if (nodes == 0)
+        in_.fail("unknown element type " + std::to_string(type) +
+                 " (a binary file cannot be read past it)");
+      auto it = physical_[dim].find(entity);
+      const int phys = it == physical_[dim].end() ? 0 : it->second;
+      const int tag = phys > 0 ? phys - 1 : std::max(0, std::abs(entity) - 1);
+      for (std::uint64_t i = 0; i < n; ++i) {
+        const std::uint64_t etag = sz("an element tag", kTagMax);
+        if (type == 1) {
+          raw_.lines.add(refs<2>(etag), tag, etag);
+        } else if (type == 2) {
+          raw_.triangles.add(refs<3>(etag), tag, etag);
+        } else if (type == 4) {
+          raw_.tetrahedra.add(refs<4>(etag), tag, etag);
+        } else {
+          if (tdim != 0) raw_.add_other(tdim, "Gmsh elements of type " + std::to_string(type));
+          for (int k = 0; k < nodes; ++k) sz("a node tag", kTagMax);
+        }
+      }
+    }
+  }
+
+  TokenReader& in_;
+  RawMesh& raw_;
+  std::array<std::unordered_map<int, int>, 4> physical_;  // (dim, entity) -> physical tag
+  std::unordered_map<std::uint64_t, std::uint32_t> node_index_;
+  bool have_nodes_ = false;
+};
+
 void read_msh22(TokenReader& in, RawMesh& raw) {
   std::unordered_map<std::uint64_t, std::uint32_t> node_index;
   bool have_nodes = false;
@@ -359,15 +603,26 @@ RawMesh read_msh(const std::string& path) {
   if (in.token("$MeshFormat") != "$MeshFormat") in.fail("expected $MeshFormat");
   const std::string version(in.token("the format version"));
   const std::int64_t file_type = in.integer("the file type");
-  in.integer("the data size");
-  if (file_type != 0)
-    in.fail("binary .msh files are not supported (file type " + std::to_string(file_type) +
-            "): write ASCII, e.g. gmsh -save -format msh41 or -bin 0");
+  const std::int64_t data_size = in.integer("the data size");
   const bool v41 = version == "4.1";
+  if (file_type != 0 && !(v41 && file_type == 1))
+    in.fail("binary .msh files are not supported but in MSH 4.1 (file type " +
+            std::to_string(file_type) + ", version " + version +
+            "): write ASCII or 4.1, e.g. gmsh -save -format msh41");
   if (!v41 && version.rfind("2.", 0) != 0 && version != "2")
     in.fail("MSH version " + version + " is not supported (only 4.1 and 2.2)");
+  if (file_type == 1) {
+    if (data_size != 8)
+      in.fail("binary .msh with data size " + std::to_string(data_size) +
+              " is not supported (only 8)");
+    in.end_line();
+    if (in.binary<std::int32_t>("the byte-order int") != 1)
+      in.fail("binary .msh in big-endian byte order is not supported");
+  }
   in.skip_to("$EndMeshFormat");
-  if (v41)
+  if (file_type == 1)
+    Msh41Binary(in, raw).read();
+  else if (v41)
     read_msh41(in, raw);
   else
     read_msh22(in, raw);
@@ -377,7 +632,7 @@ RawMesh read_msh(const std::string& path) {
   return raw;
 }
 
-template void write_msh<2>(const SimplexMesh<2>&, const std::string&);
-template void write_msh<3>(const SimplexMesh<3>&, const std::string&);
+template void write_msh<2>(const SimplexMesh<2>&, const std::string&, bool);
+template void write_msh<3>(const SimplexMesh<3>&, const std::string&, bool);
 
 }  // namespace treemesh::io::detail

@@ -1,4 +1,6 @@
-// .vtu meshes through VTK's XML writer and reader (mesh_file.h has the format).
+// .vtu meshes (mesh_file.h has the format): raw appended binary written directly (the default;
+// the XML header, then each array after its UInt64 byte count, streamed a chunk at a time), or
+// zlib-compressed through VTK's XML writer; read through VTK's XML reader, which reads both.
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -16,18 +18,23 @@
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <bit>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <set>
 #include <string>
 
 #include "treemesh/check/quality.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/atomic_file.h"
 #include "treemesh/io/detail/mesh_formats.h"
+#include "treemesh/io/detail/text_out.h"
 #include "treemesh/io/detail/vtk_errors.h"
 
 namespace treemesh::io::detail {
@@ -121,10 +128,24 @@ vtkNew<vtkIntArray> vtk_ints(const char* name, const std::vector<int>& values) {
   return a;
 }
 
-}  // namespace
-
+/// The cells' min_angle, max_angle and radius ratio: the caller's, or computed here.
 template <int Dim>
-void write_vtu(const SimplexMesh<Dim>& m, const std::string& path, const MeshWriteOptions& opt) {
+std::vector<std::array<double, 3>> own_cell_quality(const SimplexMesh<Dim>& m,
+                                                    const MeshWriteOptions& opt) {
+  std::vector<std::array<double, 3>> q;
+  if (opt.cell_quality) return q;
+  q.resize(m.cells.size());
+  for (std::size_t c = 0; c < m.cells.size(); ++c) {
+    const mesh::CellQuality cq = mesh::cell_quality(m, c);
+    q[c] = {cq.min_angle, cq.max_angle, cq.radius_ratio};
+  }
+  return q;
+}
+
+/// VTK through its XML writer, zlib-compressed (MeshWriteOptions::compress).
+template <int Dim>
+void write_vtu_vtk(const SimplexMesh<Dim>& m, const std::string& path,
+                   const MeshWriteOptions& opt) {
   OutputTransaction tx;
   const std::string tmp = tx.add(path);
   const std::string bpath = boundary_vtu_path_for(path);
@@ -138,22 +159,17 @@ void write_vtu(const SimplexMesh<Dim>& m, const std::string& path, const MeshWri
   add_tag_names(grid, m.region_names, Dim, "region");
   add_tag_names(grid, m.marker_names, Dim - 1, "marker");
   if (opt.quality_data) {
-    vtkNew<vtkDoubleArray> min_angle, max_angle, quality;
-    min_angle->SetName("min_angle");
-    max_angle->SetName("max_angle");
-    quality->SetName("quality");
-    for (auto* a : {min_angle.Get(), max_angle.Get(), quality.Get()})
+    const auto own = own_cell_quality(m, opt);
+    const auto& q = opt.cell_quality ? *opt.cell_quality : own;
+    const char* names[3] = {"min_angle", "max_angle", "quality"};
+    for (int k = 0; k < 3; ++k) {
+      vtkNew<vtkDoubleArray> a;
+      a->SetName(names[k]);
       a->SetNumberOfValues(static_cast<vtkIdType>(m.cells.size()));
-    for (std::size_t c = 0; c < m.cells.size(); ++c) {
-      const mesh::CellQuality q = mesh::cell_quality(m, c);
-      const auto i = static_cast<vtkIdType>(c);
-      min_angle->SetValue(i, q.min_angle);
-      max_angle->SetValue(i, q.max_angle);
-      quality->SetValue(i, q.radius_ratio);
+      for (std::size_t c = 0; c < m.cells.size(); ++c)
+        a->SetValue(static_cast<vtkIdType>(c), q[c][k]);
+      grid->GetCellData()->AddArray(a);
     }
-    grid->GetCellData()->AddArray(min_angle);
-    grid->GetCellData()->AddArray(max_angle);
-    grid->GetCellData()->AddArray(quality);
   }
   write_grid(grid, tmp, path);
 
@@ -166,6 +182,164 @@ void write_vtu(const SimplexMesh<Dim>& m, const std::string& path, const MeshWri
     write_grid(bgrid, btmp, bpath);
   }
   tx.commit();
+}
+
+// ---- raw appended binary, written directly -------------------------------------------------
+
+static_assert(std::endian::native == std::endian::little, "the raw .vtu writer is little-endian");
+
+/// One array of a raw .vtu: where it goes, its XML attributes, its size and how to write it.
+struct RawArray {
+  const char* section;  // "FieldData", "Points", "Cells", "CellData"
+  const char* type;     // VTK's type name: Int32, Int64, UInt8, Float64
+  std::string name;
+  int components;
+  std::uint64_t tuples;
+  std::size_t value_size;
+  std::function<void(TextOut&)> body;
+  std::string ascii;  // when not empty: the values inline, format="ascii", not appended
+  std::uint64_t bytes() const {
+    return tuples * static_cast<std::uint64_t>(components) * value_size;
+  }
+};
+
+/// Writes a VTK XML UnstructuredGrid of np points and nc cells with `arrays` (in the order
+/// FieldData, Points, Cells, CellData) as raw appended data: header_type UInt64, each array's
+/// bytes after their byte count (the small ascii ones inline).
+void write_raw_vtu(const std::string& tmp, const std::string& target, std::uint64_t np,
+                   std::uint64_t nc, const std::vector<RawArray>& arrays) {
+  std::vector<std::uint64_t> offset(arrays.size());
+  std::uint64_t at = 0;
+  for (std::size_t i = 0; i < arrays.size(); ++i)
+    if (arrays[i].ascii.empty()) offset[i] = at, at += 8 + arrays[i].bytes();
+  std::string xml =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <UnstructuredGrid>\n";
+  auto section = [&](const char* name, const std::string& indent) {
+    std::string body;
+    for (std::size_t i = 0; i < arrays.size(); ++i) {
+      const RawArray& a = arrays[i];
+      if (std::strcmp(a.section, name) != 0) continue;
+      // NumberOfComponents only when above 1, as VTK writes it (meshio then reads 1D arrays).
+      body +=
+          indent + "  <DataArray type=\"" + a.type + "\" Name=\"" + a.name + "\"" +
+          (a.components > 1 ? " NumberOfComponents=\"" + std::to_string(a.components) + "\""
+                            : std::string()) +
+          (indent.size() == 4 ? " NumberOfTuples=\"" + std::to_string(a.tuples) + "\"" : "") +
+          (a.ascii.empty() ? " format=\"appended\" offset=\"" + std::to_string(offset[i]) + "\"/>\n"
+                           : " format=\"ascii\">" + a.ascii + "</DataArray>\n");
+    }
+    if (!body.empty()) xml += indent + "<" + name + ">\n" + body + indent + "</" + name + ">\n";
+  };
+  section("FieldData", "    ");
+  xml += "    <Piece NumberOfPoints=\"" + std::to_string(np) + "\" NumberOfCells=\"" +
+         std::to_string(nc) + "\">\n";
+  for (const char* name : {"Points", "Cells", "CellData"}) section(name, "      ");
+  xml += "    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _";
+  TextOut out(tmp, target);
+  out.put(xml);
+  for (const RawArray& a : arrays) {
+    if (!a.ascii.empty()) continue;
+    const std::uint64_t n = a.bytes();
+    out.bytes(&n, sizeof n);
+    a.body(out);
+  }
+  out.put("\n  </AppendedData>\n</VTKFile>\n");
+  out.close();
+}
+
+/// The named tags as FieldData arrays (add_tag_names' scheme), appended to `arrays`.
+void raw_tag_names(std::vector<RawArray>& arrays, std::set<std::string>& used,
+                   const std::map<int, std::string>& names, int dim, const char* kind) {
+  for (const auto& [tag, name] : names) {
+    if (name.empty()) continue;
+    std::string key = safe_name(name);
+    if (!used.insert(key).second) key += std::string(" (") + kind + ")";
+    used.insert(key);
+    // Inline: meshio's reader of raw appended data mixes up small arrays' offsets.
+    arrays.push_back(
+        {"FieldData", "Int32", key, 1, 2, 4, {}, std::to_string(tag) + " " + std::to_string(dim)});
+  }
+}
+
+/// Points, cells (connectivity, offsets, types) of simplices with N corners of VTK type `vtk`.
+template <int Dim, std::size_t N>
+void raw_geometry(std::vector<RawArray>& arrays, const SimplexMesh<Dim>& m,
+                  const std::vector<std::array<std::uint32_t, N>>& cells, std::uint8_t vtk) {
+  const std::size_t np = m.vertices.size(), nc = cells.size();
+  arrays.push_back({"Points", "Float64", "Points", 3, np, 8, [&m, np](TextOut& out) {
+                      out.values<double>(3 * np, [&](std::size_t i) {
+                        return i % 3 < Dim ? m.vertices[i / 3][i % 3] : 0.0;
+                      });
+                    }});
+  const bool wide = np > INT32_MAX || N * nc > INT32_MAX;
+  auto ints = [&](std::string name, std::uint64_t count, auto value) {
+    if (wide)
+      arrays.push_back({"Cells", "Int64", std::move(name), 1, count, 8,
+                        [=](TextOut& out) { out.values<std::int64_t>(count, value); }});
+    else
+      arrays.push_back({"Cells", "Int32", std::move(name), 1, count, 4,
+                        [=](TextOut& out) { out.values<std::int32_t>(count, value); }});
+  };
+  const auto* c = cells.data();
+  ints("connectivity", N * nc, [c](std::size_t i) { return c[i / N][i % N]; });
+  ints("offsets", nc, [](std::size_t i) { return N * (i + 1); });
+  arrays.push_back({"Cells", "UInt8", "types", 1, nc, 1, [nc, vtk](TextOut& out) {
+                      out.values<std::uint8_t>(nc, [vtk](std::size_t) { return vtk; });
+                    }});
+}
+
+RawArray raw_ints(const char* name, const std::vector<int>& v) {
+  return {"CellData", "Int32", name, 1, v.size(), 4, [&v](TextOut& out) {
+            out.bytes(v.data(), v.size() * sizeof(int));
+          }};
+}
+
+template <int Dim>
+void write_vtu_raw(const SimplexMesh<Dim>& m, const std::string& path,
+                   const MeshWriteOptions& opt) {
+  OutputTransaction tx;
+  const std::string tmp = tx.add(path);
+  const std::string bpath = boundary_vtu_path_for(path);
+  const std::string btmp = opt.boundary_file ? tx.add(bpath) : std::string();
+  {
+    std::vector<RawArray> arrays;
+    std::set<std::string> used;
+    raw_tag_names(arrays, used, m.region_names, Dim, "region");
+    raw_tag_names(arrays, used, m.marker_names, Dim - 1, "marker");
+    raw_geometry(arrays, m, m.cells, Dim == 2 ? VTK_TRIANGLE : VTK_TETRA);
+    arrays.push_back(raw_ints("region", m.cell_region));
+    const auto own =
+        opt.quality_data ? own_cell_quality(m, opt) : std::vector<std::array<double, 3>>();
+    const auto& q = opt.cell_quality ? *opt.cell_quality : own;
+    const char* names[3] = {"min_angle", "max_angle", "quality"};
+    if (opt.quality_data)
+      for (int k = 0; k < 3; ++k)
+        arrays.push_back(
+            {"CellData", "Float64", names[k], 1, m.cells.size(), 8, [&q, k](TextOut& out) {
+               out.values<double>(q.size(), [&](std::size_t c) { return q[c][k]; });
+             }});
+    write_raw_vtu(tmp, path, m.vertices.size(), m.cells.size(), arrays);
+  }
+  if (opt.boundary_file) {
+    std::vector<RawArray> arrays;
+    std::set<std::string> used;
+    raw_tag_names(arrays, used, m.marker_names, Dim - 1, "marker");
+    raw_geometry(arrays, m, m.boundary, Dim == 2 ? VTK_LINE : VTK_TRIANGLE);
+    arrays.push_back(raw_ints("marker", m.boundary_marker));
+    write_raw_vtu(btmp, bpath, m.vertices.size(), m.boundary.size(), arrays);
+  }
+  tx.commit();
+}
+
+}  // namespace
+
+template <int Dim>
+void write_vtu(const SimplexMesh<Dim>& m, const std::string& path, const MeshWriteOptions& opt) {
+  if (opt.compress)
+    write_vtu_vtk(m, path, opt);
+  else
+    write_vtu_raw(m, path, opt);
 }
 
 // ---- .vtu --------------------------------------------------------------------------------------
@@ -246,8 +420,8 @@ void read_vtu_into(const std::string& path, RawMesh& raw, bool facets_only) {
     } else if (type == VTK_TRIANGLE) {
       // A cell of a 2D mesh or a facet of a 3D one: the region when the file has one, else the
       // marker (a boundary file has only markers).
-      raw.triangles.add(refs.operator()<3>(), facets_only ? tag(marker, region, c)
-                                                          : tag(region, marker, c), key);
+      raw.triangles.add(refs.operator()<3>(),
+                        facets_only ? tag(marker, region, c) : tag(region, marker, c), key);
     } else if (type == VTK_TETRA && !facets_only) {
       raw.tetrahedra.add(refs.operator()<4>(), tag(region, marker, c), key);
     } else if (type != VTK_VERTEX && type != VTK_POLY_VERTEX && type != VTK_EMPTY_CELL) {

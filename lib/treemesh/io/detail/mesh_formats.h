@@ -102,7 +102,7 @@ template <int Dim>
 void write_vtu(const mesh::SimplexMesh<Dim>& m, const std::string& path,
                const MeshWriteOptions& opt);
 template <int Dim>
-void write_msh(const mesh::SimplexMesh<Dim>& m, const std::string& path);
+void write_msh(const mesh::SimplexMesh<Dim>& m, const std::string& path, bool binary);
 template <int Dim>
 void write_node(const mesh::SimplexMesh<Dim>& m, const std::string& path,
                 const MeshWriteOptions& opt);

@@ -3,6 +3,7 @@
 /// Internal to io: buffered text output for the hand-written mesh formats, numbers as the
 /// shortest decimal strings that read back to the same value (std::to_chars).
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstdint>
@@ -55,6 +56,26 @@ class TextOut {
   TextOut& num(std::uint64_t x) { return num(static_cast<std::int64_t>(x)); }
   TextOut& num(int x) { return num(static_cast<std::int64_t>(x)); }
   TextOut& num(std::uint32_t x) { return num(static_cast<std::int64_t>(x)); }
+
+  /// Raw bytes (the binary sections of .vtu and .msh).
+  TextOut& bytes(const void* p, std::size_t n) {
+    buf_.append(static_cast<const char*>(p), n);
+    if (buf_.size() >= kFlush) flush();
+    return *this;
+  }
+  /// `count` values of type T, value i = get(i), in the machine's (little-endian) byte order,
+  /// converted a chunk at a time.
+  template <class T, class F>
+  TextOut& values(std::size_t count, F&& get) {
+    constexpr std::size_t kChunk = 8192;
+    T chunk[kChunk];
+    for (std::size_t b = 0; b < count; b += kChunk) {
+      const std::size_t n = std::min(kChunk, count - b);
+      for (std::size_t i = 0; i < n; ++i) chunk[i] = get(b + i);
+      bytes(chunk, n * sizeof(T));
+    }
+    return *this;
+  }
 
   /// Writes what is buffered and closes the file. @throws IoError.
   void close() {

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -25,7 +26,9 @@ class TokenReader {
 
   const std::string& path() const { return path_; }
   std::size_t line() const { return tok_line_; }
-  [[noreturn]] void fail(const std::string& what) const { throw ParseError(path_, tok_line_, what); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw ParseError(path_, tok_line_, what);
+  }
 
   /// True when only whitespace and comments remain.
   bool at_end() {
@@ -89,6 +92,23 @@ class TokenReader {
   void skip_to(std::string_view end) {
     while (token(std::string(end).c_str()) != end) {
     }
+  }
+  /// Binary data (.msh 4.1 binary) follows the current line: steps over its end ('\n').
+  void end_line() {
+    while (pos_ < data_.size() && data_[pos_] != '\n' && detail::is_blank(data_[pos_])) ++pos_;
+    if (pos_ >= data_.size() || data_[pos_] != '\n') fail("expected the end of the line");
+    ++pos_;
+    ++line_;
+  }
+  /// The next value of type T as raw bytes in the machine's byte order (binary data).
+  template <class T>
+  T binary(const char* what) {
+    if (data_.size() - pos_ < sizeof(T))
+      fail(std::string("unexpected end of file, expected ") + what + " (binary)");
+    T x;
+    std::memcpy(&x, data_.data() + pos_, sizeof x);
+    pos_ += sizeof x;
+    return x;
   }
   /// True when the next token starts with a letter (a keyword), without consuming it.
   bool next_is_word() {
