@@ -73,6 +73,8 @@ int run_mesh2d_bench(bool quick, int repeats);  // bench_mesh2d.cpp
 int run_mesh3d_bench(bool quick, int repeats, const std::vector<std::string>& inputs);  // bench_mesh3d.cpp
 int run_index_bench(bool quick, int repeats, const std::vector<std::string>& inputs);   // bench_index.cpp
 int run_points3d_bench(bool quick, int repeats, const std::vector<std::string>& inputs);  // bench_points3d.cpp
+int run_whole_bench(bool quick, int repeats,
+                    const std::vector<std::string>& inputs);  // bench_whole.cpp
 
 namespace {
 
@@ -466,6 +468,10 @@ int run_index(const Options& opt) { return run_index_bench(opt.quick, opt.repeat
 /// `points3d`: 3D point sets as vertices, cavity vs warp vs TetGen (bench_points3d.cpp).
 int run_points3d(const Options& opt) { return run_points3d_bench(opt.quick, opt.repeats(), opt.inputs); }
 
+int run_whole(const Options& opt) {
+  return run_whole_bench(opt.quick, opt.repeat.value_or(1), opt.inputs);  // long runs: 1
+}
+
 // ---- main ---------------------------------------------------------------------------------
 
 struct Subcommand {
@@ -481,7 +487,10 @@ constexpr std::array kSubcommands{
     Subcommand{"mesh3d", "3D mesher on surfaces given as arguments (vs TetGen)", run_mesh3d},
     Subcommand{"index", "triangle indexes on surfaces given as arguments (vs CGAL AABB_tree)",
                run_index},
-    Subcommand{"points3d", "3D point sets as mesh vertices: cavity vs warp vs TetGen", run_points3d},
+    Subcommand{"points3d", "3D point sets as mesh vertices: cavity vs warp vs TetGen",
+               run_points3d},
+    Subcommand{"whole", "the whole `treemesh mesh` command vs the `tetgen` command (children)",
+               run_whole},
 };
 
 void print_usage(std::FILE* out) {
