@@ -313,9 +313,15 @@ class FacetTable {
                 recs_.begin() + static_cast<std::ptrdiff_t>(e), less);
       return;
     }
-    for (std::size_t i = b + 1; i < e; ++i)
-      for (std::size_t j = i; j > b && less(recs_[j], recs_[j - 1]); --j)
-        std::swap(recs_[j], recs_[j - 1]);
+    // Insertion sort on the key alone: the records came in cell order, and a stable sort keeps
+    // it within equal keys.
+    for (std::size_t i = b + 1; i < e; ++i) {
+      const Rec x = recs_[i];
+      const std::uint64_t k = x.rest();
+      std::size_t j = i;
+      for (; j > b && recs_[j - 1].rest() > k; --j) recs_[j] = recs_[j - 1];
+      recs_[j] = x;
+    }
   }
 
   std::vector<std::size_t> start_;  // bucket v (smallest vertex v): [start_[v], start_[v + 1])
