@@ -53,7 +53,11 @@ class MshWriter {
  public:
   MshWriter(const SimplexMesh<Dim>& m, TextOut& out, bool binary)
       : m_(m), out_(out), binary_(binary) {
-    for (std::size_t c = 0; c < m.cells.size(); ++c) regions_[m.cell_region[c]].push_back(c);
+    std::vector<std::size_t>* last = nullptr;  // the map looked up only when the region changes
+    for (std::size_t c = 0; c < m.cells.size(); ++c) {
+      if (c == 0 || m.cell_region[c] != m.cell_region[c - 1]) last = &regions_[m.cell_region[c]];
+      last->push_back(c);
+    }
     for (std::size_t b = 0; b < m.boundary.size(); ++b) markers_[m.boundary_marker[b]].push_back(b);
     if (regions_.empty()) regions_[0];  // the nodes need an entity to live on
   }
@@ -181,10 +185,19 @@ class MshWriter {
     sz(ids.size(), '\n');
     constexpr std::size_t n = std::tuple_size_v<typename Simplices::value_type>;
     if (binary_) {
-      out_.values<std::uint64_t>((n + 1) * ids.size(), [&](std::size_t i) {
-        const std::size_t e = ids[i / (n + 1)], k = i % (n + 1);
-        return std::uint64_t(k == 0 ? first + e + 1 : simplices[e][k - 1] + 1);
-      });
+      // A chunk of whole elements at a time: tag, then the n node tags (vertex + 1).
+      constexpr std::size_t kChunk = 1024;
+      std::uint64_t chunk[kChunk * (n + 1)];
+      for (std::size_t b = 0; b < ids.size(); b += kChunk) {
+        const std::size_t count = std::min(kChunk, ids.size() - b);
+        std::uint64_t* w = chunk;
+        for (std::size_t i = b; i < b + count; ++i) {
+          const std::size_t e = ids[i];
+          *w++ = first + e + 1;
+          for (std::size_t k = 0; k < n; ++k) *w++ = std::uint64_t(simplices[e][k]) + 1;
+        }
+        out_.bytes(chunk, count * (n + 1) * sizeof(std::uint64_t));
+      }
       return;
     }
     for (std::size_t e : ids) {
