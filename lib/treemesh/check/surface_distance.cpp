@@ -36,12 +36,8 @@ OneSided one_sided(const std::vector<K::Point_3>& pts, const std::vector<Triangl
   Tree tree(to.begin(), to.end());
   tree.accelerate_distance_queries();
   OneSided r;
-  // The previous sample's closest point as the hint of the next query: the samples come in
-  // mesh order, mostly next to each other, so the search starts from a tight bound.
-  K::Point_3 hint = to.front()[0];
   auto sample = [&](const K::Point_3& p) {
-    hint = tree.closest_point(p, hint);
-    const double d = std::sqrt(CGAL::squared_distance(p, hint));
+    const double d = std::sqrt(tree.squared_distance(p));
     r.max = std::max(r.max, d);
     r.sum += d;
     ++r.count;
