@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -228,7 +229,8 @@ class FacetTable {
       ++start_[s[1] + 1];
     }
     for (std::size_t v = 1; v < start_.size(); ++v) start_[v] += start_[v - 1];
-    recs_.resize((Dim + 1) * nc);
+    size_ = (Dim + 1) * nc;
+    recs_.reset(new Rec[size_]);  // not zeroed: every record is written below
     for (std::size_t c = 0; c < nc; ++c) {
       auto s = m.cells[c];
       const std::uint32_t p = sort_with_parity(s);
@@ -246,7 +248,7 @@ class FacetTable {
     for (std::size_t v = 0; v + 1 < start_.size(); ++v) sort_bucket(start_[v], start_[v + 1]);
   }
 
-  std::size_t size() const { return recs_.size(); }
+  std::size_t size() const { return size_; }
   const Rec& rec(std::size_t i) const { return recs_[i]; }
   static Facet key(std::uint32_t a, const Rec& r) {
     Facet k;
@@ -287,14 +289,14 @@ class FacetTable {
   std::pair<std::size_t, std::size_t> find_group(const Facet& k) const {
     if (k[0] + 1 >= start_.size()) return {npos, 0};
     const std::uint64_t rest = pack(k);
-    const auto b = recs_.begin() + static_cast<std::ptrdiff_t>(start_[k[0]]);
-    const auto e = recs_.begin() + static_cast<std::ptrdiff_t>(start_[k[0] + 1]);
+    const Rec* b = recs_.get() + start_[k[0]];
+    const Rec* e = recs_.get() + start_[k[0] + 1];
     auto it =
         std::lower_bound(b, e, rest, [](const Rec& r, std::uint64_t x) { return r.rest() < x; });
     auto last = it;
     while (last != e && last->rest() == rest) ++last;
     if (it == last) return {npos, 0};
-    return {static_cast<std::size_t>(it - recs_.begin()), static_cast<std::size_t>(last - it)};
+    return {static_cast<std::size_t>(it - recs_.get()), static_cast<std::size_t>(last - it)};
   }
 
  private:
@@ -309,8 +311,7 @@ class FacetTable {
       return x.rest() != y.rest() ? x.rest() < y.rest() : x.code < y.code;
     };
     if (e - b > 32) {
-      std::sort(recs_.begin() + static_cast<std::ptrdiff_t>(b),
-                recs_.begin() + static_cast<std::ptrdiff_t>(e), less);
+      std::sort(recs_.get() + b, recs_.get() + e, less);
       return;
     }
     // Insertion sort on the key alone: the records came in cell order, and a stable sort keeps
@@ -325,7 +326,8 @@ class FacetTable {
   }
 
   std::vector<std::size_t> start_;  // bucket v (smallest vertex v): [start_[v], start_[v + 1])
-  std::vector<Rec> recs_;
+  std::unique_ptr<Rec[]> recs_;
+  std::size_t size_ = 0;
 };
 
 /// Check 1: the per-cell and per-facet arrays have one entry each.
