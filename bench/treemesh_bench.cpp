@@ -73,6 +73,7 @@ int run_mesh2d_bench(bool quick, int repeats);  // bench_mesh2d.cpp
 int run_mesh3d_bench(bool quick, int repeats, const std::vector<std::string>& inputs);  // bench_mesh3d.cpp
 int run_index_bench(bool quick, int repeats, const std::vector<std::string>& inputs);   // bench_index.cpp
 int run_points3d_bench(bool quick, int repeats, const std::vector<std::string>& inputs);  // bench_points3d.cpp
+int run_features_bench(bool quick, const std::vector<std::string>& inputs);  // bench_features.cpp
 
 namespace {
 
@@ -461,6 +462,8 @@ int run_balance(const Options& opt) {
 int run_mesh2d(const Options& opt) { return run_mesh2d_bench(opt.quick, opt.repeats()); }
 /// `mesh3d`: the 3D mesher against TetGen (bench_mesh3d.cpp).
 int run_mesh3d(const Options& opt) { return run_mesh3d_bench(opt.quick, opt.repeats(), opt.inputs); }
+/// `features`: --boundary exact against CGAL Mesh_3 with protected features (bench_features.cpp).
+int run_features(const Options& opt) { return run_features_bench(opt.quick, opt.inputs); }
 /// `index`: our spatial indexes over triangles against CGAL's AABB_tree (bench_index.cpp).
 int run_index(const Options& opt) { return run_index_bench(opt.quick, opt.repeats(), opt.inputs); }
 /// `points3d`: 3D point sets as vertices, cavity vs warp vs TetGen (bench_points3d.cpp).
@@ -482,6 +485,8 @@ constexpr std::array kSubcommands{
     Subcommand{"index", "triangle indexes on surfaces given as arguments (vs CGAL AABB_tree)",
                run_index},
     Subcommand{"points3d", "3D point sets as mesh vertices: cavity vs warp vs TetGen", run_points3d},
+    Subcommand{"features", "--boundary exact on CAD surfaces (vs CGAL Mesh_3, protected features)",
+               run_features},
 };
 
 void print_usage(std::FILE* out) {
