@@ -58,6 +58,23 @@ int cg_verdict(bool converged, double residual, int iterations) {
   return kCheckFailed;
 }
 
+/// The head of the JSON of both kinds of solve: the run and the sizes.
+template <int Dim, typename Solution>
+Json solve_json(const SolveOptions& o, const std::string& problem, const mesh::SimplexMesh<Dim>& m,
+                const Solution& s) {
+  Json j;
+  j.add("command", "solve")
+      .add("input", o.input)
+      .add("dim", Dim)
+      .add("problem", problem)
+      .add("order", o.order)
+      .add("vertices", m.vertices.size())
+      .add("cells", m.cells.size())
+      .add("dofs", s.dofs.size())
+      .add("unknowns", s.unknowns);
+  return j;
+}
+
 /// The marker of GROUP in `m`: a name of marker_names, or a marker number some facet has.
 template <int Dim>
 int group_marker(const mesh::SimplexMesh<Dim>& m, const std::string& group,
@@ -127,17 +144,8 @@ int run_group_solve(const SolveOptions& o) {
           .add("dofs", s.group_dofs.at(k));
       d.add(name, g);
     }
-    Json j;
-    j.add("command", "solve")
-        .add("input", o.input)
-        .add("dim", Dim)
-        .add("problem", "laplace")
-        .add("order", o.order)
-        .add("vertices", m.vertices.size())
-        .add("cells", m.cells.size())
-        .add("dofs", s.dofs.size())
-        .add("unknowns", s.unknowns)
-        .add("iterations", s.iterations)
+    Json j = solve_json<Dim>(o, "laplace", m, s);
+    j.add("iterations", s.iterations)
         .add("residual", s.residual)
         .add("converged", s.converged)
         .add("dirichlet", d)
@@ -232,17 +240,8 @@ int run_solve(const SolveOptions& o) {
         .add("write", write_s)
         .add("condition", condition_s)
         .add("total", total.seconds());
-    Json j;
-    j.add("command", "solve")
-        .add("input", o.input)
-        .add("dim", Dim)
-        .add("problem", o.problem)
-        .add("order", o.order)
-        .add("vertices", m.vertices.size())
-        .add("cells", m.cells.size())
-        .add("dofs", s.dofs.size())
-        .add("unknowns", s.unknowns)
-        .add("nonzeros", s.nonzeros)
+    Json j = solve_json<Dim>(o, o.problem, m, s);
+    j.add("nonzeros", s.nonzeros)
         .add("preconditioner", o.preconditioner)
         .add("tolerance", o.tol)
         .add("iterations", s.iterations)

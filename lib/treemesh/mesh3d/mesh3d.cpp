@@ -146,7 +146,8 @@ void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& i
     st.flips.boundary_edge_removals += fs.boundary_edge_removals;
     st.flips.passes += fs.passes;
     st.flips.seconds += fs.seconds;
-    st.flips.bad_after = fs.bad_after;
+    // Counted over the whole first-round set: a later round's `active` is only its focus.
+    st.flips.bad_after = round == 0 ? fs.bad_after : count_bad_tets(m, flip_params());
     if (!touched || fs.touched.empty()) continue;
     std::vector<std::uint32_t> all;
     std::set_union(touched->begin(), touched->end(), fs.touched.begin(), fs.touched.end(),

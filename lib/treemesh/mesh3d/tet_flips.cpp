@@ -26,28 +26,37 @@ double orient(const Vec<3>& a, const Vec<3>& b, const Vec<3>& c, const Vec<3>& d
 
 int sign(double x) { return x > 0 ? 1 : x < 0 ? -1 : 0; }
 
+/// The smallest and largest dihedral angle of tet t of m.
+std::pair<double, double> dihedral_range(const TetMesh& m, const Tet& t) {
+  const auto d =
+      dihedral_angles(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]);
+  const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
+  return {*lo, *hi};
+}
+
+/// q = min(min dihedral / min_target, (180 - max dihedral) / (180 - max_target)).
+double quality_of(const TetMesh& m, const TetFlipParams& p, const Tet& t) {
+  const auto [lo, hi] = dihedral_range(m, t);
+  return std::min(lo / p.min_target, (180 - hi) / (180 - p.max_target));
+}
+
+bool is_active(const TetFlipParams& p, std::uint32_t v) { return p.active.empty() || p.active[v]; }
+
 struct Flipper {
   TetMesh& m;
   const TetFlipParams& p;
 
-  double quality(const Tet& t) const {
-    const auto d =
-        dihedral_angles(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]);
-    const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
-    return std::min(*lo / p.min_target, (180 - *hi) / (180 - p.max_target));
-  }
+  double quality(const Tet& t) const { return quality_of(m, p, t); }
   /// The quality of a tet a flip would make, -infinity outside [min_floor, max_cap].
   double new_quality(const Tet& t) const {
-    const auto d =
-        dihedral_angles(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]);
-    const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
-    if (*lo < p.min_floor || *hi > p.max_cap) return -std::numeric_limits<double>::infinity();
-    return std::min(*lo / p.min_target, (180 - *hi) / (180 - p.max_target));
+    const auto [lo, hi] = dihedral_range(m, t);
+    if (lo < p.min_floor || hi > p.max_cap) return -std::numeric_limits<double>::infinity();
+    return std::min(lo / p.min_target, (180 - hi) / (180 - p.max_target));
   }
   double orient(const Tet& t) const {
     return mesh::orient(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]);
   }
-  bool active(std::uint32_t v) const { return p.active.empty() || p.active[v]; }
+  bool active(std::uint32_t v) const { return is_active(p, v); }
 };
 
 /// A flip found for a bad tet: the old tets and the new ones (positively oriented).
@@ -433,6 +442,16 @@ std::size_t flip_pass(const Flipper& f, TetFlipStats& st, std::vector<char>& tou
 
 }  // namespace
 
+std::size_t count_bad_tets(const TetMesh& m, const TetFlipParams& params) {
+  std::size_t bad = 0;
+  for (const Tet& x : m.cells) {
+    const bool active = is_active(params, x[0]) || is_active(params, x[1]) ||
+                        is_active(params, x[2]) || is_active(params, x[3]);
+    if (active && quality_of(m, params, x) < 1) ++bad;
+  }
+  return bad;
+}
+
 void flip_tets(TetMesh& m, const TetFlipParams& params, TetFlipStats* stats) {
   if (!(params.min_target > 0 && params.min_target < 60 && params.max_target > 60 &&
         params.max_target < 180))
@@ -450,10 +469,7 @@ void flip_tets(TetMesh& m, const TetFlipParams& params, TetFlipStats* stats) {
     ++st.passes;
     if (flip_pass(f, st, touched, pass == 0) == 0) break;
   }
-  st.bad_after = 0;
-  for (const Tet& x : m.cells)
-    if ((f.active(x[0]) || f.active(x[1]) || f.active(x[2]) || f.active(x[3])) && f.quality(x) < 1)
-      ++st.bad_after;
+  st.bad_after = count_bad_tets(m, params);
   for (std::uint32_t v = 0; v < touched.size(); ++v)
     if (touched[v]) st.touched.push_back(v);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -63,6 +63,9 @@ struct TetFlipStats {
   std::vector<std::uint32_t> touched;
 };
 
+/// The tets with a vertex in params.active (all if empty) outside the targets (quality < 1).
+std::size_t count_bad_tets(const TetMesh& m, const TetFlipParams& params);
+
 /// Flips in place (cells and cell_region change, boundary triangles only by boundary edge
 /// removal; vertices and markers do not). @throws ParameterError for targets outside
 /// 0 < min_target < 60 < max_target < 180, passes < 0 or an `active` / `pinned` of the wrong
