@@ -52,6 +52,12 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mesh_files.py
                    $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/mesh_files_check)
+  # Outputs are never half-written: treemesh mesh killed (SIGKILL) at times spread over its
+  # output stage leaves no file or the complete set (io/atomic_file.h).
+  add_test(NAME killed_run_leaves_no_output
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_kill_output.py
+                   $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/kill_output_check)
   # The binary 3D outputs (raw and zlib .vtu, binary and ASCII .msh) through meshio, our reader
   # and ../shared/tools/check_mesh.py (if present).
   add_test(NAME mesh3d_binary_files_read_by_meshio

@@ -1,8 +1,14 @@
 #pragma once
 /// @file atomic_file.h
-/// All-or-nothing output: writers write to temporary names beside the targets, and `commit`
-/// renames them all at the end. A failure (or an exception before commit) removes the temporary
-/// files, so no half-written output is ever left under the target name.
+/// All-or-nothing output: writers write to temporary files beside the targets, and `commit`
+/// gives them their names at the end. A failure (or an exception before commit) removes the
+/// temporary files, so no half-written output is ever left under the target name.
+///
+/// Where the file system allows it (Linux O_TMPFILE: ext4, xfs, btrfs, tmpfs), a temporary file
+/// has no name at all until commit: a process killed while writing (even by SIGKILL or the
+/// kernel's out-of-memory killer) leaves nothing behind, because the kernel frees an unnamed
+/// file when its last descriptor closes. The writer opens it through "/proc/self/fd/N". Elsewhere
+/// the temporary is "TARGET.tmp-PID", removed on failure but left behind by a kill.
 
 #include <string>
 #include <vector>
@@ -14,18 +20,23 @@ class OutputTransaction {
   OutputTransaction() = default;
   OutputTransaction(const OutputTransaction&) = delete;
   OutputTransaction& operator=(const OutputTransaction&) = delete;
-  /// Removes the temporary files of an uncommitted transaction.
+  /// Removes (or closes) the temporary files of an uncommitted transaction.
   ~OutputTransaction();
 
-  /// Registers `target` and returns the temporary path to write it to ("TARGET.tmp-PID").
-  /// @throws IoError when the target's directory does not exist.
+  /// Registers `target` and returns the path to write it to: "/proc/self/fd/N" (an unnamed file
+  /// in the target's directory) or "TARGET.tmp-PID".
+  /// @throws IoError when the target's directory does not exist or the target is a directory.
   std::string add(const std::string& target);
-  /// Renames every temporary file onto its target. @throws IoError naming the file that failed
-  /// (the temporaries are removed).
+  /// Names every temporary file as its target (linked to "TARGET.tmp-PID", then renamed, so an
+  /// existing target is replaced atomically). @throws IoError naming the file that failed.
   void commit();
 
  private:
-  std::vector<std::pair<std::string, std::string>> files_;  // (temporary, target)
+  struct File {
+    std::string write_path, target;
+    int fd = -1;  ///< the unnamed file's descriptor, or -1 for a named temporary
+  };
+  std::vector<File> files_;
   bool committed_ = false;
 };
 
