@@ -4,14 +4,15 @@
 
 #include <algorithm>
 #include <cctype>
-#include <utility>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
+#include <utility>
 
 #include "treemesh/core/error.h"
 #include "treemesh/io/atomic_file.h"
@@ -208,6 +209,35 @@ CLI::Validator number_in(double lo, double hi) {
         if (s.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
           return "value " + s + " is not a " + desc;
         return {};
+      },
+      desc);
+}
+
+std::optional<std::size_t> parse_byte_count(const std::string& s) {
+  if (s == "none") return std::numeric_limits<std::size_t>::max();
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end == s.c_str() || !std::isfinite(v) || v < 1) return std::nullopt;
+  std::string unit(end);
+  double scale = 1;
+  if (!unit.empty()) {
+    const std::string units = "KMGT";
+    const auto k = units.find(static_cast<char>(std::toupper(static_cast<unsigned char>(unit[0]))));
+    if (k == std::string::npos) return std::nullopt;
+    scale = std::ldexp(1.0, 10 * int(k + 1));
+    unit.erase(0, 1);
+    if (unit != "" && unit != "B" && unit != "iB") return std::nullopt;
+  }
+  const double bytes = std::floor(v * scale);
+  if (!(bytes < 0x1p63)) return std::nullopt;
+  return static_cast<std::size_t>(bytes);
+}
+
+CLI::Validator byte_count() {
+  const std::string desc = "BYTES (e.g. 8G, 512M, 1e9) or none";
+  return CLI::Validator(
+      [desc](std::string& s) -> std::string {
+        return parse_byte_count(s) ? std::string() : "value " + s + " is not " + desc;
       },
       desc);
 }

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,6 +104,12 @@ std::string json_quote(const std::string& s);
 /// every comparison with it is false, and prints huge bounds in full). hi = +infinity: any
 /// finite number >= lo.
 CLI::Validator number_in(double lo, double hi);
+
+/// A byte count: a number >= 1 with an optional binary suffix K, M, G or T (also KB/KiB, ...),
+/// or "none" (SIZE_MAX). nullopt when `s` is not one.
+std::optional<std::size_t> parse_byte_count(const std::string& s);
+/// The option check of parse_byte_count.
+CLI::Validator byte_count();
 
 /// Fails early, before any work, when `path` cannot be an output: @throws IoError "cannot write
 /// PATH: directory DIR does not exist" (the wording of io::OutputTransaction).

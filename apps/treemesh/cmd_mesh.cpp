@@ -337,6 +337,15 @@ std::function<int()> add_mesh_command(CLI::App& app) {
   c->add_flag("--compress", o->compress,
               ".vtu: zlib-compressed appended data (default: raw binary)");
   c->add_flag("--msh-ascii", o->msh_ascii, ".msh: ASCII MSH 4.1 (default: binary MSH 4.1)");
+  c->add_option("--max-tets", o->max_tets,
+                "3D: refuse (exit 3) when the mesh would have more tets, estimated from the "
+                "octree before the lattice is built (0: no limit)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t(0), std::size_t(1) << 62));
+  c->add_option("--max-memory", o->max_memory,
+                "3D: refuse (exit 3) when the run is estimated to need more memory; BYTES with "
+                "K/M/G/T, or none (default: 80% of physical memory)")
+      ->check(byte_count());
   return [o]() { return run_mesh(*o); };
 }
 

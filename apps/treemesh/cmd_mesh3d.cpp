@@ -94,6 +94,8 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   params.stuffing.preset = preset_named(o.preset);
   params.progress = progress.callback();
   params.smooth = o.smooth;
+  params.limits.max_tets = o.max_tets;
+  if (!o.max_memory.empty()) params.limits.max_memory = *parse_byte_count(o.max_memory);
   r.exact = o.boundary == "exact";
   if (r.exact) {
     params.boundary = mesh::BoundaryMode::exact;
@@ -343,6 +345,10 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
       .add("leaves", ms.leaves)
       .add("depth", ms.depth)
       .add("refinements", ms.refinements)
+      .add("estimate", Json()
+                           .add("tetrahedra", std::round(ms.estimate.tets))
+                           .add("lattice_tets", std::round(ms.estimate.lattice_tets))
+                           .add("peak_bytes", std::round(ms.estimate.peak_bytes)))
       .add("stuffing", stuffing_json(r))
       .add("non_manifold_edges", ms.non_manifold_edges)
       .add("repair_removed_tets", ms.repair.removed_tets)

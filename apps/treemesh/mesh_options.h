@@ -30,6 +30,8 @@ struct MeshOptions {
   std::string feature_edges;   // 3D exact: file of extra feature edges
   bool compress = false;       // .vtu: zlib-compressed through VTK (default: raw binary)
   bool msh_ascii = false;      // .msh: ASCII (default: binary MSH 4.1)
+  std::size_t max_tets = 0;    // 3D: refuse meshes with more tets (0: no limit)
+  std::string max_memory;      // 3D: refuse runs estimated to need more ("": 80% of RAM)
 };
 
 /// Case-insensitive suffix test (suffix in lower case).

@@ -995,3 +995,45 @@ TEST_F(CliMesh, point_set_3d_inside_a_surface_and_bad_options) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_FALSE(fs::exists(path("x.vtu")));
 }
+
+TEST_F(CliMesh, resource_limits_refuse_with_the_estimate_and_write_nothing) {
+  const std::string in = std::string(TREEMESH_SOURCE_DIR) + "/meshes/torus.off";
+  const std::string out = path("t.vtu");
+  auto r = run("mesh " + in + " -o " + out + " --min-size 0.05 --stats " + path("t.json"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const FlatJson j(slurp(path("t.json")));
+  ASSERT_TRUE(j.ok()) << j.error();
+  const double tets = j.num("tetrahedra"), est = j.num("estimate.tetrahedra");
+  EXPECT_NEAR(est, tets, 0.25 * tets);
+  EXPECT_GT(j.num("estimate.peak_bytes"), 0);
+  fs::remove_all(dir());
+  fs::create_directories(dir());
+  // Half the tet count: refused with exit 3, naming the limit and the estimate.
+  const auto half = std::to_string(static_cast<long long>(tets / 2));
+  r = run("mesh " + in + " -o " + out + " --min-size 0.05 --max-tets " + half);
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("max_tets = " + half), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("would have about"), std::string::npos) << r.err;
+  // Twice the count: meshes.
+  r = run("mesh " + in + " -o " + out + " --min-size 0.05 --quiet --max-tets " +
+          std::to_string(static_cast<long long>(2 * tets)));
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  fs::remove_all(dir());
+  fs::create_directories(dir());
+  // A memory limit below the estimate, and one far below what a tiny cell size would need.
+  r = run("mesh " + in + " -o " + out + " --min-size 0.05 --max-memory 1M");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("max_memory"), std::string::npos) << r.err;
+  r = run("mesh " + in + " -o " + out + " --min-size 1e-5 --max-memory 256M");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("octree refinement passed"), std::string::npos) << r.err;
+  EXPECT_EQ(files_in_dir(), 0u);  // nothing written by the refused runs
+  // Malformed limits are usage errors.
+  for (const char* bad : {"--max-memory 12X", "--max-memory 0", "--max-memory -5G",
+                          "--max-memory nan", "--max-tets -1"}) {
+    r = run("mesh " + in + " -o " + out + " " + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+  }
+  r = run("mesh " + in + " -o " + out + " --quiet --max-memory none --max-tets 0");
+  EXPECT_EQ(r.code, 0) << r.err;
+}

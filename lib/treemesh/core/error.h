@@ -7,6 +7,7 @@
 ///   +-- ParameterError      an out-of-range option (capacity 0, unrepresentable depth, ...)
 ///   +-- InputError          the input data is unusable (empty, NaN, degenerate, ...)
 ///   |   +-- ParseError      a file is malformed; carries file and line
+///   |   +-- LimitError      the result would exceed a resource limit (max_tets, max_memory)
 ///   +-- IoError             a file cannot be opened, read or written
 
 #include <cstddef>
@@ -43,6 +44,13 @@ class ParseError : public InputError {
  private:
   std::string file_;
   std::size_t line_;
+};
+
+/// The mesh would exceed a resource limit the caller set (or the default memory limit): raised
+/// from an estimate before the big arrays are allocated, naming the limit and the estimate.
+class LimitError : public InputError {
+ public:
+  using InputError::InputError;
 };
 
 class IoError : public Error {

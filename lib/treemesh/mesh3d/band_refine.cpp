@@ -6,6 +6,9 @@
 #include <cmath>
 #include <vector>
 
+#include "treemesh/core/error.h"
+#include "treemesh/core/format.h"
+
 namespace treemesh::mesh {
 
 tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
@@ -32,7 +35,14 @@ tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
   while (!stack.empty()) {
     const Entry e = stack.back();
     stack.pop_back();
-    if (p.progress && (++done & 0xffff) == 0) p.progress({"tree", t.leaf_count(), 0});
+    if ((++done & 0xfff) == 0) {
+      if (p.progress && (done & 0xffff) == 0) p.progress({"tree", t.leaf_count(), 0});
+      if (t.leaf_count() > p.max_leaves)
+        throw LimitError("the octree refinement passed " + std::to_string(p.max_leaves) +
+                         " leaves at finest side " + number_string(hf) +
+                         ", where their lattice alone would exceed max_memory; raise min_size "
+                         "or max_memory");
+    }
     if (t.node(e.node).level >= p.depth) continue;
     const Box<3> b = t.cell(e.node);
     const double h = b.hi[0] - b.lo[0];

@@ -33,9 +33,13 @@ struct BandRefineParams {
   std::function<double(const Vec<3>&)> size_function;
   std::span<const Vec<3>> refine_points;  ///< points outside the root are ignored
   ProgressFn progress;                    ///< stage "tree", done = leaves so far
+  /// Stop with a LimitError once the tree has more leaves than this (mesh_limits.h derives it
+  /// from max_memory), checked as the refinement goes.
+  std::size_t max_leaves = static_cast<std::size_t>(-1);
 };
 
 /// The refined octree (not balanced). point_splits: cells split for the refine_points only.
+/// @throws LimitError when the leaves pass max_leaves.
 tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
                          std::size_t* point_splits = nullptr);
 

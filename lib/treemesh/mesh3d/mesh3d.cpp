@@ -28,8 +28,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 /// One run at finest side bound h_req.
-TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb, double extent, double h_req,
-                  const Mesh3dParams& params, Mesh3dStats& st) {
+TetMesh mesh_once(const SurfaceIndex& index, std::size_t input_triangles, const Box<3>& bb,
+                  double extent, double h_req, const Mesh3dParams& params, Mesh3dStats& st) {
   const auto t0 = std::chrono::steady_clock::now();
   // Finest side: the largest power of two <= h_req (the tree's split planes must be exact); the
   // root: hf * 2^depth covering the box with a margin of 3 finest cells on every side.
@@ -58,9 +58,12 @@ TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb, double extent, do
     rp.size_function = params.size_function;
     rp.refine_points = params.refine_points;
     rp.progress = params.progress;
+    rp.max_leaves = refinement_leaf_cap(params.limits, input_triangles);
     auto t = refine_band(index, rp, &st.point_splits);
     if (params.progress) params.progress({"balance", 0, 0});
     tree::balance(t, {.kind = tree::BalanceKind::face_edge, .progress = params.progress});
+    st.estimate = estimate_mesh(t, index, input_triangles);
+    enforce_limits(st.estimate, params.limits, "after balancing the octree");
     st.leaves = t.leaf_count();
     st.depth = t.depth();
     st.finest_side = hf;
@@ -87,6 +90,7 @@ TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb, double extent, do
   if (m.cells.empty())
     throw InputError("the surface encloses no lattice tet at cell size " + std::to_string(hf) +
                      ": lower min_size");
+  enforce_tet_limit(m.cells.size(), params.limits);
   return m;
 }
 
@@ -233,7 +237,17 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
   TetMesh m;
   for (int attempt = 0;; ++attempt) {
     m = TetMesh{};  // the previous attempt's mesh is not kept alive during the next
-    m = mesh_once(index, bb, extent, h_req, params, st);
+    try {
+      m = mesh_once(index, s.triangles.size(), bb, extent, h_req, params, st);
+    } catch (const LimitError&) {
+      if (attempt == 0) throw;
+      // The halved size would exceed a limit: mesh at the last size again and repair it.
+      h_req *= 2;
+      --st.refinements;
+      m = mesh_once(index, s.triangles.size(), bb, extent, h_req, params, st);
+      st.non_manifold_edges = non_manifold_boundary_edges(m).size();
+      break;
+    }
     st.non_manifold_edges = non_manifold_boundary_edges(m).size();
     if (st.non_manifold_edges == 0 || params.min_size > 0 || attempt == 2) break;
     h_req = 0.5 * st.finest_side;
@@ -279,6 +293,7 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
     if (params.smooth_flips) flips = [&] { return params.flipping; };
     smooth_and_flip(m, s, index, sp, 2, flips, st, nullptr);
   }
+  enforce_tet_limit(m.cells.size(), params.limits);  // flips may add a few
   if (stats_out) *stats_out = st;
   return m;
 }

@@ -20,14 +20,15 @@
 #include <vector>
 
 #include "treemesh/core/progress.h"
-#include "treemesh/mesh3d/manifold_repair.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
 #include "treemesh/mesh3d/feature_match.h"
+#include "treemesh/mesh3d/manifold_repair.h"
+#include "treemesh/mesh3d/mesh_limits.h"
 #include "treemesh/mesh3d/tet_flips.h"
 #include "treemesh/mesh3d/tet_smoothing.h"
-#include "treemesh/surface/surface_features.h"
 #include "treemesh/stuffing/stuffing.h"
+#include "treemesh/surface/surface_features.h"
 
 namespace treemesh::mesh {
 
@@ -74,11 +75,16 @@ struct Mesh3dParams {
   BoundaryMode boundary = BoundaryMode::smooth;
   FeatureParams features;        ///< exact: what counts as a feature (surface_features.h)
   FeatureMatchParams matching;   ///< exact
+  /// Output tets and peak memory (mesh_limits.h): estimated after balancing, before the lattice
+  /// is built; a LimitError when either would be exceeded. Default: no tet limit, memory 80% of
+  /// the machine's.
+  MeshLimits limits;
   ProgressFn progress;
 };
 
 struct Mesh3dStats {
   std::size_t leaves = 0, lattice_vertices = 0, lattice_tets = 0;
+  MeshEstimate estimate;  ///< made after balancing (mesh_limits.h)
   int depth = 0;
   double finest_side = 0;
   int refinements = 0;
