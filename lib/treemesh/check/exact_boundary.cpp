@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
-#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -71,7 +70,9 @@ struct Checking {
 
 /// Every corner is a mesh vertex.
 void check_corners(Checking& k, const SurfaceFeatures& f) {
-  const auto& [m, s, tol] = std::tie(k.m, k.s, k.tol);
+  const TetMesh& m = k.m;  // not a structured binding: clang 14 cannot capture those
+  const TriangleSurface& s = k.s;
+  const double tol = k.tol;
   auto& r = k.r;
   r.corners = f.corners.size();
   for (auto c : f.corners) {
@@ -90,7 +91,9 @@ void check_corners(Checking& k, const SurfaceFeatures& f) {
 /// Feature curves: the mesh vertices on a curve, in order along it, are joined by boundary
 /// edges, from its first point to its last (a chain of chords for a curved curve).
 void check_curves(Checking& k, const SurfaceFeatures& f) {
-  const auto& [m, s, tol] = std::tie(k.m, k.s, k.tol);
+  const TetMesh& m = k.m;  // not a structured binding: clang 14 cannot capture those
+  const TriangleSurface& s = k.s;
+  const double tol = k.tol;
   auto& r = k.r;
   const double mean = k.mean;
   std::unordered_set<std::uint64_t> bedges;
@@ -140,7 +143,9 @@ void check_curves(Checking& k, const SurfaceFeatures& f) {
 
 /// Every boundary vertex on the surface.
 void check_vertices(Checking& k, const SurfaceIndex& index) {
-  const auto& [m, s, tol] = std::tie(k.m, k.s, k.tol);
+  const TetMesh& m = k.m;  // not a structured binding: clang 14 cannot capture those
+  const TriangleSurface& s = k.s;
+  const double tol = k.tol;
   auto& r = k.r;
   for (auto v : k.bv) {
     const auto& c = s.triangles[index.nearest_triangle(m.vertices[v])];
@@ -158,7 +163,9 @@ void check_vertices(Checking& k, const SurfaceIndex& index) {
 
 /// Every boundary triangle on its marker's group.
 void check_groups(Checking& k) {
-  const auto& [m, s, tol] = std::tie(k.m, k.s, k.tol);
+  const TetMesh& m = k.m;  // not a structured binding: clang 14 cannot capture those
+  const TriangleSurface& s = k.s;
+  const double tol = k.tol;
   auto& r = k.r;
   const GroupIndex groups(s);
   for (std::size_t t = 0; t < m.boundary.size(); ++t) {
