@@ -11,6 +11,7 @@ option(TREEMESH_BUILD_BENCH "Build treemesh-bench (needs CGAL and Google Benchma
 option(TREEMESH_BUILD_APPS "Build the treemesh command-line tool" ON)
 option(TREEMESH_BUILD_EXAMPLES "Build examples/cpp (run as tests)" ON)
 option(TREEMESH_BUILD_PYTHON "Build the Python module (pip install . sets this; needs nanobind)" OFF)
+option(TREEMESH_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; scripts/fuzz)" OFF)
 
 include(GNUInstallDirs)
 
@@ -32,6 +33,18 @@ target_compile_options(treemesh_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno
 
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
+# The fuzz build (scripts/fuzz, its own build directory): everything compiled by clang with
+# coverage for libFuzzer and AddressSanitizer + UndefinedBehaviorSanitizer; any UB report aborts,
+# so that libFuzzer records it as a crash. The harnesses link libFuzzer (tests/fuzz).
+if(TREEMESH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TREEMESH_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -O1 -gline-tables-only)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(lib)
 if(TREEMESH_BUILD_APPS)
   add_subdirectory(apps)
@@ -41,6 +54,11 @@ if(TREEMESH_BUILD_BENCH)
 endif()
 if(TREEMESH_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+if(TREEMESH_FUZZ)
+  add_subdirectory(tests/fuzz)
+  # Only the harnesses and what they need (tests/fuzz/CMakeLists.txt) are built there.
+  set_target_properties(treemesh PROPERTIES EXCLUDE_FROM_ALL ON)
 endif()
 if(TREEMESH_BUILD_TESTS)
   enable_testing()

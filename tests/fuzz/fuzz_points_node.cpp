@@ -1,0 +1,6 @@
+// libFuzzer harness: io::read_points of a Triangle/TetGen .node point file.
+#include "harness.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return treemesh::fuzz::fuzz_points(data, size, "node");
+}
