@@ -714,6 +714,20 @@ TEST_F(MeshIo, malformed_files_are_parse_errors_with_the_line) {
                {"vertex coordinate is not finite"});
 }
 
+// Found by tests/fuzz/fuzz_mesh_msh: the ASCII .msh reader has no comment character, and a NUL
+// byte ended every token before it was read, so skipping to $EndMeshFormat never advanced (the
+// reader hung; before the fix this test does not end).
+TEST_F(MeshIo, a_nul_byte_in_an_ascii_msh_is_a_parse_error_not_a_hang) {
+  const std::string p = write("nul.msh", std::string("$MeshFormat\n4.1 0 8\n\0\n", 22));
+  expect_throw_with<ParseError>([&] { (void)mesh_file_dimension(p); },
+                                {"nul.msh:3:", "unexpected end of file, expected $EndMeshFormat"});
+  const std::string q = write("nul22.msh", std::string("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"
+                                                       "$Nodes\n1\n1 0 \0 0\n",
+                                                       52));
+  expect_throw_with<ParseError>([&] { (void)read_mesh<3>(q); },
+                                {"nul22.msh:6:", "expected a node coordinate (a number)"});
+}
+
 TEST_F(MeshIo, files_of_the_other_dimension_or_other_cells_are_input_errors) {
   write_mesh(sample3(), path("three.msh"));
   write_mesh(sample2(), path("two.vtu"));

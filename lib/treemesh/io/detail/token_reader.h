@@ -42,7 +42,10 @@ class TokenReader {
     if (pos_ >= data_.size()) fail(std::string("unexpected end of file, expected ") + what);
     tok_line_ = line_;
     const std::size_t b = pos_;
-    while (pos_ < data_.size() && !is_space(data_[pos_]) && data_[pos_] != comment_) ++pos_;
+    // comment_ '\0' (none) must not end a token: a NUL byte would make an empty token that
+    // never advances (skip_to looped forever on "$MeshFormat\n4.1 0 8\n\0").
+    while (pos_ < data_.size() && !is_space(data_[pos_]) && !(comment_ && data_[pos_] == comment_))
+      ++pos_;
     return std::string_view(data_).substr(b, pos_ - b);
   }
   std::int64_t integer(const char* what) {
