@@ -76,7 +76,7 @@ std::function<int()> add_quality_command(CLI::App& app) {
   c->add_option("--json", o->json, "write the report as JSON to this file ('-': stdout only)")
       ->expected(0, 1)->default_str("-");
   c->add_option("--bin-width", o->bin_width, "histogram bin width, degrees")
-      ->capture_default_str()->check(CLI::Range(0.01, 180.0));
+      ->capture_default_str()->check(number_in(0.01, 180.0));
   c->add_flag("--no-check", o->no_check, "skip the conformity validator");
   return [o]() {
     return io::mesh_file_dimension(o->input) == 2 ? run_quality<2>(*o) : run_quality<3>(*o);

@@ -767,6 +767,17 @@ TEST_F(CliQuality, missing_file_exits_4_and_unknown_extension_2) {
   EXPECT_EQ(files_in_dir(), 1u);
 }
 
+// --bin-width NaN passed CLI11's Range check (every comparison with NaN is false), so the mesh was
+// read before the library refused the width; now the command line refuses it at once (found
+// while writing tests/fuzz/fuzz_cli_sizes.cpp, which holds every range to number_in).
+TEST_F(CliQuality, nan_bin_width_is_a_usage_error_before_the_mesh_is_read) {
+  for (const char* w : {"nan", "-nan", "inf", "0", "181"}) {
+    const auto r = run("quality " + path("missing.msh") + " --bin-width " + w);
+    EXPECT_EQ(r.code, 2) << w << ": " << r.out << r.err;
+    EXPECT_NE(r.err.find("--bin-width"), std::string::npos) << w << ": " << r.err;
+  }
+}
+
 TEST_F(CliQuality, non_conforming_mesh_is_reported) {
   // Three triangles on one edge.
   write("nc.mesh",
