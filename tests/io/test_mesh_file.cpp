@@ -18,10 +18,10 @@
 #include <vector>
 
 #include "support/temp_dir_test.h"
-#include "treemesh/core/error.h"
-#include "treemesh/io/mesh_file.h"
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/quality.h"
+#include "treemesh/core/error.h"
+#include "treemesh/io/mesh_file.h"
 
 namespace treemesh::io {
 namespace {
@@ -68,7 +68,8 @@ SimplexMesh<3> sample3() {
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 2; ++j)
       for (int i = 0; i < 2; ++i) m.vertices.push_back({i * size[0], j * size[1], k * size[2]});
-  static constexpr int kPerm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  static constexpr int kPerm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                                      {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
   for (const auto& p : kPerm) {
     std::array<int, 3> c{0, 0, 0};
     std::array<std::uint32_t, 4> t{0, 0, 0, 0};
@@ -109,7 +110,8 @@ SimplexMesh<Dim> sample() {
 }
 
 template <int Dim>
-void expect_same_mesh(const SimplexMesh<Dim>& a, const SimplexMesh<Dim>& b, const std::string& what) {
+void expect_same_mesh(const SimplexMesh<Dim>& a, const SimplexMesh<Dim>& b,
+                      const std::string& what) {
   EXPECT_EQ(a.vertices, b.vertices) << what;
   EXPECT_EQ(a.cells, b.cells) << what;
   EXPECT_EQ(a.cell_region, b.cell_region) << what;
@@ -157,8 +159,8 @@ if len(sys.argv) > 2:
 std::string run_python(const fs::path& dir, const std::string& script, const std::string& args) {
   const fs::path py = dir / "script.py", out = dir / "script.out", err = dir / "script.err";
   std::ofstream(py) << script;
-  const std::string cmd = "python3 " + py.string() + " " + args + " > " + out.string() + " 2> " +
-                          err.string();
+  const std::string cmd =
+      "python3 " + py.string() + " " + args + " > " + out.string() + " 2> " + err.string();
   const int rc = std::system(cmd.c_str());
   std::ifstream o(out), e(err);
   std::stringstream so, se;
@@ -170,8 +172,8 @@ std::string run_python(const fs::path& dir, const std::string& script, const std
 
 /// Reads `path` with meshio; with `write_to`, meshio also writes what it read there with the
 /// keyword arguments `kwargs` (a Python dict literal).
-MeshioMesh meshio_read(const fs::path& dir, const std::string& path, const std::string& write_to = "",
-                       const std::string& kwargs = "{}") {
+MeshioMesh meshio_read(const fs::path& dir, const std::string& path,
+                       const std::string& write_to = "", const std::string& kwargs = "{}") {
   std::string args = "'" + path + "'";
   if (!write_to.empty()) args += " '" + write_to + "' \"" + kwargs + "\"";
   std::istringstream in(run_python(dir, kMeshioScript, args));
@@ -215,7 +217,8 @@ MeshioMesh meshio_read(const fs::path& dir, const std::string& path, const std::
 
 /// (type, vertices, tag values...) of every cell meshio read, as a multiset; the tags are the
 /// cell data arrays named in `names`, in that order.
-std::multiset<std::string> meshio_cells(const MeshioMesh& m, const std::vector<std::string>& names) {
+std::multiset<std::string> meshio_cells(const MeshioMesh& m,
+                                        const std::vector<std::string>& names) {
   std::multiset<std::string> out;
   for (std::size_t b = 0; b < m.block_type.size(); ++b)
     for (std::size_t c = 0; c < m.block_cells[b].size(); ++c) {
@@ -319,8 +322,10 @@ TYPED_TEST(MeshIoBothDims, every_format_reads_back_exactly) {
     EXPECT_EQ(mesh_file_dimension(p), D) << ext;
   }
   expect_same_mesh(read_mesh<D>(this->path("out.ele")), m, ".ele");
-  std::vector<std::string> expected{"out_boundary.vtu", D == 2 ? "out.edge" : "out.face", "out.ele",
-                                    "out.mesh", "out.msh", "out.node", "out.pvd", "out.vtu"};
+  std::vector<std::string> expected{"out_boundary.vtu", D == 2 ? "out.edge" : "out.face",
+                                    "out.ele",          "out.mesh",
+                                    "out.msh",          "out.node",
+                                    "out.pvd",          "out.vtu"};
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(this->files(), expected);
 }
@@ -493,10 +498,11 @@ TYPED_TEST(MeshIoBothDims, read_mesh_reads_what_meshio_writes) {
     const char* kwargs;
     bool facets;
   };
-  for (const Case& c : {Case{"ours.msh", "theirs41.msh", "{'file_format': 'gmsh', 'binary': False}", true},
-                        Case{"ours.msh", "theirs22.msh", "{'file_format': 'gmsh22', 'binary': False}", true},
-                        Case{"ours.vtu", "theirs.vtu", "{}", false},
-                        Case{"ours.mesh", "theirs.mesh", "{}", true}}) {
+  for (const Case& c :
+       {Case{"ours.msh", "theirs41.msh", "{'file_format': 'gmsh', 'binary': False}", true},
+        Case{"ours.msh", "theirs22.msh", "{'file_format': 'gmsh22', 'binary': False}", true},
+        Case{"ours.vtu", "theirs.vtu", "{}", false},
+        Case{"ours.mesh", "theirs.mesh", "{}", true}}) {
     meshio_read(this->dir(), this->path(c.from), this->path(c.to), c.kwargs);
     const auto r = read_mesh<D>(this->path(c.to));
     EXPECT_EQ(mesh_file_dimension(this->path(c.to)), D) << c.to;
@@ -509,17 +515,18 @@ TYPED_TEST(MeshIoBothDims, read_mesh_reads_what_meshio_writes) {
 // ---- foreign text files -------------------------------------------------------------------------
 
 TEST_F(MeshIo, reads_msh_2_2_with_physical_tags_in_element_number_order) {
-  const std::string p = write("a.msh",
-                              "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"
-                              "$PhysicalNames\n2\n1 3 \"wall\"\n2 7 \"fluid domain\"\n$EndPhysicalNames\n"
-                              "$Nodes\n4\n10 0 0 0\n20 1 0 0\n30 1 1 0\n40 0 1 0\n$EndNodes\n"
-                              "$Elements\n5\n"
-                              "7 2 2 8 1 10 30 40\n"  // triangle, physical 8 -> region 7
-                              "5 2 2 7 1 10 20 30\n"  // triangle, physical 7 -> region 6
-                              "3 15 2 0 1 10\n"       // a point: skipped
-                              "9 1 2 3 4 10 20\n"     // line, physical 3 -> marker 2
-                              "8 1 1 0 20 30\n"       // line, no physical, elementary 0 -> 0
-                              "$EndElements\n");
+  const std::string p =
+      write("a.msh",
+            "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"
+            "$PhysicalNames\n2\n1 3 \"wall\"\n2 7 \"fluid domain\"\n$EndPhysicalNames\n"
+            "$Nodes\n4\n10 0 0 0\n20 1 0 0\n30 1 1 0\n40 0 1 0\n$EndNodes\n"
+            "$Elements\n5\n"
+            "7 2 2 8 1 10 30 40\n"  // triangle, physical 8 -> region 7
+            "5 2 2 7 1 10 20 30\n"  // triangle, physical 7 -> region 6
+            "3 15 2 0 1 10\n"       // a point: skipped
+            "9 1 2 3 4 10 20\n"     // line, physical 3 -> marker 2
+            "8 1 1 0 20 30\n"       // line, no physical, elementary 0 -> 0
+            "$EndElements\n");
   const auto m = read_mesh<2>(p);
   EXPECT_EQ(m.vertices, (std::vector<Vec<2>>{{0, 0}, {1, 0}, {1, 1}, {0, 1}}));
   EXPECT_EQ(m.cells, (std::vector<SimplexMesh<2>::Cell>{{0, 1, 2}, {0, 2, 3}}));
@@ -530,8 +537,9 @@ TEST_F(MeshIo, reads_msh_2_2_with_physical_tags_in_element_number_order) {
 }
 
 TEST_F(MeshIo, reads_triangle_files_numbered_from_0_with_attributes_and_comments) {
-  write("t.node",
-        "# a Triangle .node\n4 2 1 1\n0 0 0 3.5 1\n1 1 0 0 1\n  2 1 1 0 0 # a comment\n3 0 1 0 1\n");
+  write(
+      "t.node",
+      "# a Triangle .node\n4 2 1 1\n0 0 0 3.5 1\n1 1 0 0 1\n  2 1 1 0 0 # a comment\n3 0 1 0 1\n");
   write("t.ele", "2 3 2\n0 0 1 2 4.0 9\n1 0 2 3 -2 9\n");
   write("t.edge", "3 1\n0 0 1 5\n1 1 2 0\n2 3 0 6\n");
   const auto m = read_mesh<2>(path("t.node"));
@@ -576,16 +584,17 @@ TEST_F(MeshIo, the_dimension_of_triangle_files_depends_on_z) {
                                 {"bent.mesh", "triangle surface in 3D", "z varies from 0 to 0.5"});
   expect_throw_with<InputError>([&] { read_mesh<2>(bent); },
                                 {"z coordinates vary from 0 to 0.5", "not a 2D mesh"});
-  expect_throw_with<InputError>([&] { read_mesh<3>(bent); }, {"has no tetrahedra, only 1 triangles"});
+  expect_throw_with<InputError>([&] { read_mesh<3>(bent); },
+                                {"has no tetrahedra, only 1 triangles"});
 }
 
 // ---- errors -------------------------------------------------------------------------------------
 
 TEST_F(MeshIo, an_unknown_extension_is_a_parameter_error) {
   const auto m = sample2();
-  expect_throw_with<ParameterError>([&] { write_mesh(m, path("x.obj")); },
-                                    {"cannot write", "x.obj", "unknown mesh extension '.obj'",
-                                     ".vtu, .msh, .node, .ele, .mesh"});
+  expect_throw_with<ParameterError>(
+      [&] { write_mesh(m, path("x.obj")); },
+      {"cannot write", "x.obj", "unknown mesh extension '.obj'", ".vtu, .msh, .node, .ele, .mesh"});
   expect_throw_with<ParameterError>([&] { read_mesh<2>(path("x")); },
                                     {"cannot read", "unknown mesh extension ''"});
   expect_throw_with<ParameterError>([&] { mesh_file_dimension(path("x.stl")); }, {"'.stl'"});
@@ -596,7 +605,8 @@ TEST_F(MeshIo, a_missing_directory_is_an_io_error_and_leaves_nothing) {
   const auto m = sample3();
   for (const char* ext : {".vtu", ".msh", ".node", ".mesh"}) {
     const std::string p = path(std::string("nowhere/out") + ext);
-    expect_throw_with<IoError>([&] { write_mesh(m, p); }, {"cannot write", "nowhere", "does not exist"});
+    expect_throw_with<IoError>([&] { write_mesh(m, p); },
+                               {"cannot write", "nowhere", "does not exist"});
   }
   EXPECT_TRUE(files().empty());
 }
@@ -612,14 +622,16 @@ TEST_F(MeshIo, a_failing_second_file_leaves_the_first_unwritten) {
   // Without the boundary file the same targets are fine.
   write_mesh(m, path("x.vtu"), {.boundary_file = false});
   write_mesh(m, path("y.node"), {.boundary_file = false});
-  EXPECT_EQ(files(), (std::vector<std::string>{"x.vtu", "x_boundary.vtu", "y.edge", "y.ele", "y.node"}));
+  EXPECT_EQ(files(),
+            (std::vector<std::string>{"x.vtu", "x_boundary.vtu", "y.edge", "y.ele", "y.node"}));
 }
 
 TEST_F(MeshIo, an_unwritable_file_is_an_io_error) {
   if (::geteuid() == 0) {
     // Root writes anywhere; a path through a regular file fails for everyone.
     write("file", "x");
-    expect_throw_with<IoError>([&] { write_mesh(sample2(), path("file/out.msh")); }, {"cannot write"});
+    expect_throw_with<IoError>([&] { write_mesh(sample2(), path("file/out.msh")); },
+                               {"cannot write"});
   } else {
     fs::create_directory(path("ro"));
     fs::permissions(path("ro"), fs::perms::owner_read | fs::perms::owner_exec);
@@ -633,8 +645,9 @@ TEST_F(MeshIo, an_unwritable_file_is_an_io_error) {
 TEST_F(MeshIo, unusable_meshes_are_input_errors_and_write_nothing) {
   auto m = sample2();
   m.cells[2][1] = 40;
-  expect_throw_with<InputError>([&] { write_mesh(m, path("a.vtu")); },
-                                {"cannot write", "a.vtu", "cell 2 refers to vertex 40", "6 vertices"});
+  expect_throw_with<InputError>(
+      [&] { write_mesh(m, path("a.vtu")); },
+      {"cannot write", "a.vtu", "cell 2 refers to vertex 40", "6 vertices"});
   m = sample2();
   m.boundary[3][0] = 6;
   expect_throw_with<InputError>([&] { write_mesh(m, path("a.mesh")); },
@@ -648,8 +661,9 @@ TEST_F(MeshIo, unusable_meshes_are_input_errors_and_write_nothing) {
   expect_throw_with<InputError>([&] { write_mesh(m, path("a.msh")); }, {"vertex 1", "not finite"});
   m = sample2();
   m.cell_region[3] = -1;
-  expect_throw_with<InputError>([&] { write_mesh(m, path("a.msh")); },
-                                {"cell 3 has region -1", ".msh tags (region + 1) must be positive"});
+  expect_throw_with<InputError>(
+      [&] { write_mesh(m, path("a.msh")); },
+      {"cell 3 has region -1", ".msh tags (region + 1) must be positive"});
   m = sample2();
   m.boundary_marker[0] = -5;
   expect_throw_with<InputError>([&] { write_mesh(m, path("a.msh")); },
@@ -680,7 +694,8 @@ TEST_F(MeshIo, malformed_files_are_parse_errors_with_the_line) {
       EXPECT_EQ(e.file(), p);
       EXPECT_EQ(e.line(), line) << e.what();
       for (const char* w : words)
-        EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << "'" << w << "' not in: " << e.what();
+        EXPECT_NE(std::string(e.what()).find(w), std::string::npos)
+            << "'" << w << "' not in: " << e.what();
     } catch (const std::exception& e) {
       ADD_FAILURE() << name << ": expected ParseError, got: " << e.what();
     }
@@ -705,10 +720,13 @@ TEST_F(MeshIo, malformed_files_are_parse_errors_with_the_line) {
   expect_parse("bad.ele", "# triangles\n1 3 0\n1 1 2 4\n", 3,
                {"element 1 refers to vertex 4", "numbered 1 to 3"});
   write("seq.ele", "0 3 0\n");
-  expect_parse("seq.node", "3 2 0 0\n1 0 0\n3 1 0\n2 0 1\n", 3, {"vertex number 3 out of sequence"});
+  expect_parse("seq.node", "3 2 0 0\n1 0 0\n3 1 0\n2 0 1\n", 3,
+               {"vertex number 3 out of sequence"});
   write("quad.node", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n");
-  expect_parse("quad.ele", "1 6 0\n1 1 2 3 1 2 3\n", 1, {"elements with 6 nodes are not supported"});
-  expect_parse("x.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n1\n0 0 0\nTriangles\n1\n1 1 2 0\n",
+  expect_parse("quad.ele", "1 6 0\n1 1 2 3 1 2 3\n", 1,
+               {"elements with 6 nodes are not supported"});
+  expect_parse("x.mesh",
+               "MeshVersionFormatted 2\nDimension 2\nVertices\n1\n0 0 0\nTriangles\n1\n1 1 2 0\n",
                8, {"triangle refers to vertex 2", "numbered 1 to 1"});
   expect_parse("nan.mesh", "MeshVersionFormatted 2\nDimension 2\nVertices\n1\nnan 0 0\n", 5,
                {"vertex coordinate is not finite"});
@@ -762,6 +780,50 @@ TEST_F(MeshIo, a_broken_vtu_is_an_input_error_and_vtk_prints_nothing) {
       << msg;
   EXPECT_EQ(err, "");
   EXPECT_EQ(out, "");
+}
+
+// Found by tests/fuzz/fuzz_mesh_vtu: VTK 9.1's reader crashed (SIGSEGV in vtkXMLDataReader::
+// ReadPieceData) on a CellData array shorter than NumberOfCells in a piece without PointData, on
+// two CellData arrays of one name, and on a short String array of PointData; an unknown array
+// type made it print. The first file is the minimized reproducer.
+TEST_F(MeshIo, a_vtu_with_short_or_repeated_arrays_is_an_input_error_not_a_crash) {
+  auto vtu = [&](const char* name, const std::string& cells, const std::string& data) {
+    return write(name,
+                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\">\n"
+                 "<UnstructuredGrid><Piece NumberOfPoints=\"4\" NumberOfCells=\"" +
+                     cells +
+                     "\">\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+                     "format=\"ascii\">0 0 0 1 0 0 0 1 0 0 0 1</DataArray></Points>\n<Cells>\n"
+                     "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">0 1 2 3"
+                     "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">4"
+                     "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">10"
+                     "</DataArray></Cells>\n" +
+                     data + "\n</Piece></UnstructuredGrid></VTKFile>\n");
+  };
+  const std::string region =
+      "<DataArray type=\"Int32\" Name=\"region\" format=\"ascii\">0</DataArray>";
+  ::testing::internal::CaptureStderr();
+  expect_throw_with<InputError>(
+      [&] { read_mesh<3>(vtu("crash.vtu", "2", "<CellData>" + region + "</CellData>")); },
+      {"crash.vtu: not a readable VTK XML UnstructuredGrid file",
+       "Cannot read cell data array \"region\" from CellData", "may be too short"});
+  expect_throw_with<InputError>(
+      [&] { read_mesh<3>(vtu("twice.vtu", "1", "<CellData>" + region + region + "</CellData>")); },
+      {"twice.vtu: piece 0 has two CellData arrays named \"region\""});
+  expect_throw_with<InputError>(
+      [&] {
+        read_mesh<3>(vtu("type.vtu", "1",
+                         "<CellData><DataArray type=\"Foo\" Name=\"x\" format=\"ascii\">0"
+                         "</DataArray></CellData>"));
+      },
+      {"type.vtu: CellData array \"x\" has unknown type \"Foo\""});
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  // Point arrays are not read (nothing uses them), so a short String one does no harm.
+  const auto m = read_mesh<3>(vtu("string.vtu", "1",
+                                  "<PointData><DataArray type=\"String\" Name=\"s\" "
+                                  "format=\"ascii\">0</DataArray></PointData><CellData>" +
+                                      region + "</CellData>"));
+  EXPECT_EQ(m.cells.size(), 1u);
 }
 
 TEST_F(MeshIo, a_boundary_vtu_of_another_mesh_is_an_input_error) {

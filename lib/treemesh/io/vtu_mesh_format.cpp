@@ -6,6 +6,7 @@
 #include <vtkCellType.h>
 #include <vtkCellTypes.h>
 #include <vtkDataArray.h>
+#include <vtkDataArraySelection.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkGenericCell.h>
@@ -13,8 +14,10 @@
 #include <vtkIdTypeArray.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
+#include <vtkObjectFactory.h>
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkXMLDataElement.h>
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
@@ -346,6 +349,79 @@ void write_vtu(const SimplexMesh<Dim>& m, const std::string& path, const MeshWri
 
 namespace {
 
+/// VTK's XML reader guarded against the files that crash VTK 9.1's vtkXMLDataReader::
+/// ReadPieceData (found by tests/fuzz/fuzz_mesh_vtu): its message for a CellData array too short
+/// for NumberOfCells names the piece's PointData element, a null pointer when the piece has none;
+/// two CellData arrays of one name leave it reading into a missing array; a short String array of
+/// PointData crashes it too. So each piece without PointData gets an empty one (named CellData,
+/// which the message then names rightly), only the cell arrays read_vtu_into uses (region,
+/// marker) and no point arrays are read, and a piece is refused (`defect` says why) when its
+/// CellData repeats a name or when an array has a type VTK does not know (VTK would print).
+class GuardedVtuReader : public vtkXMLUnstructuredGridReader {
+ public:
+  static GuardedVtuReader* New();
+  vtkTypeMacro(GuardedVtuReader, vtkXMLUnstructuredGridReader) std::string defect;
+
+ protected:
+  GuardedVtuReader() { no_point_data->SetName("CellData"); }
+  static bool used_cell_array(const char* name) {
+    return name && (std::strcmp(name, "region") == 0 || std::strcmp(name, "marker") == 0);
+  }
+  /// False, with `defect`, when an array of `section` has an unknown type.
+  bool known_types(vtkXMLDataElement* section) {
+    // vtkXMLDataElement::GetWordTypeAttribute's.
+    static const std::set<std::string> types = {"Int8",    "Int16",   "Int32",  "Int64",
+                                                "UInt8",   "UInt16",  "UInt32", "UInt64",
+                                                "Float32", "Float64", "String", "Bit"};
+    for (int i = 0; section && i < section->GetNumberOfNestedElements(); ++i) {
+      vtkXMLDataElement* a = section->GetNestedElement(i);
+      const char* type = a->GetAttribute("type");
+      if (type && !types.count(type)) {
+        defect = std::string(section->GetName()) + " array " +
+                 (a->GetAttribute("Name") ? std::string("\"") + a->GetAttribute("Name") + "\" "
+                                          : std::string()) +
+                 "has unknown type \"" + type + "\"";
+        return false;
+      }
+    }
+    return true;
+  }
+  using Superclass::ReadPiece;
+  int ReadPiece(vtkXMLDataElement* piece) override {
+    if (!Superclass::ReadPiece(piece)) return 0;
+    if (!PointDataElements[Piece]) PointDataElements[Piece] = no_point_data;
+    if (vtkXMLDataElement* cd = CellDataElements[Piece]) {
+      std::set<std::string> names;
+      for (int i = 0; i < cd->GetNumberOfNestedElements(); ++i) {
+        const char* name = cd->GetNestedElement(i)->GetAttribute("Name");
+        if (name && !names.insert(name).second) {
+          defect =
+              "piece " + std::to_string(Piece) + " has two CellData arrays named \"" + name + "\"";
+          return 0;
+        }
+      }
+    }
+    for (int i = 0; i < piece->GetNumberOfNestedElements(); ++i) {
+      vtkXMLDataElement* e = piece->GetNestedElement(i);
+      for (const char* section : {"Points", "Cells", "PointData", "CellData"})
+        if (std::strcmp(e->GetName(), section) == 0 && !known_types(e)) return 0;
+    }
+    return 1;
+  }
+  // After the superclass has enabled every array it found.
+  void SetupOutputInformation(vtkInformation* info) override {
+    Superclass::SetupOutputInformation(info);
+    GetPointDataArraySelection()->DisableAllArrays();
+    vtkDataArraySelection* cells = GetCellDataArraySelection();
+    for (int i = 0; i < cells->GetNumberOfArrays(); ++i)
+      if (!used_cell_array(cells->GetArrayName(i))) cells->DisableArray(cells->GetArrayName(i));
+  }
+
+ private:
+  vtkNew<vtkXMLDataElement> no_point_data;
+};
+vtkStandardNewMacro(GuardedVtuReader);
+
 /// Reads a .vtu into `raw` (appending when `facets_only`: then only lines and triangles, and the
 /// point count must match).
 void read_vtu_into(const std::string& path, RawMesh& raw, bool facets_only) {
@@ -356,13 +432,14 @@ void read_vtu_into(const std::string& path, RawMesh& raw, bool facets_only) {
   } else {
     throw IoError("cannot open " + path + ": " + std::strerror(errno));
   }
-  vtkNew<vtkXMLUnstructuredGridReader> r;
+  vtkNew<GuardedVtuReader> r;
   vtkNew<VtkErrors> errors;
   errors->watch(r);
   r->SetReaderErrorObserver(errors);
   r->SetParserErrorObserver(errors);
   r->SetFileName(path.c_str());
   r->Update();
+  if (!r->defect.empty()) throw InputError(path + ": " + r->defect);
   vtkUnstructuredGrid* g = r->GetOutput();
   if (!errors->error.empty() || !g)
     throw InputError(path + ": not a readable VTK XML UnstructuredGrid file: " +
