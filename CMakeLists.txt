@@ -19,6 +19,8 @@ find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)
+# oneTBB (Debian libtbb-dev): the deterministic parallel stages (lib/treemesh/core/parallel.h).
+find_package(TBB REQUIRED COMPONENTS tbb)
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
 find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
 add_library(treemesh_tetgen INTERFACE)

@@ -9,7 +9,7 @@ set_target_properties(treemesh PROPERTIES CXX_EXTENSIONS OFF VERSION ${PROJECT_V
 target_include_directories(treemesh PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(treemesh PRIVATE ${VTK_LIBRARIES} CGAL::CGAL Eigen3::Eigen $<BUILD_INTERFACE:treemesh_tetgen>
+target_link_libraries(treemesh PRIVATE ${VTK_LIBRARIES} CGAL::CGAL Eigen3::Eigen TBB::tbb $<BUILD_INTERFACE:treemesh_tetgen>
                       $<BUILD_INTERFACE:treemesh_warnings>)
 
 # Exported symbols: those of the treemesh API only (treemesh.map); CGAL's, VTK's and the standard
@@ -30,4 +30,4 @@ install(TARGETS treemesh EXPORT treemeshTargets
 install(DIRECTORY treemesh DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h"
         PATTERN detail EXCLUDE
         PATTERN text_tokens.h EXCLUDE PATTERN ply_header.h EXCLUDE PATTERN ply_scalar.h EXCLUDE
-        PATTERN flat_index.h EXCLUDE)
+        PATTERN flat_index.h EXCLUDE PATTERN parallel.h EXCLUDE)

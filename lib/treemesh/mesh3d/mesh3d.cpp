@@ -10,6 +10,7 @@
 
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/core/parallel.h"
 #include "treemesh/geometry/coordinate_range.h"
 #include "treemesh/lattice/bcc_lattice.h"
 #include "treemesh/mesh3d/band_refine.h"
@@ -90,15 +91,18 @@ TetMesh mesh_once(const SurfaceIndex& index, const Box<3>& bb, double extent, do
   return m;
 }
 
-/// Boundary tags: the tag of the input triangle nearest to each boundary face's centroid.
+/// Boundary tags: the tag of the input triangle nearest to each boundary face's centroid (each
+/// face on its own: in parallel).
 void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index) {
-  for (std::size_t k = 0; k < m.boundary.size(); ++k) {
-    Vec<3> g{0, 0, 0};
-    for (auto v : m.boundary[k])
-      for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
-    const std::size_t tri = index.nearest_triangle(g);
-    m.boundary_marker[k] = tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
-  }
+  parallel::for_chunks(m.boundary.size(), 1024, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      Vec<3> g{0, 0, 0};
+      for (auto v : m.boundary[k])
+        for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
+      const std::size_t tri = index.nearest_triangle(g);
+      m.boundary_marker[k] = tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
+    }
+  });
 }
 
 /// Rounds of smoothing, each followed by flips (tet_flips.h) with the parameters flip_params()
@@ -204,7 +208,9 @@ double finest_side_for(double h) {
   return std::ldexp(1.0, static_cast<int>(std::floor(std::log2(h))));
 }
 
-TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
+namespace {
+TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
+                          Mesh3dStats* stats_out) {
   if (s.triangles.empty()) throw InputError("the surface has no triangles: nothing to mesh");
   {
     std::vector<std::uint32_t> used;
@@ -281,6 +287,13 @@ TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3
   }
   if (stats_out) *stats_out = st;
   return m;
+}
+}  // namespace
+
+TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
+  if (params.threads < 0) throw ParameterError("threads must be >= 0 (0: all cores)");
+  return parallel::with_threads(params.threads,
+                                [&] { return mesh_surface_here(s, params, stats_out); });
 }
 
 }  // namespace treemesh::mesh

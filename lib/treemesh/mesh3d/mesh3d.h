@@ -74,6 +74,11 @@ struct Mesh3dParams {
   BoundaryMode boundary = BoundaryMode::smooth;
   FeatureParams features;        ///< exact: what counts as a feature (surface_features.h)
   FeatureMatchParams matching;   ///< exact
+  /// Threads for the parallel stages (lattice, stuffing, boundary tags; core/parallel.h):
+  /// 0 (default) all cores, else at most this many. The mesh is the same, bit for bit, for
+  /// every count.
+  int threads = 0;
+  /// Called from the calling thread only.
   ProgressFn progress;
 };
 

@@ -3,8 +3,6 @@
 // orientation, tets whose four vertices are all zero discarded.
 #include "treemesh/stuffing/stuffing.h"
 
-#include "treemesh/geometry/tet_boundary.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,6 +11,8 @@
 
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/core/parallel.h"
+#include "treemesh/geometry/tet_boundary.h"
 #include "treemesh/lattice/flat_index.h"
 
 namespace treemesh::stuffing {
@@ -29,7 +29,7 @@ struct Cut {
   double t = 0;        // fraction of the edge from its inside end to the cut point
   bool is_long;
   bool alive = true;
-  bool a_inside;       // a is the inside end
+  bool a_inside;                                       // a is the inside end
   double t_a() const { return a_inside ? t : 1 - t; }  // fraction from a
 };
 
@@ -100,23 +100,36 @@ class Stuffer {
     return warp_cut_[v] == kNone ? lat_.vertices[v] : cut_pos(cuts_[warp_cut_[v]]);
   }
 
-  /// Progress: one unit per vertex sign, per tet in cuts and per tet in stencils.
-  void tick() {
-    if (params_.progress && (++done_ & 0xffff) == 0)
+  /// Progress: one unit per vertex sign, per tet in cuts and per tet in stencils; reported from
+  /// the calling thread only, about every 2^16 units.
+  void advance(std::uint64_t units) {
+    const std::uint64_t before = done_;
+    done_ += units;
+    if (params_.progress && caller_.here() && (before >> 16) != (done_ >> 16))
       params_.progress({"stuffing", done_, lat_.vertices.size() + 2 * lat_.tets.size()});
   }
 
+  /// The signs of the lattice vertices, in parallel chunks (the counts are exact sums; a
+  /// non-finite value throws for the first such vertex, as the serial loop would).
   void signs() {
-    sign_.resize(lat_.vertices.size());
-    for (std::size_t v = 0; v < lat_.vertices.size(); ++v) {
-      tick();
-      const double f = field_.value(lat_.vertices[v]);
-      if (!std::isfinite(f))
-        throw InputError("the inside/outside function is not finite (" + std::to_string(f) +
-                         ") at the lattice vertex " + to_string<3>(lat_.vertices[v]));
-      sign_[v] = f > 0 ? 1 : f < 0 ? -1 : 0;
-      (f > 0 ? st_.inside : f < 0 ? st_.outside : st_.zero)++;
-    }
+    const std::size_t n = lat_.vertices.size();
+    sign_.resize(n);
+    constexpr std::size_t kGrain = 4096;
+    std::vector<std::array<std::size_t, 3>> counts(parallel::chunk_count(n, kGrain));
+    parallel::for_chunks(n, kGrain, [&](std::size_t begin, std::size_t end) {
+      auto& c = counts[begin / kGrain];
+      c = {0, 0, 0};
+      for (std::size_t v = begin; v < end; ++v) {
+        const double f = field_.value(lat_.vertices[v]);
+        if (!std::isfinite(f))
+          throw InputError("the inside/outside function is not finite (" + std::to_string(f) +
+                           ") at the lattice vertex " + to_string<3>(lat_.vertices[v]));
+        sign_[v] = f > 0 ? 1 : f < 0 ? -1 : 0;
+        ++c[f > 0 ? 0 : f < 0 ? 1 : 2];
+      }
+    });
+    for (const auto& c : counts) st_.inside += c[0], st_.outside += c[1], st_.zero += c[2];
+    advance(n);
   }
 
   double bisect(const Vec<3>& in, const Vec<3>& out) const {
@@ -126,19 +139,22 @@ class Stuffer {
       const Vec<3> p{in[0] + m * (out[0] - in[0]), in[1] + m * (out[1] - in[1]),
                      in[2] + m * (out[2] - in[2])};
       const double f = field_.value(p);
-      if (f > 0) lo = m;
-      else if (f < 0) hi = m;
-      else return m;
+      if (f > 0)
+        lo = m;
+      else if (f < 0)
+        hi = m;
+      else
+        return m;
     }
     return 0.5 * (lo + hi);
   }
 
   /// Cut points on the edges of BCC tets whose ends have strictly opposite signs, numbered in
   /// order of first appearance (tets ascending, edges (i, j) lexicographic); tets of one sign
-  /// (all but the band) cost a sign test only.
+  /// (all but the band) cost a sign test only. The numbering is a serial pass; the crossings
+  /// (the expensive part) are then found in parallel, each cut on its own.
   void cuts() {
     for (std::size_t t = 0; t < lat_.tets.size(); ++t) {
-      tick();
       const auto& v = lat_.tets[t];
       bool plus = false, minus = false;
       for (auto x : v) plus |= sign_[x] > 0, minus |= sign_[x] < 0;
@@ -156,17 +172,22 @@ class Stuffer {
           e.a = std::min(v[i], v[j]);
           e.b = std::max(v[i], v[j]);
           e.is_long = is_long(e.a, e.b);
-          const std::uint32_t in = sign_[e.a] > 0 ? e.a : e.b, out = in == e.a ? e.b : e.a;
-          const Vec<3>& pin = lat_.vertices[in];
-          const Vec<3>& pout = lat_.vertices[out];
-          double tt = field_.cut ? field_.cut(pin, pout) : bisect(pin, pout);
-          if (!std::isfinite(tt)) tt = 0.5;
-          tt = std::clamp(tt, 1e-12, 1 - 1e-12);
-          e.t = tt;
-          e.a_inside = in == e.a;
+          e.a_inside = sign_[e.a] > 0;
           cuts_.push_back(e);
         }
     }
+    advance(lat_.tets.size() / 2);
+    parallel::for_chunks(cuts_.size(), 256, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        Cut& e = cuts_[k];
+        const Vec<3>& pin = lat_.vertices[e.a_inside ? e.a : e.b];
+        const Vec<3>& pout = lat_.vertices[e.a_inside ? e.b : e.a];
+        double tt = field_.cut ? field_.cut(pin, pout) : bisect(pin, pout);
+        if (!std::isfinite(tt)) tt = 0.5;
+        e.t = std::clamp(tt, 1e-12, 1 - 1e-12);
+      }
+    });
+    advance(lat_.tets.size() - lat_.tets.size() / 2);
     st_.cut_points = cuts_.size();
   }
 
@@ -183,9 +204,9 @@ class Stuffer {
                      (p[2] - q[2]) * (p[2] - q[2]));
   }
 
-  /// Any-order warping in ascending vertex id (docs/mesh3d.md, "Stuffing"): only endpoints of cut edges
-  /// can be violated, so the pass runs over the (vertex, cut) incidences sorted by vertex, each
-  /// vertex's cuts in ascending cut id (the tie-break among equally near violators).
+  /// Any-order warping in ascending vertex id (docs/mesh3d.md, "Stuffing"): only endpoints of cut
+  /// edges can be violated, so the pass runs over the (vertex, cut) incidences sorted by vertex,
+  /// each vertex's cuts in ascending cut id (the tie-break among equally near violators).
   void warp() {
     warp_cut_.assign(lat_.vertices.size(), kNone);
     std::vector<std::uint64_t> inc;
@@ -238,7 +259,8 @@ class Stuffer {
       throw Error("stuffing: a stencil needs a cut point that does not exist (a bug)");
     return {0, c};
   }
-  /// Reference coordinates in units of unit/2 (the integer orientation of docs/mesh3d.md, "Stuffing").
+  /// Reference coordinates in units of unit/2 (the integer orientation of docs/mesh3d.md,
+  /// "Stuffing").
   I3 ref(const Item& i) const {
     if (i.edge == 0xffffffffu) {
       const I3 l = L(i.v);
@@ -257,7 +279,12 @@ class Stuffer {
     }
     return id;
   }
-  void emit(Item a, Item b, Item c, Item d) {
+  /// One chunk of lattice tets' stencils: the output tets as items, oriented, and the counts.
+  struct StencilChunk {
+    std::vector<std::array<Item, 4>> tets;
+    std::size_t kept_whole = 0, stencil_tets = 0, quadruple_zero = 0, inverted = 0;
+  };
+  void emit(StencilChunk& out, Item a, Item b, Item c, Item d) const {
     const I3 p = ref(a), q = ref(b), r = ref(c), s = ref(d);
     __extension__ typedef __int128 W;  // products of three 2^22-bit differences
     const W ux = q[0] - p[0], uy = q[1] - p[1], uz = q[2] - p[2];
@@ -266,8 +293,7 @@ class Stuffer {
     const W det = ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx);
     if (det == 0) throw Error("stuffing: a stencil tet is flat in reference coordinates (a bug)");
     if (det < 0) std::swap(c, d);
-    m_.cells.push_back({out_vertex(a), out_vertex(b), out_vertex(c), out_vertex(d)});
-    m_.cell_region.push_back(0);
+    out.tets.push_back({a, b, c, d});
   }
 
   /// The quad diagonal of lattice face (a, b, o), a and b inside, o outside: returns (x, y) for
@@ -290,68 +316,94 @@ class Stuffer {
     return (m + red) % 2 == 0 ? std::pair{u, l} : std::pair{l, u};
   }
 
+  /// The stencil of lattice tet t (docs/mesh3d.md, "Stuffing"), appended to `out`.
+  void stencil(std::size_t t, StencilChunk& sc) const {
+    const auto& v = lat_.tets[t];
+    std::uint32_t in[4], zero[4], out[4];
+    int ni = 0, nz = 0, no = 0;
+    for (auto x : v) {
+      if (sign_[x] > 0)
+        in[ni++] = x;
+      else if (sign_[x] < 0)
+        out[no++] = x;
+      else
+        zero[nz++] = x;
+    }
+    if (nz == 4) {
+      ++sc.quadruple_zero;
+      return;
+    }
+    if (ni == 0) return;
+    if (!params_.preset.safe && is_bcc(t) && warped_volume(v) <= 0) ++sc.inverted;
+    if (no == 0) {
+      emit(sc, lattice_item(v[0]), lattice_item(v[1]), lattice_item(v[2]), lattice_item(v[3]));
+      ++sc.kept_whole;
+      return;
+    }
+    const std::size_t before = sc.tets.size();
+    auto L = [&](std::uint32_t x) { return lattice_item(x); };
+    auto C = [&](std::uint32_t x, std::uint32_t y) { return cut_item(x, y); };
+    if (ni == 1 && no == 3) {
+      emit(sc, L(in[0]), C(in[0], out[0]), C(in[0], out[1]), C(in[0], out[2]));
+    } else if (ni == 1 && nz == 1 && no == 2) {
+      emit(sc, L(in[0]), L(zero[0]), C(in[0], out[0]), C(in[0], out[1]));
+    } else if (ni == 1 && nz == 2 && no == 1) {
+      emit(sc, L(in[0]), L(zero[0]), L(zero[1]), C(in[0], out[0]));
+    } else if (ni == 2 && nz == 1 && no == 1) {
+      const auto [x, y] = face_rule(in[0], in[1], out[0]);
+      const std::uint32_t z = zero[0], o = out[0];
+      emit(sc, L(z), L(x), L(y), C(y, o));
+      emit(sc, L(z), L(x), C(x, o), C(y, o));
+    } else if (ni == 2 && no == 2) {
+      const auto [x, y] = face_rule(in[0], in[1], out[0]);
+      const std::uint32_t o1 = out[0], o2 = out[1];
+      const auto check = face_rule(in[0], in[1], o2);
+      if (check.first != y || check.second != x)
+        throw Error("stuffing: prism face diagonals share an endpoint (a bug)");
+      emit(sc, L(x), L(y), C(x, o2), C(y, o1));
+      emit(sc, L(x), C(x, o1), C(x, o2), C(y, o1));
+      emit(sc, L(y), C(x, o2), C(y, o1), C(y, o2));
+    } else if (ni == 3 && no == 1) {
+      const std::uint32_t o = out[0];
+      int k = 0;
+      while (k < 3 && !is_long(in[k], o)) ++k;
+      if (k == 3) throw Error("stuffing: a truncated tet without a long edge to outside (a bug)");
+      const std::uint32_t iL = in[k], a = in[(k + 1) % 3], b = in[(k + 2) % 3];
+      const auto [x, y] = face_rule(a, b, o);
+      emit(sc, L(iL), L(a), L(b), C(iL, o));
+      emit(sc, L(x), L(y), C(y, o), C(iL, o));
+      emit(sc, L(x), C(x, o), C(y, o), C(iL, o));
+    } else {
+      throw Error("stuffing: unhandled sign pattern (a bug)");
+    }
+    sc.stencil_tets += sc.tets.size() - before;
+  }
+
+  /// The stencils in parallel chunks of lattice tets; the output vertices are numbered in order
+  /// of first use, chunk after chunk in order (the serial numbering, for every thread count).
   mesh::TetMesh stencils() {
     lattice_out_.assign(lat_.vertices.size(), kNone);
     cut_out_.assign(cuts_.size(), kNone);
-    for (std::size_t t = 0; t < lat_.tets.size(); ++t) {
-      tick();
-      const auto& v = lat_.tets[t];
-      std::uint32_t in[4], zero[4], out[4];
-      int ni = 0, nz = 0, no = 0;
-      for (auto x : v) {
-        if (sign_[x] > 0) in[ni++] = x;
-        else if (sign_[x] < 0) out[no++] = x;
-        else zero[nz++] = x;
-      }
-      if (nz == 4) {
-        ++st_.quadruple_zero_discarded;
-        continue;
-      }
-      if (ni == 0) continue;
-      if (!params_.preset.safe && is_bcc(t) && warped_volume(v) <= 0) ++st_.inverted_bcc;
-      if (no == 0) {
-        emit(lattice_item(v[0]), lattice_item(v[1]), lattice_item(v[2]), lattice_item(v[3]));
-        ++st_.kept_whole;
-        continue;
-      }
-      const std::size_t before = m_.cells.size();
-      auto L = [&](std::uint32_t x) { return lattice_item(x); };
-      auto C = [&](std::uint32_t x, std::uint32_t y) { return cut_item(x, y); };
-      if (ni == 1 && no == 3) {
-        emit(L(in[0]), C(in[0], out[0]), C(in[0], out[1]), C(in[0], out[2]));
-      } else if (ni == 1 && nz == 1 && no == 2) {
-        emit(L(in[0]), L(zero[0]), C(in[0], out[0]), C(in[0], out[1]));
-      } else if (ni == 1 && nz == 2 && no == 1) {
-        emit(L(in[0]), L(zero[0]), L(zero[1]), C(in[0], out[0]));
-      } else if (ni == 2 && nz == 1 && no == 1) {
-        const auto [x, y] = face_rule(in[0], in[1], out[0]);
-        const std::uint32_t z = zero[0], o = out[0];
-        emit(L(z), L(x), L(y), C(y, o));
-        emit(L(z), L(x), C(x, o), C(y, o));
-      } else if (ni == 2 && no == 2) {
-        const auto [x, y] = face_rule(in[0], in[1], out[0]);
-        const std::uint32_t o1 = out[0], o2 = out[1];
-        const auto check = face_rule(in[0], in[1], o2);
-        if (check.first != y || check.second != x)
-          throw Error("stuffing: prism face diagonals share an endpoint (a bug)");
-        emit(L(x), L(y), C(x, o2), C(y, o1));
-        emit(L(x), C(x, o1), C(x, o2), C(y, o1));
-        emit(L(y), C(x, o2), C(y, o1), C(y, o2));
-      } else if (ni == 3 && no == 1) {
-        const std::uint32_t o = out[0];
-        int k = 0;
-        while (k < 3 && !is_long(in[k], o)) ++k;
-        if (k == 3) throw Error("stuffing: a truncated tet without a long edge to outside (a bug)");
-        const std::uint32_t iL = in[k], a = in[(k + 1) % 3], b = in[(k + 2) % 3];
-        const auto [x, y] = face_rule(a, b, o);
-        emit(L(iL), L(a), L(b), C(iL, o));
-        emit(L(x), L(y), C(y, o), C(iL, o));
-        emit(L(x), C(x, o), C(y, o), C(iL, o));
-      } else {
-        throw Error("stuffing: unhandled sign pattern (a bug)");
-      }
-      st_.stencil_tets += m_.cells.size() - before;
-    }
+    parallel::ordered<StencilChunk>(
+        lat_.tets.size(), 8192,
+        [&](std::size_t begin, std::size_t end) {
+          StencilChunk c;
+          for (std::size_t t = begin; t < end; ++t) stencil(t, c);
+          return c;
+        },
+        [&](StencilChunk&& c, std::size_t begin, std::size_t end) {
+          for (const auto& q : c.tets) {
+            // Braced lists evaluate left to right: the ids of a, b, c, d in that order.
+            m_.cells.push_back(
+                {out_vertex(q[0]), out_vertex(q[1]), out_vertex(q[2]), out_vertex(q[3])});
+            m_.cell_region.push_back(0);
+          }
+          st_.kept_whole += c.kept_whole;
+          st_.stencil_tets += c.stencil_tets;
+          st_.quadruple_zero_discarded += c.quadruple_zero;
+          st_.inverted_bcc += c.inverted;
+          advance(end - begin);
+        });
     // A face of three inside lattice vertices off the root's boundary is shared by the tets that
     // the two lattice tets at it emit (whole or truncated, both keep it): never a boundary face.
     mesh::compute_tet_boundary(m_, &inner_);
@@ -378,6 +430,7 @@ class Stuffer {
   std::vector<std::uint32_t> lattice_out_, cut_out_;  ///< output vertex ids, kNone unused
   std::vector<char> inner_;  ///< per output vertex: an inside lattice vertex off the boundary
   std::uint64_t done_ = 0;   ///< progress units
+  parallel::CallerThread caller_;
 };
 
 }  // namespace

@@ -41,6 +41,8 @@ inline constexpr Preset kMaxDihedralUnsafe{"max_dihedral_unsafe", 0.26649, 0.369
 /// The implicit description of the domain.
 struct Field {
   /// f(p): > 0 inside, < 0 outside, 0 on the surface. Must be finite at every lattice vertex.
+  /// Both functions are called from several threads at once (stuff() runs them in parallel in
+  /// the caller's TBB arena, core/parallel.h): they must be safe to call concurrently.
   std::function<double(const Vec<3>&)> value;
   /// Optional: the cut fraction t in (0, 1) from the inside point `in` to the outside point
   /// `out` (the surface crossing). Default: bisection of `value` to 2^-40 of the edge.
@@ -49,7 +51,8 @@ struct Field {
 
 struct StuffingParams {
   Preset preset = kMinDihedralSafe;
-  /// Optional: stage "stuffing", done of total = #vertices (signs) + 2 #tets (cuts, stencils).
+  /// Optional: stage "stuffing", done of total = #vertices (signs) + 2 #tets (cuts, stencils),
+  /// called from the calling thread only.
   ProgressFn progress;
 };
 
