@@ -21,7 +21,9 @@
 // faster), "ratio_msh" the same with .msh output, "count_ratio" = peer_tets / ours_tets.
 // With $TREEMESH_CLI_BASELINE (another build of the CLI), that one runs too, right after ours
 // in every repeat, on a line "whole-baseline/..." of its own ("ratio" against the same TetGen
-// runs, "speedup" = base_s / ours_s).
+// runs, "speedup" = base_s / ours_s). Threads: ours runs with the CLI's default (all cores;
+// "ours_threads" says how many) and once more with --threads 1 ("ours_1thread_s",
+// "ours_1thread_peak_bytes"); "thread_speedup" = ours_1thread_s / ours_s.
 // Targets of issue 12: ratio >= 20, ours_bytes_per_tet <= 100, check <= 10 % of ours_s.
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -127,12 +129,13 @@ fs::path default_cli() {
 
 struct Ours {
   Child run, msh;
+  Child one;  // the .vtu run again with --threads 1 (run: all cores, the CLI's default)
   double tets = 0;
   std::string stats;
 };
 
 Ours run_ours(const fs::path& cli, const std::string& input, const std::string& min_size,
-              const fs::path& dir) {
+              const fs::path& dir, bool one_thread = true) {
   Ours o;
   std::vector<std::string> base{cli.string(), "mesh", input, "--quiet"};
   if (!min_size.empty()) base.insert(base.end(), {"--min-size", min_size});
@@ -145,6 +148,11 @@ Ours run_ours(const fs::path& cli, const std::string& input, const std::string& 
   o.stats = slurp(dir / "ours.vtu.json");
   o.tets = json_number(o.stats, "tetrahedra");
   o.msh = run_child(with("ours.msh"), dir / "ours_msh.log");
+  if (one_thread) {  // not for a baseline CLI, which may not know --threads
+    auto one = with("ours1.vtu");
+    one.insert(one.end(), {"--threads", "1"});
+    o.one = run_child(one, dir / "ours1.log");
+  }
   return o;
 }
 
@@ -187,7 +195,7 @@ int run_whole_bench(bool quick, int repeats, const std::vector<std::string>& inp
     Ours base;
     if (baseline) {
       std::fprintf(stderr, "whole: %s: baseline %s\n", input.c_str(), baseline);
-      base = run_ours(baseline, input, min_size, dir);
+      base = run_ours(baseline, input, min_size, dir, false);
     }
     const double vol = volume_of(dir / "ours.vtu");
     const fs::path copy = dir / fs::path(input).filename();
@@ -212,8 +220,9 @@ int run_whole_bench(bool quick, int repeats, const std::vector<std::string>& inp
       const Ours o = run_ours(cli, input, min_size, dir);
       keep_best(ours.run, o.run, false);
       keep_best(ours.msh, o.msh, false);
+      keep_best(ours.one, o.one, false);
       if (baseline) {
-        const Ours b = run_ours(baseline, input, min_size, dir);
+        const Ours b = run_ours(baseline, input, min_size, dir, false);
         keep_best(base.run, b.run, false);
         keep_best(base.msh, b.msh, false);
       }
@@ -231,6 +240,11 @@ int run_whole_bench(bool quick, int repeats, const std::vector<std::string>& inp
     for (const char* k : {"read", "refine", "lattice", "stuffing", "repair", "tags", "mesh",
                           "check", "quality", "fidelity", "write", "total"})
       std::printf(", \"ours_stage_%s_s\": %.3f", k, json_number(ours.stats, k, seconds_at));
+    // The same command on one thread: the whole-process speedup of the default (all cores).
+    std::printf(", \"ours_threads\": %.0f, \"ours_1thread_s\": %.3f, "
+                "\"ours_1thread_peak_bytes\": %.0f, \"thread_speedup\": %.3f",
+                json_number(ours.stats, "threads"), ours.one.seconds, ours.one.peak_bytes,
+                ours.one.seconds / ours.run.seconds);
     std::printf(
         ", \"peer\": \"tetgen -pq1.414 -a%.6g\", \"peer_a\": %.6g, \"peer_s\": %.3f, "
         "\"peer_tets\": %.0f, \"peer_peak_bytes\": %.0f, \"peer_bytes_per_tet\": %.1f, "

@@ -4,7 +4,7 @@ include(GoogleTest)
 # One test executable; every tests/<module>/test_*.cpp is a suite.
 file(GLOB TREEMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
 add_executable(treemesh_tests ${TREEMESH_TEST_SOURCES})
-target_link_libraries(treemesh_tests PRIVATE treemesh::treemesh GTest::gtest GTest::gtest_main
+target_link_libraries(treemesh_tests PRIVATE treemesh::treemesh TBB::tbb GTest::gtest GTest::gtest_main
                       treemesh_warnings)
 target_include_directories(treemesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(treemesh_tests PRIVATE

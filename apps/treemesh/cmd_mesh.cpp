@@ -14,6 +14,7 @@
 #include "mesh_options.h"
 #include "quality_summary.h"
 #include "treemesh/core/error.h"
+#include "treemesh/core/threads.h"
 #include "treemesh/io/mesh_file.h"
 #include "treemesh/io/point_reader.h"
 #include "treemesh/io/poly_reader.h"
@@ -244,7 +245,7 @@ void print_summary(const MeshOptions& o, const mesh::Pslg& pslg, const Mesh2dRun
   }
 }
 
-int run_mesh(const MeshOptions& o) {
+int run_mesh_here(const MeshOptions& o) {
   if (is_surface_file(o.input)) return run_mesh3d(o, nullptr, 0);
   Stopwatch sw_read;
   std::optional<io::PointSet> points;
@@ -272,6 +273,13 @@ int run_mesh(const MeshOptions& o) {
     return kCheckFailed;
   }
   return kOk;
+}
+
+/// The whole command with at most --threads threads in its parallel stages (core/threads.h).
+int run_mesh(const MeshOptions& o) {
+  int rc = kOk;
+  with_threads(o.threads, [&] { rc = run_mesh_here(o); });
+  return rc;
 }
 
 }  // namespace
@@ -332,6 +340,10 @@ std::function<int()> add_mesh_command(CLI::App& app) {
   c->add_option("--order", o->order,
                  "1: linear cells; 2: 6-node triangles / 10-node tets (.vtu, .msh; 2D also .node)")
       ->capture_default_str()->check(CLI::IsMember({1, 2}));
+  c->add_option("--threads", o->threads,
+                "threads of the parallel stages (0: all cores); the output is the same for every "
+                "count")
+      ->default_str("0")->check(number_in(0, 1024));
   c->add_flag("-q,--quiet", o->quiet, "no summary and no progress");
   c->add_flag("--no-check", o->no_check, "skip the validators is_conforming / respects_input");
   c->add_flag("--compress", o->compress,

@@ -13,6 +13,7 @@
 #include "quality_summary.h"
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/core/threads.h"
 #include "treemesh/io/mesh_file.h"
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/check/conformity.h"
@@ -94,6 +95,7 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   params.stuffing.preset = preset_named(o.preset);
   params.progress = progress.callback();
   params.smooth = o.smooth;
+  params.threads = o.threads;  // also the enclosing with_threads (run_mesh)
   r.exact = o.boundary == "exact";
   if (r.exact) {
     params.boundary = mesh::BoundaryMode::exact;
@@ -356,7 +358,8 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
       .add("within_proven_range", r.in_range)
       .add("quality", quality_json(r.q))
       .add("fidelity", distance_json(r.fid, ms.finest_side))
-      .add("order", o.order);
+      .add("order", o.order)
+      .add("threads", thread_count(o.threads));
   if (o.smooth) j.add("smoothing", smoothing_json(r));
   j.add("boundary", r.exact ? "exact" : "smooth");
   if (r.exact) j.add("exact_boundary", exact_json(o, r));

@@ -12,6 +12,7 @@
 #include "treemesh/io/mesh_file.h"
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/quality.h"
+#include "treemesh/core/threads.h"
 
 namespace treemesh::cli {
 
@@ -21,6 +22,7 @@ struct QualityOptions {
   std::string input, json;
   double bin_width = 5.0;
   bool no_check = false;
+  int threads = 0;  // the parallel stages' threads (0: all cores)
 };
 
 template <int Dim>
@@ -78,8 +80,14 @@ std::function<int()> add_quality_command(CLI::App& app) {
   c->add_option("--bin-width", o->bin_width, "histogram bin width, degrees")
       ->capture_default_str()->check(CLI::Range(0.01, 180.0));
   c->add_flag("--no-check", o->no_check, "skip the conformity validator");
+  c->add_option("--threads", o->threads, "threads of the quality report (0: all cores)")
+      ->default_str("0")->check(number_in(0, 1024));
   return [o]() {
-    return io::mesh_file_dimension(o->input) == 2 ? run_quality<2>(*o) : run_quality<3>(*o);
+    int rc = kOk;
+    with_threads(o->threads, [&] {
+      rc = io::mesh_file_dimension(o->input) == 2 ? run_quality<2>(*o) : run_quality<3>(*o);
+    });
+    return rc;
   };
 }
 

@@ -21,6 +21,7 @@ struct MeshOptions {
   double min_size = 0;        // 3D: finest (band) cell side bound
   std::string preset = "min_dihedral_safe";  // 3D: stuffing preset
   int order = 1;              // 2: 6-node triangles / 10-node tets (midpoints on straight edges)
+  int threads = 0;            // the parallel stages' threads (0: all cores)
   bool convex_hull = false, quiet = false, no_check = false;
   bool points_as_vertices = false;  // 3D point sets
   bool smooth = false;              // 3D: the optional smoothing pass

@@ -14,6 +14,7 @@
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/quality.h"
 #include "treemesh/check/respects_input.h"
+#include "treemesh/core/threads.h"
 #include "treemesh/fem/dof_map.h"
 #include "treemesh/geometry/surface_edges.h"
 #include "treemesh/io/mesh_file.h"
@@ -98,6 +99,7 @@ struct Mesh3dOptions {
   std::optional<IndexMatrix> feature_edges;
   bool smooth = false;
   bool check = true;
+  int threads = 0;  // the parallel stages' threads (0: all cores)
 };
 
 mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv) {
@@ -106,6 +108,7 @@ mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv) {
   p.max_size = o.max_size;
   p.stuffing.preset = preset_named(o.preset);
   p.smooth = o.smooth;
+  p.threads = o.threads;
   if (o.boundary == "exact") {
     p.boundary = mesh::BoundaryMode::exact;
     p.features.feature_angle = o.feature_angle;
@@ -150,8 +153,11 @@ nb::dict mesh_surface_py(const DoubleMatrix& vertices, const IndexMatrix& faces,
   mesh::Mesh3dStats st;
   mesh::TetMesh m = without_gil([&] {
     mesh::check_closed_surface(s);
-    mesh::TetMesh r = mesh::mesh_surface(s, params, &st);
-    if (o.check) check_or_throw(mesh::is_conforming(r), "is_conforming");
+    mesh::TetMesh r;
+    with_threads(o.threads, [&] {
+      r = mesh::mesh_surface(s, params, &st);
+      if (o.check) check_or_throw(mesh::is_conforming(r), "is_conforming");
+    });
     return r;
   });
   nb::dict d = mesh_dict(std::move(m));
@@ -180,8 +186,11 @@ nb::dict mesh_points3_py(const DoubleMatrix& points, std::optional<DoubleMatrix>
   mesh::PointMesh3dStats st;
   mesh::TetMesh m = without_gil([&] {
     if (has_domain) mesh::check_closed_surface(domain);
-    mesh::TetMesh r = mesh::mesh_points(pts, has_domain ? &domain : nullptr, pp, &st);
-    if (o.check) check_or_throw(mesh::is_conforming(r), "is_conforming");
+    mesh::TetMesh r;
+    with_threads(o.threads, [&] {
+      r = mesh::mesh_points(pts, has_domain ? &domain : nullptr, pp, &st);
+      if (o.check) check_or_throw(mesh::is_conforming(r), "is_conforming");
+    });
     return r;
   });
   nb::dict d = mesh_dict(std::move(m));
@@ -198,6 +207,7 @@ nb::dict mesh_points3_py(const DoubleMatrix& points, std::optional<DoubleMatrix>
 struct Mesh2dOptions {
   double max_size = 0, min_angle = 30;
   bool convex_hull = false, check = true;
+  int threads = 0;  // the parallel stages' threads (0: all cores)
 };
 
 nb::dict mesh2d_run(const mesh::Pslg& pslg, const Mesh2dOptions& o, nb::handle size_function,
@@ -211,11 +221,14 @@ nb::dict mesh2d_run(const mesh::Pslg& pslg, const Mesh2dOptions& o, nb::handle s
   mesh::Mesh2dStats st;
   mesh::TriMesh m = without_gil([&] {
     mesh::check_pslg(pslg);
-    mesh::TriMesh r = mesh::mesh_pslg(pslg, params, &st);
-    if (o.check) {
-      check_or_throw(mesh::is_conforming(r), "is_conforming");
-      check_or_throw(mesh::respects_input(r, pslg), "respects_input");
-    }
+    mesh::TriMesh r;
+    with_threads(o.threads, [&] {
+      r = mesh::mesh_pslg(pslg, params, &st);
+      if (o.check) {
+        check_or_throw(mesh::is_conforming(r), "is_conforming");
+        check_or_throw(mesh::respects_input(r, pslg), "respects_input");
+      }
+    });
     return r;
   });
   nb::dict d = mesh_dict(std::move(m));
@@ -405,13 +418,15 @@ void bind_mesh(nb::module_& m) {
       .def_rw("feature_angle", &Mesh3dOptions::feature_angle)
       .def_rw("feature_edges", &Mesh3dOptions::feature_edges)
       .def_rw("smooth", &Mesh3dOptions::smooth)
-      .def_rw("check", &Mesh3dOptions::check);
+      .def_rw("check", &Mesh3dOptions::check)
+      .def_rw("threads", &Mesh3dOptions::threads);
   nb::class_<Mesh2dOptions>(m, "_Mesh2dOptions")
       .def(nb::init<>())
       .def_rw("max_size", &Mesh2dOptions::max_size)
       .def_rw("min_angle", &Mesh2dOptions::min_angle)
       .def_rw("convex_hull", &Mesh2dOptions::convex_hull)
-      .def_rw("check", &Mesh2dOptions::check);
+      .def_rw("check", &Mesh2dOptions::check)
+      .def_rw("threads", &Mesh2dOptions::threads);
   nb::class_<PslgSource>(m, "_PslgSource")
       .def(nb::init<>())
       .def_ro("source", &PslgSource::source)

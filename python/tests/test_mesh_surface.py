@@ -168,3 +168,17 @@ def test_ctrl_c_interrupts_a_run_at_its_next_progress_report():
     # The signal came while the library worked (the Python part takes milliseconds), and the
     # run stopped at its next report instead of finishing (which takes far longer).
     assert 0.3 <= time.perf_counter() - t0 < 5
+
+
+def test_the_mesh_is_the_same_for_every_thread_count():
+    s = treemesh.read(str(MESHES / "torus.off"))
+    one = treemesh.mesh_surface(s, min_size=0.125, threads=1)
+    for threads in (2, 3, None):
+        other = treemesh.mesh_surface(s, min_size=0.125, threads=threads)
+        assert np.array_equal(one.points, other.points)
+        assert np.array_equal(one.cells, other.cells)
+        assert np.array_equal(one.boundary, other.boundary)
+        assert np.array_equal(one.boundary_tags, other.boundary_tags)
+    for bad in (-1, 1.5, True):
+        with pytest.raises(treemesh.ParameterError, match="threads"):
+            treemesh.mesh_surface(s, min_size=0.125, threads=bad)

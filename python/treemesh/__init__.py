@@ -34,8 +34,17 @@ PRESETS = {
 }
 
 
+def _threads(threads):
+    """The threads= keyword: None or 0 all cores, else at least 1."""
+    if threads is None:
+        return 0
+    if isinstance(threads, bool) or int(threads) != threads or threads < 0:
+        raise _core.ParameterError(f"threads must be None or an integer >= 0, not {threads!r}")
+    return int(threads)
+
+
 def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth, check,
-               nv):
+               nv, threads=None):
     o = _core._Mesh3dOptions()
     o.min_size = 0.0 if min_size is None else float(min_size)
     o.max_size = 0.0 if max_size is None else float(max_size)
@@ -45,13 +54,14 @@ def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edge
     o.feature_edges = _arrays.optional(feature_edges, _arrays.indices, "feature_edges", 2)
     o.smooth = bool(smooth)
     o.check = bool(check)
+    o.threads = _threads(threads)
     return o
 
 
 def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
                  preset="min_dihedral_safe", groups=None, group_names=None, boundary="smooth",
                  feature_angle=30.0, feature_edges=None, smooth=False, size_function=None,
-                 progress=None, check=True):
+                 progress=None, check=True, threads=None):
     """Tetrahedral mesh of the inside of a closed triangle surface (the CLI's `treemesh mesh
     SURFACE`; docs/mesh3d.md).
 
@@ -75,6 +85,8 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
                    on big meshes)
     progress       callable(stage, done, total)
     check          run the validator is_conforming (a failure raises CheckError)
+    threads        threads of the parallel stages (None or 0: all cores); the mesh is the same,
+                   bit for bit, for every count
     Raises InputError for a surface that is not closed (the defect and where), ParameterError
     for bad parameters."""
     source = ""
@@ -91,7 +103,7 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     g = _arrays.optional(groups, _arrays.ints, "groups", len(f))
     names = _group_name_list(group_names)
     o = _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth,
-                   check, len(v))
+                   check, len(v), threads)
     return Mesh._from_core(_core.mesh_surface(v, f, g, names, source, o, size_function, progress))
 
 
@@ -112,7 +124,7 @@ def _group_name_list(names):
 
 def mesh_pslg(vertices, segments=None, *, holes=None, regions=None, segment_markers=None,
               max_size=None, min_angle=30.0, convex_hull=False, size_function=None,
-              progress=None, check=True):
+              progress=None, check=True, threads=None):
     """Triangle mesh of a planar straight-line graph (the CLI's `treemesh mesh IN.poly`;
     docs/mesh2d.md): quadtree templates (45-45-90 degrees) away from the input, constrained
     Delaunay refinement next to it; octilinear integer input is meshed exactly (45/90 only).
@@ -127,7 +139,7 @@ def mesh_pslg(vertices, segments=None, *, holes=None, regions=None, segment_mark
     min_angle        angle target of the strip refinement, degrees, in (0, 35)
     convex_hull      mesh the convex hull (Triangle's -c); hull edges get marker 1
     size_function    callable(point (2,) array) -> local size bound
-    progress, check  as mesh_surface (check: is_conforming and respects_input)"""
+    progress, check, threads  as mesh_surface (check: is_conforming and respects_input)"""
     source = _core._PslgSource()
     if isinstance(vertices, Pslg):
         p = vertices
@@ -141,25 +153,27 @@ def mesh_pslg(vertices, segments=None, *, holes=None, regions=None, segment_mark
         raise _core.ParameterError("mesh_pslg needs segments (or a treemesh.Pslg)")
     v = _arrays.coords(vertices, "vertices", (2,))
     s = _arrays.indices(segments, "segments", 2)
-    o = _options2d(max_size, min_angle, convex_hull, check)
+    o = _options2d(max_size, min_angle, convex_hull, check, threads)
     h = None if holes is None or len(holes) == 0 else _arrays.coords(holes, "holes", (2,))
     r = None if regions is None or len(regions) == 0 else _arrays.coords(regions, "regions", (4,))
     m = _arrays.optional(segment_markers, _arrays.ints, "segment_markers", len(s))
     return Mesh._from_core(_core.mesh_pslg(v, s, m, h, r, source, o, size_function, progress))
 
 
-def _options2d(max_size, min_angle, convex_hull, check):
+def _options2d(max_size, min_angle, convex_hull, check, threads=None):
     o = _core._Mesh2dOptions()
     o.max_size = 0.0 if max_size is None else float(max_size)
     o.min_angle = float(min_angle)
     o.convex_hull = bool(convex_hull)
     o.check = bool(check)
+    o.threads = _threads(threads)
     return o
 
 
 def mesh_points(points, *, margin=0.1, domain=None, points_as_vertices=False,
                 cavity_tetgen="pq1.414", min_size=None, max_size=None, min_angle=30.0,
-                preset="min_dihedral_safe", smooth=False, progress=None, check=True):
+                preset="min_dihedral_safe", smooth=False, progress=None, check=True,
+                threads=None):
     """Mesh of a point set's domain, graded by the points (the CLI's `treemesh mesh POINTS`).
 
     points              (n, 2) or (n, 3): the dimension picks the mesher
@@ -170,13 +184,15 @@ def mesh_points(points, *, margin=0.1, domain=None, points_as_vertices=False,
     3D: domain           a treemesh.Surface to mesh inside instead of the box
         points_as_vertices  make every point inside a mesh vertex (TetGen meshes a cavity
                         around them, cavity_tetgen = its switches)
-        min_size, max_size, preset, smooth as mesh_surface."""
+        min_size, max_size, preset, smooth as mesh_surface.
+    progress, check, threads  as mesh_surface."""
     x = _arrays.coords(points, "points", (2, 3))
     if x.shape[1] == 2:
         if domain is not None or points_as_vertices:
             raise _core.ParameterError("domain and points_as_vertices are for 3D point sets")
         return Mesh._from_core(_core.mesh_points2(x, float(margin),
-                                                  _options2d(max_size, min_angle, False, check),
+                                                  _options2d(max_size, min_angle, False, check,
+                                                             threads),
                                                   progress))
     dv = df = None
     if domain is not None:
@@ -184,6 +200,7 @@ def mesh_points(points, *, margin=0.1, domain=None, points_as_vertices=False,
             raise _core.ParameterError("domain must be a treemesh.Surface")
         dv = _arrays.coords(domain.vertices, "domain vertices", (3,))
         df = _arrays.indices(domain.faces, "domain faces", 3)
-    o = _options3d(min_size, max_size, preset, "smooth", 30.0, None, smooth, check, len(x))
+    o = _options3d(min_size, max_size, preset, "smooth", 30.0, None, smooth, check, len(x),
+                   threads)
     return Mesh._from_core(_core.mesh_points3(x, dv, df, float(margin), bool(points_as_vertices),
                                               str(cavity_tetgen), o, progress))

@@ -16,6 +16,7 @@
 
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/core/parallel.h"
 
 namespace treemesh::mesh {
 
@@ -41,9 +42,8 @@ int sign_of(CGAL::Orientation o) { return o == CGAL::POSITIVE ? 1 : o == CGAL::N
 
 CellQuality triangle_quality(const std::array<Vec<2>, 3>& p) {
   CellQuality q;
-  q.orientation = sign_of(CGAL::orientation(K::Point_2(p[0][0], p[0][1]),
-                                            K::Point_2(p[1][0], p[1][1]),
-                                            K::Point_2(p[2][0], p[2][1])));
+  q.orientation = sign_of(CGAL::orientation(
+      K::Point_2(p[0][0], p[0][1]), K::Point_2(p[1][0], p[1][1]), K::Point_2(p[2][0], p[2][1])));
   const double ux = p[1][0] - p[0][0], uy = p[1][1] - p[0][1];
   const double vx = p[2][0] - p[0][0], vy = p[2][1] - p[0][1];
   q.measure = 0.5 * (ux * vy - uy * vx);
@@ -181,19 +181,23 @@ Histogram histogram(std::span<const double> values, std::vector<double> edges) {
     if (!std::isfinite(edges[i]))
       throw ParameterError("histogram bin edge " + std::to_string(i) + " is not finite");
     if (i > 0 && !(edges[i] > edges[i - 1]))
-      throw ParameterError("histogram bin edges must increase strictly: edge " +
-                           std::to_string(i) + " (" + std::to_string(edges[i]) +
-                           ") <= edge " + std::to_string(i - 1) + " (" +
-                           std::to_string(edges[i - 1]) + ")");
+      throw ParameterError("histogram bin edges must increase strictly: edge " + std::to_string(i) +
+                           " (" + std::to_string(edges[i]) + ") <= edge " + std::to_string(i - 1) +
+                           " (" + std::to_string(edges[i - 1]) + ")");
   }
   Histogram h;
   h.counts.assign(edges.size() - 1, 0);
   for (double v : values) {
-    if (std::isnan(v)) ++h.nan;
-    else if (v < edges.front()) ++h.below;
-    else if (v > edges.back()) ++h.above;
-    else if (v == edges.back()) ++h.counts.back();
-    else ++h.counts[std::upper_bound(edges.begin(), edges.end(), v) - edges.begin() - 1];
+    if (std::isnan(v))
+      ++h.nan;
+    else if (v < edges.front())
+      ++h.below;
+    else if (v > edges.back())
+      ++h.above;
+    else if (v == edges.back())
+      ++h.counts.back();
+    else
+      ++h.counts[std::upper_bound(edges.begin(), edges.end(), v) - edges.begin() - 1];
   }
   h.edges = std::move(edges);
   return h;
@@ -201,8 +205,10 @@ Histogram histogram(std::span<const double> values, std::vector<double> edges) {
 
 std::vector<double> uniform_edges(double w, double hi) {
   if (!(w > 0) || !std::isfinite(w) || !(hi > 0) || !std::isfinite(hi))
-    throw ParameterError("uniform histogram bins need a positive finite width and upper end, got "
-                         "width " + std::to_string(w) + " and upper end " + std::to_string(hi));
+    throw ParameterError(
+        "uniform histogram bins need a positive finite width and upper end, got "
+        "width " +
+        std::to_string(w) + " and upper end " + std::to_string(hi));
   const double n = std::ceil(hi / w - 1e-9);
   if (n > 1e6) throw ParameterError("too many histogram bins: " + std::to_string(n));
   std::vector<double> edges;
@@ -230,22 +236,34 @@ QualityReport quality_report(const SimplexMesh<Dim>& m, const QualityParams& par
   std::vector<double> min_angles;
   min_angles.reserve(m.cells.size());
   double sum_min = 0, sum_rr = 0;
-  for (std::size_t c = 0; c < m.cells.size(); ++c) {
-    const CellQuality q = cell_quality(m, c);
-    if (each) each(c, q);
-    if (q.orientation == 0) ++r.degenerate;
-    if (q.orientation < 0) ++r.inverted;
-    if (c == 0 || q.min_angle < r.min_angle) {
-      r.min_angle = q.min_angle;
-      r.worst_cell = c;
+  // Blocks of cells: their qualities computed in parallel (each cell on its own), then taken in
+  // cell order on this thread (the callback, the sums and the extremes: the serial result; so
+  // `each` is called in cell order on the calling thread).
+  constexpr std::size_t kBlock = 1 << 16;
+  std::vector<CellQuality> block(std::min(kBlock, m.cells.size()));
+  for (std::size_t b0 = 0; b0 < m.cells.size(); b0 += kBlock) {
+    const std::size_t nb = std::min(kBlock, m.cells.size() - b0);
+    parallel::for_chunks(nb, 1024, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) block[i] = cell_quality(m, b0 + i);
+    });
+    for (std::size_t i = 0; i < nb; ++i) {
+      const std::size_t c = b0 + i;
+      const CellQuality& q = block[i];
+      if (each) each(c, q);
+      if (q.orientation == 0) ++r.degenerate;
+      if (q.orientation < 0) ++r.inverted;
+      if (c == 0 || q.min_angle < r.min_angle) {
+        r.min_angle = q.min_angle;
+        r.worst_cell = c;
+      }
+      r.max_angle = std::max(r.max_angle, q.max_angle);
+      r.min_radius_ratio = c == 0 ? q.radius_ratio : std::min(r.min_radius_ratio, q.radius_ratio);
+      r.max_aspect_ratio = std::max(r.max_aspect_ratio, q.aspect_ratio);
+      r.max_radius_edge_ratio = std::max(r.max_radius_edge_ratio, q.radius_edge_ratio);
+      sum_min += q.min_angle;
+      sum_rr += q.radius_ratio;
+      min_angles.push_back(q.min_angle);
     }
-    r.max_angle = std::max(r.max_angle, q.max_angle);
-    r.min_radius_ratio = c == 0 ? q.radius_ratio : std::min(r.min_radius_ratio, q.radius_ratio);
-    r.max_aspect_ratio = std::max(r.max_aspect_ratio, q.aspect_ratio);
-    r.max_radius_edge_ratio = std::max(r.max_radius_edge_ratio, q.radius_edge_ratio);
-    sum_min += q.min_angle;
-    sum_rr += q.radius_ratio;
-    min_angles.push_back(q.min_angle);
   }
   if (!m.cells.empty()) {
     r.mean_min_angle = sum_min / static_cast<double>(m.cells.size());

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "treemesh/core/error.h"
+#include "treemesh/core/parallel.h"
 
 namespace treemesh::mesh {
 
@@ -29,35 +30,51 @@ struct OneSided {
   std::size_t count = 0;
 };
 
-/// Distances from the samples of `from` (vertices `pts`, once each, and per triangle its
-/// centroid, or with refine > 0 a barycentric grid of refine + 2 points per edge) to `to`.
+/// The samples of triangle t after its corners: its centroid, or with refine > 0 a barycentric
+/// grid of refine + 2 points per edge.
+template <class F>
+void triangle_samples(const Triangle& t, int refine, F&& sample) {
+  if (refine <= 0) {
+    sample(CGAL::centroid(t[0], t[1], t[2]));
+    return;
+  }
+  const int n = refine + 1;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; i + j <= n; ++j) {
+      if (i == n || j == n || i + j == 0) continue;  // the corners: sampled as vertices
+      const double a = double(i) / n, b = double(j) / n, c = 1 - a - b;
+      sample(K::Point_3(a * t[0].x() + b * t[1].x() + c * t[2].x(),
+                        a * t[0].y() + b * t[1].y() + c * t[2].y(),
+                        a * t[0].z() + b * t[1].z() + c * t[2].z()));
+    }
+}
+
+/// Distances from the samples of `from` (vertices `pts`, once each, then the samples of each
+/// triangle) to `to`. The distances are found in parallel, each into its own slot; the maximum
+/// and the sum are then taken in sample order (the serial sum, for every thread count).
 OneSided one_sided(const std::vector<K::Point_3>& pts, const std::vector<Triangle>& from,
                    const std::vector<Triangle>& to, int refine) {
   Tree tree(to.begin(), to.end());
   tree.accelerate_distance_queries();
-  OneSided r;
-  auto sample = [&](const K::Point_3& p) {
-    const double d = std::sqrt(tree.squared_distance(p));
-    r.max = std::max(r.max, d);
-    r.sum += d;
-    ++r.count;
-  };
-  for (const auto& p : pts) sample(p);
-  const int n = refine + 1;
-  for (const auto& t : from) {
-    if (refine <= 0) {
-      sample(CGAL::centroid(t[0], t[1], t[2]));
-      continue;
+  std::size_t per = 0;  // samples per triangle
+  triangle_samples(from.front(), refine, [&](const K::Point_3&) { ++per; });
+  std::vector<double> d(pts.size() + per * from.size());
+  parallel::for_chunks(pts.size(), 1024, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) d[k] = std::sqrt(tree.squared_distance(pts[k]));
+  });
+  parallel::for_chunks(from.size(), 256, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t t = begin; t < end; ++t) {
+      std::size_t k = pts.size() + per * t;
+      triangle_samples(from[t], refine,
+                       [&](const K::Point_3& p) { d[k++] = std::sqrt(tree.squared_distance(p)); });
     }
-    for (int i = 0; i <= n; ++i)
-      for (int j = 0; i + j <= n; ++j) {
-        if (i == n || j == n || i + j == 0) continue;  // the corners: sampled as vertices
-        const double a = double(i) / n, b = double(j) / n, c = 1 - a - b;
-        sample(K::Point_3(a * t[0].x() + b * t[1].x() + c * t[2].x(),
-                          a * t[0].y() + b * t[1].y() + c * t[2].y(),
-                          a * t[0].z() + b * t[1].z() + c * t[2].z()));
-      }
+  });
+  OneSided r;
+  for (const double x : d) {
+    r.max = std::max(r.max, x);
+    r.sum += x;
   }
+  r.count = d.size();
   return r;
 }
 

@@ -7,8 +7,8 @@
 /// exact: integer counts, min, max), and when chunks throw, the exception of the lowest chunk is
 /// the one rethrown (the error the serial loop would have met first).
 ///
-///   with_threads(n, f)   runs f with at most n worker threads (0: all cores); the loops below,
-///                        called inside f, use that arena; outside, all cores
+///   with_threads(n, f)   runs f with at most n threads (0: as many as the current arena, all
+///                        cores outside one); the loops below, called inside f, use that arena
 ///   for_chunks(n, g, f)  f(begin, end) on the chunks [k g, min(n, (k + 1) g)) in parallel
 ///   ordered(n, g, p, c)  p(begin, end) -> T in parallel, c(T&&, begin, end) on one thread at a
 ///                        time in chunk order (a TBB pipeline; a bounded window of chunks alive)
@@ -28,9 +28,12 @@
 
 namespace treemesh::parallel {
 
-/// The thread count for a request: n >= 1 as it is, 0 (or less) the cores this process may use.
+/// The thread count for a request: n >= 1 as it is but at most the cores this process may use
+/// (more would only oversubscribe them, and TBB would print a warning), 0 (or less) the current
+/// arena's (outside any with_threads: those cores).
 inline int thread_count(int requested) {
-  return requested >= 1 ? requested : tbb::info::default_concurrency();
+  if (requested < 1) return tbb::this_task_arena::max_concurrency();
+  return std::min(requested, tbb::info::default_concurrency());
 }
 
 /// Runs f() in an arena of thread_count(threads) threads (the calling thread among them).

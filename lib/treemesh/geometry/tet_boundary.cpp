@@ -5,8 +5,51 @@
 #include <vector>
 
 #include "treemesh/core/error.h"
+#include "treemesh/core/parallel.h"
 
 namespace treemesh::mesh {
+
+namespace {
+/// Sorts the buckets v0..v1-1 of face uses (bucket v: uses[start[v], start[v + 1]), faces whose
+/// smallest vertex is v) by their two larger vertices, ties by use, and sets first[i] where a
+/// run of one face starts.
+void sort_buckets(const TetMesh& m, const std::vector<std::uint32_t>& start, std::size_t v0,
+                  std::size_t v1, std::vector<std::uint32_t>& uses, std::vector<char>& first) {
+  struct Use {
+    std::uint64_t key;
+    std::uint32_t use;
+  };
+  std::vector<Use> bucket;
+  for (std::size_t v = v0; v < v1; ++v) {
+    const std::uint32_t b = start[v], e = start[v + 1];
+    if (b == e) continue;
+    bucket.clear();
+    for (std::uint32_t i = b; i < e; ++i) {
+      const auto& c = m.cells[uses[i] >> 2];
+      const int k = int(uses[i] & 3);
+      std::uint32_t x = 0xffffffffu, y = 0;  // the two larger vertices, x < y
+      bool skipped_min = false;
+      for (int j = 0; j < 4; ++j) {
+        if (j == k) continue;
+        if (c[j] == v && !skipped_min) {
+          skipped_min = true;
+          continue;
+        }
+        x = std::min(x, c[j]);
+        y = std::max(y, c[j]);
+      }
+      bucket.push_back({std::uint64_t(x) << 32 | y, uses[i]});
+    }
+    std::sort(bucket.begin(), bucket.end(), [](const Use& p, const Use& q) {
+      return p.key != q.key ? p.key < q.key : p.use < q.use;
+    });
+    for (std::size_t i = 0; i < bucket.size(); ++i) {
+      uses[b + i] = bucket[i].use;
+      first[b + i] = i == 0 || bucket[i].key != bucket[i - 1].key;
+    }
+  }
+}
+}  // namespace
 
 void for_each_tet_face(const TetMesh& m,
                        const std::function<void(const std::uint32_t* uses, std::size_t n)>& f,
@@ -40,43 +83,19 @@ void for_each_tet_face(const TetMesh& m,
       const std::uint32_t s = smallest(m.cells[t], k);
       if (s != kSkip) uses[start[s + 1]++] = 4 * t + k;
     }
-  // Now bucket v is uses[start[v], start[v + 1]); sort it by the other two vertices.
-  struct Use {
-    std::uint64_t key;
-    std::uint32_t use;
-  };
-  std::vector<Use> bucket;
-  for (std::size_t v = 0; v < nv; ++v) {
-    const std::uint32_t b = start[v], e = start[v + 1];
-    if (b == e) continue;
-    bucket.clear();
-    for (std::uint32_t i = b; i < e; ++i) {
-      const auto& c = m.cells[uses[i] >> 2];
-      const int k = int(uses[i] & 3);
-      std::uint32_t x = 0xffffffffu, y = 0;  // the two larger vertices, x < y
-      bool skipped_min = false;
-      for (int j = 0; j < 4; ++j) {
-        if (j == k) continue;
-        if (c[j] == v && !skipped_min) {
-          skipped_min = true;
-          continue;
-        }
-        x = std::min(x, c[j]);
-        y = std::max(y, c[j]);
-      }
-      bucket.push_back({std::uint64_t(x) << 32 | y, uses[i]});
-    }
-    std::sort(bucket.begin(), bucket.end(), [](const Use& p, const Use& q) {
-      return p.key != q.key ? p.key < q.key : p.use < q.use;
-    });
-    // The bucket's uses in sorted order, in place; each run of one key is a face.
-    for (std::size_t i = 0; i < bucket.size(); ++i) uses[b + i] = bucket[i].use;
-    for (std::size_t i = 0; i < bucket.size();) {
-      std::size_t j = i + 1;
-      while (j < bucket.size() && bucket[j].key == bucket[i].key) ++j;
-      f(&uses[b + i], j - i);
-      i = j;
-    }
+  // Now bucket v is uses[start[v], start[v + 1]); sort it by the other two vertices (buckets
+  // in parallel: a total order, ties by use, so the same result for every thread count) and
+  // mark where each run of one key (a face) starts.
+  std::vector<char> first(uses.size(), 0);
+  parallel::for_chunks(nv, 4096, [&](std::size_t v0, std::size_t v1) {
+    sort_buckets(m, start, v0, v1, uses, first);
+  });
+  // The faces in order (bucket by bucket), on this thread.
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i + 1;
+    while (j < uses.size() && !first[j]) ++j;
+    f(&uses[i], j - i);
+    i = j;
   }
 }
 

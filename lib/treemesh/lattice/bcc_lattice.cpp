@@ -10,6 +10,7 @@
 
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/core/parallel.h"
 #include "treemesh/lattice/flat_index.h"
 #include "treemesh/tree/neighbour.h"
 
@@ -68,21 +69,48 @@ class VertexIndex {
   std::size_t mask_ = 0;
 };
 
+/// Lattice vertex ids by position: keyed by the integer coordinates in half finest sides packed
+/// into 64 bits (21 per axis) when the tree is at most 19 levels deep; deeper trees hash the
+/// doubles. Ids are given in order of first find_or_add.
+struct Grid {
+  Vec<3> origin;
+  bool packed;
+  double unit_inv;                      ///< 1 / (half the finest side)
+  explicit Grid(const tree::Octree& t)  // Octree::depth() walks the tree: once per lattice
+      : origin(t.origin()),
+        packed(t.depth() <= 19),
+        unit_inv(std::ldexp(2.0 / t.side(), t.depth())) {}
+};
+class PointTable {
+ public:
+  PointTable(const Grid& g, std::size_t expected) : g_(g), packed_index_(g.packed ? expected : 0) {}
+  std::uint32_t find_or_add(const Vec<3>& p, std::vector<Vec<3>>& vertices, bool& fresh) {
+    if (!g_.packed) return index_.find_or_add(p, vertices, fresh);
+    std::uint64_t key = 0;
+    for (int a = 2; a >= 0; --a)
+      key = key << 21 | static_cast<std::uint64_t>((p[a] - g_.origin[a]) * g_.unit_inv);
+    const auto next = static_cast<std::uint32_t>(vertices.size());
+    const std::uint32_t id = packed_index_.insert(key, next);
+    fresh = id == next;
+    if (fresh) vertices.push_back(p);
+    return id;
+  }
+
+ private:
+  const Grid& g_;
+  FlatMap64 packed_index_;  ///< packed integer coordinates -> vertex id
+  VertexIndex index_;       ///< deeper trees: by the doubles
+};
+
 Vec<3> mid(const Vec<3>& a, const Vec<3>& b) {
   return {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
 }
 
+/// The lattice tets of a run of leaves, with vertex ids local to the run (in order of first use).
 class Builder {
  public:
-  Builder(const tree::Octree& t, bool tet_cells, const ProgressFn& progress)
-      : t_(t), tet_cells_(tet_cells), progress_(progress) {
-    // Vertices are keyed by their integer coordinates in half finest sides, packed into 64 bits
-    // (21 per axis) when the tree is at most 19 levels deep; deeper trees hash the doubles.
-    const int depth = t.depth();
-    packed_ = depth <= 19;
-    unit_inv_ = std::ldexp(2.0 / t.side(), depth);
-    const std::size_t leaves = t.leaf_count();
-    if (packed_) packed_index_ = FlatMap64(3 * leaves);
+  Builder(const tree::Octree& t, const Grid& g, bool tet_cells, std::size_t leaves)
+      : t_(t), tet_cells_(tet_cells), table_(g, 3 * leaves) {
     out_.vertices.reserve(3 * leaves);
     out_.vertex_kind.reserve(3 * leaves);
     out_.tets.reserve(14 * leaves);
@@ -90,13 +118,8 @@ class Builder {
     if (tet_cells_) out_.tet_cell.reserve(14 * leaves);
   }
 
-  BccLattice run() {
-    const std::uint64_t leaves = t_.leaf_count();
-    std::uint64_t done = 0;
-    t_.for_each_leaf([&](tree::NodeId o) {
-      emit_leaf(o);
-      if (progress_ && (++done & 0x3fff) == 0) progress_({"lattice", done, leaves});
-    });
+  BccLattice run(const tree::NodeId* leaves, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) emit_leaf(leaves[k]);
     return std::move(out_);
   }
 
@@ -118,18 +141,7 @@ class Builder {
     }
     if (slot >= 0 && memo_stamp_[slot] == memo_stamp_now_) return memo_id_[slot];
     bool fresh = false;
-    std::uint32_t id;
-    if (packed_) {
-      std::uint64_t key = 0;
-      for (int a = 2; a >= 0; --a)
-        key = key << 21 | static_cast<std::uint64_t>((p[a] - t_.origin()[a]) * unit_inv_);
-      const auto next = static_cast<std::uint32_t>(out_.vertices.size());
-      id = packed_index_.insert(key, next);
-      fresh = id == next;
-      if (fresh) out_.vertices.push_back(p);
-    } else {
-      id = index_.find_or_add(p, out_.vertices, fresh);
-    }
+    const std::uint32_t id = table_.find_or_add(p, out_.vertices, fresh);
     if (fresh) out_.vertex_kind.push_back(kind);
     if (slot >= 0) memo_stamp_[slot] = memo_stamp_now_, memo_id_[slot] = id;
     return id;
@@ -168,7 +180,8 @@ class Builder {
   }
 
   static Vec<3> corner(const Box<3>& b, int bits) {
-    return {bits & 1 ? b.hi[0] : b.lo[0], bits & 2 ? b.hi[1] : b.lo[1], bits & 4 ? b.hi[2] : b.lo[2]};
+    return {bits & 1 ? b.hi[0] : b.lo[0], bits & 2 ? b.hi[1] : b.lo[1],
+            bits & 4 ? b.hi[2] : b.lo[2]};
   }
   static Vec<3> centre(const Box<3>& b) { return mid(b.lo, b.hi); }
 
@@ -246,8 +259,8 @@ class Builder {
         for (int k = 0; k < 4; ++k) {
           const int k1 = (k + 1) % 4;
           const bool along_u = uv[k][0] != uv[k1][0];
-          const int ax = along_u ? u : v;        // the edge's direction
-          const int other = along_u ? v : u;     // the other in-face axis, fixed bit
+          const int ax = along_u ? u : v;     // the edge's direction
+          const int other = along_u ? v : u;  // the other in-face axis, fixed bit
           const int other_bit = along_u ? uv[k][1] : uv[k][0];
           has_mid[k] = edge_midpoint(o, b, ax, a, s > 0 ? 1 : 0, other, other_bit);
         }
@@ -259,10 +272,10 @@ class Builder {
             const Vec<3>& p1 = p[k];
             const Vec<3>& p2 = p[(k + 1) % 4];
             const Vec<3> m = mid(p1, p2);
-            tet(p1, VertexKind::corner, m, VertexKind::edge_midpoint, d, VertexKind::face_centre,
-                c, VertexKind::centre, TetKind::quadrisected, o);
-            tet(m, VertexKind::edge_midpoint, p2, VertexKind::corner, d, VertexKind::face_centre,
-                c, VertexKind::centre, TetKind::quadrisected, o);
+            tet(p1, VertexKind::corner, m, VertexKind::edge_midpoint, d, VertexKind::face_centre, c,
+                VertexKind::centre, TetKind::quadrisected, o);
+            tet(m, VertexKind::edge_midpoint, p2, VertexKind::corner, d, VertexKind::face_centre, c,
+                VertexKind::centre, TetKind::quadrisected, o);
           }
         } else if (nb && t_.node(*nb).level == level) {
           if (s < 0) continue;  // the pair is emitted from the low side
@@ -331,12 +344,8 @@ class Builder {
 
   const tree::Octree& t_;
   bool tet_cells_;
-  const ProgressFn& progress_;
+  PointTable table_;
   BccLattice out_;
-  bool packed_ = false;
-  double unit_inv_ = 0;        ///< 1 / (half the finest side)
-  FlatMap64 packed_index_{0};  ///< packed integer coordinates -> vertex id
-  VertexIndex index_;          ///< deeper trees: by the doubles
   // Per-leaf memo of the neighbour queries: face neighbours (2 axis + side) and edge midpoints
   // (4 axis + the bits of the next two axes in ascending order; -1 unknown).
   std::optional<tree::NodeId> face_[6];
@@ -363,7 +372,43 @@ mesh::TetMesh BccLattice::as_mesh() const {
 }
 
 BccLattice graded_bcc_lattice(const tree::Octree& t, const LatticeParams& params) {
-  return Builder(t, params.tet_cells, params.progress).run();
+  std::vector<tree::NodeId> leaves;
+  leaves.reserve(t.leaf_count());
+  t.for_each_leaf([&](tree::NodeId o) { leaves.push_back(o); });
+  // Chunks of leaves in parallel, each with its own vertex ids; merged in chunk order, a chunk's
+  // new vertices numbered in its own order of first use: the numbering of one serial pass over
+  // the leaves, for every thread count (docs/architecture.md, "Threads").
+  constexpr std::size_t kGrain = 2048;
+  BccLattice out;
+  const Grid grid(t);
+  PointTable table(grid, 3 * leaves.size());
+  out.vertices.reserve(3 * leaves.size());
+  out.vertex_kind.reserve(3 * leaves.size());
+  out.tets.reserve(14 * leaves.size());
+  out.tet_kind.reserve(14 * leaves.size());
+  if (params.tet_cells) out.tet_cell.reserve(14 * leaves.size());
+  std::vector<std::uint32_t> ids;
+  const parallel::CallerThread caller;
+  parallel::ordered<BccLattice>(
+      leaves.size(), kGrain,
+      [&](std::size_t begin, std::size_t end) {
+        return Builder(t, grid, params.tet_cells, end - begin)
+            .run(leaves.data() + begin, end - begin);
+      },
+      [&](BccLattice&& c, std::size_t, std::size_t end) {
+        ids.resize(c.vertices.size());
+        for (std::size_t k = 0; k < c.vertices.size(); ++k) {
+          bool fresh = false;
+          ids[k] = table.find_or_add(c.vertices[k], out.vertices, fresh);
+          if (fresh) out.vertex_kind.push_back(c.vertex_kind[k]);
+        }
+        for (const auto& v : c.tets)
+          out.tets.push_back({ids[v[0]], ids[v[1]], ids[v[2]], ids[v[3]]});
+        out.tet_kind.insert(out.tet_kind.end(), c.tet_kind.begin(), c.tet_kind.end());
+        out.tet_cell.insert(out.tet_cell.end(), c.tet_cell.begin(), c.tet_cell.end());
+        if (params.progress && caller.here()) params.progress({"lattice", end, leaves.size()});
+      });
+  return out;
 }
 
 }  // namespace treemesh::lattice

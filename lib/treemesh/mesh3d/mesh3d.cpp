@@ -11,6 +11,7 @@
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
 #include "treemesh/core/parallel.h"
+#include "treemesh/core/threads.h"
 #include "treemesh/geometry/coordinate_range.h"
 #include "treemesh/lattice/bcc_lattice.h"
 #include "treemesh/mesh3d/band_refine.h"
@@ -291,9 +292,9 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
 }  // namespace
 
 TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
-  if (params.threads < 0) throw ParameterError("threads must be >= 0 (0: all cores)");
-  return parallel::with_threads(params.threads,
-                                [&] { return mesh_surface_here(s, params, stats_out); });
+  TetMesh m;
+  with_threads(params.threads, [&] { m = mesh_surface_here(s, params, stats_out); });
+  return m;
 }
 
 }  // namespace treemesh::mesh
