@@ -7,6 +7,7 @@
 
 #include "treemesh/check/quality.h"
 #include "treemesh/check/surface_distance.h"
+#include "treemesh/core/error.h"
 #include "treemesh/core/threads.h"
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/mesh3d/mesh3d.h"
