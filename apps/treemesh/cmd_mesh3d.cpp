@@ -13,6 +13,7 @@
 #include "quality_summary.h"
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
+#include "treemesh/core/threads.h"
 #include "treemesh/io/mesh_file.h"
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/check/conformity.h"
@@ -96,6 +97,7 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   params.smooth = o.smooth;
   params.limits.max_tets = o.max_tets;
   if (!o.max_memory.empty()) params.limits.max_memory = *parse_byte_count(o.max_memory);
+  params.threads = o.threads;  // also the enclosing with_threads (run_mesh)
   r.exact = o.boundary == "exact";
   if (r.exact) {
     params.boundary = mesh::BoundaryMode::exact;
@@ -362,7 +364,8 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
       .add("within_proven_range", r.in_range)
       .add("quality", quality_json(r.q))
       .add("fidelity", distance_json(r.fid, ms.finest_side))
-      .add("order", o.order);
+      .add("order", o.order)
+      .add("threads", thread_count(o.threads));
   if (o.smooth) j.add("smoothing", smoothing_json(r));
   j.add("boundary", r.exact ? "exact" : "smooth");
   if (r.exact) j.add("exact_boundary", exact_json(o, r));

@@ -79,6 +79,11 @@ struct Mesh3dParams {
   /// is built; a LimitError when either would be exceeded. Default: no tet limit, memory 80% of
   /// the machine's.
   MeshLimits limits;
+  /// Threads for the parallel stages (lattice, stuffing, boundary tags; core/parallel.h):
+  /// 0 (default) all cores, else at most this many. The mesh is the same, bit for bit, for
+  /// every count.
+  int threads = 0;
+  /// Called from the calling thread only.
   ProgressFn progress;
 };
 
