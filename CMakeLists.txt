@@ -11,6 +11,7 @@ option(TREEMESH_BUILD_BENCH "Build treemesh-bench (needs CGAL and Google Benchma
 option(TREEMESH_BUILD_APPS "Build the treemesh command-line tool" ON)
 option(TREEMESH_BUILD_EXAMPLES "Build examples/cpp (run as tests)" ON)
 option(TREEMESH_BUILD_PYTHON "Build the Python module (pip install . sets this; needs nanobind)" OFF)
+option(TREEMESH_SANITIZE "Build our own targets with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test --sanitize)" OFF)
 
 include(GNUInstallDirs)
 
@@ -29,6 +30,15 @@ target_compile_definitions(treemesh_tetgen INTERFACE TETLIBRARY)
 # Warnings for our own targets only.
 add_library(treemesh_warnings INTERFACE)
 target_compile_options(treemesh_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+# Sanitizers, for the same targets (library, CLI, tests, examples, bench): every target of ours
+# links treemesh_warnings. The third-party libraries stay as Debian built them. -g1: line tables,
+# so that the reports name file and line at little cost in build time.
+if(TREEMESH_SANITIZE)
+  set(treemesh_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined
+      -fno-omit-frame-pointer -g1)
+  target_compile_options(treemesh_warnings INTERFACE ${treemesh_sanitize_flags})
+  target_link_options(treemesh_warnings INTERFACE -fsanitize=address,undefined)
+endif()
 
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 

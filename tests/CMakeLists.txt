@@ -59,3 +59,16 @@ if(Python3_Interpreter_FOUND)
                    $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/mesh3d_files_check)
 endif()
+
+# Under TREEMESH_SANITIZE (scripts/test --sanitize) two tests build their own, uninstrumented copy
+# and so check nothing the sanitizers could see; they run in the normal build:
+# - consumer_find_package compiles a downstream project without -fsanitize against the installed
+#   (instrumented) library: the ASan runtime would not come first in its library list;
+# - python_package pip-builds its own module in a fresh venv and loads it into the (uninstrumented)
+#   interpreter.
+if(TREEMESH_SANITIZE)
+  set_tests_properties(consumer_find_package PROPERTIES DISABLED TRUE)
+  if(Python3_Interpreter_FOUND)
+    set_tests_properties(python_package PROPERTIES DISABLED TRUE)
+  endif()
+endif()
