@@ -31,11 +31,13 @@ target_compile_definitions(treemesh_tetgen INTERFACE TETLIBRARY)
 add_library(treemesh_warnings INTERFACE)
 target_compile_options(treemesh_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 # Sanitizers, for the same targets (library, CLI, tests, examples, bench): every target of ours
-# links treemesh_warnings. The third-party libraries stay as Debian built them. -g1: line tables,
-# so that the reports name file and line at little cost in build time.
+# links treemesh_warnings. The third-party libraries stay as Debian built them. -O1 (after the
+# build type's -O3, so it wins): the level ASan's documentation recommends, and it compiles our
+# CGAL-heavy sources about 2.5 times faster than -O3 with the instrumentation on. -g1: line
+# tables, so that the reports name file and line at little cost in build time.
 if(TREEMESH_SANITIZE)
   set(treemesh_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined
-      -fno-omit-frame-pointer -g1)
+      -fno-omit-frame-pointer -O1 -g1)
   target_compile_options(treemesh_warnings INTERFACE ${treemesh_sanitize_flags})
   target_link_options(treemesh_warnings INTERFACE -fsanitize=address,undefined)
 endif()
