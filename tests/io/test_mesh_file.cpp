@@ -746,6 +746,26 @@ TEST_F(MeshIo, a_nul_byte_in_an_ascii_msh_is_a_parse_error_not_a_hang) {
                                 {"nul22.msh:6:", "expected a node coordinate (a number)"});
 }
 
+/// Found by fuzz_mesh_msh: an announced node count of billions in a 100-byte file made the
+/// reader reserve it (tens of GB: std::bad_alloc or the out-of-memory killer) before the file ran
+/// out. Now a reader reserves at most what the rest of the file can hold.
+TEST_F(MeshIo, a_huge_announced_count_is_a_parse_error_not_an_allocation) {
+  const std::string nodes = "$Nodes\n4000000000\n1 0 0 0\n2 1 0 0\n$EndNodes\n";
+  const std::string a = write("huge22.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n" + nodes);
+  expect_throw_with<ParseError>([&] { (void)read_mesh<3>(a); }, {"huge22.msh:", "node"});
+  const std::string b = write("huge41.msh",
+                              "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+                              "$Nodes\n1 4000000000 1 4000000000\n3 1 0 2\n1\n2\n0 0 0\n1 0 0\n"
+                              "$EndNodes\n");
+  expect_throw_with<ParseError>([&] { (void)read_mesh<3>(b); }, {"huge41.msh:"});
+  const std::string c = write("huge.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n"
+                                           "4000000000\n0 0 0 1\n1 0 0 1\nEnd\n");
+  expect_throw_with<ParseError>([&] { (void)read_mesh<3>(c); }, {"huge.mesh:"});
+  write("huge.node", "4000000000 3 0 0\n1 0 0 0\n2 1 0 0\n");
+  write("huge.ele", "0 4 0\n");
+  expect_throw_with<ParseError>([&] { (void)read_mesh<3>(path("huge.node")); }, {"huge.node:"});
+}
+
 TEST_F(MeshIo, files_of_the_other_dimension_or_other_cells_are_input_errors) {
   write_mesh(sample3(), path("three.msh"));
   write_mesh(sample2(), path("two.vtu"));

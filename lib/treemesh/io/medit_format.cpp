@@ -66,7 +66,7 @@ RawMesh read_medit(const std::string& path) {
     } else if (key == "Vertices") {
       if (dim == 0) in.fail("Vertices before Dimension");
       const std::uint64_t n = in.count("the number of vertices");
-      raw.points.reserve(n);
+      raw.points.reserve(in.reservable(n, 6));  // "x y z r\n": >= 6 bytes a vertex in 2D
       for (std::uint64_t i = 0; i < n; ++i) {
         Vec<3> p{0, 0, 0};
         for (int a = 0; a < dim; ++a) p[a] = in.real("a vertex coordinate");

@@ -357,7 +357,7 @@ void read_msh41(TokenReader& in, RawMesh& raw) {
       const std::uint64_t total = in.count("a number of nodes");
       in.count("the minimum node tag", std::numeric_limits<std::int64_t>::max());
       in.count("the maximum node tag", std::numeric_limits<std::int64_t>::max());
-      raw.points.reserve(total);
+      raw.points.reserve(in.reservable(total, 8));  // "t x y z\n": >= 8 bytes a node
       for (std::uint64_t b = 0; b < blocks; ++b) {
         const int dim = in.int_value("an entity dimension");
         in.int_value("an entity tag");
@@ -478,7 +478,7 @@ class Msh41Binary {
     const std::uint64_t total = sz("a number of nodes");
     sz("the minimum node tag", kTagMax);
     sz("the maximum node tag", kTagMax);
-    raw_.points.reserve(total);
+    raw_.points.reserve(in_.reservable(total, 24));  // 3 doubles a node
     for (std::uint64_t b = 0; b < blocks; ++b) {
       const int dim = i32("an entity dimension");
       i32("an entity tag");
@@ -570,7 +570,7 @@ void read_msh22(TokenReader& in, RawMesh& raw) {
       read_physical_names(in, raw);
     } else if (section == "$Nodes") {
       const std::uint64_t n = in.count("a number of nodes");
-      raw.points.reserve(n);
+      raw.points.reserve(in.reservable(n, 8));  // "t x y z\n": >= 8 bytes a node
       for (std::uint64_t i = 0; i < n; ++i) {
         const std::uint64_t t = in.count("a node number", std::numeric_limits<std::int64_t>::max());
         Vec<3> p;

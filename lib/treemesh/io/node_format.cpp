@@ -80,7 +80,7 @@ RawMesh read_node(const std::string& path) {
     const std::uint64_t nmark = in.count("the number of boundary markers", 1);
     in.skip_line();
     raw.declared_dim = static_cast<int>(dim);
-    raw.points.reserve(n);
+    raw.points.reserve(in.reservable(n, 6));  // "i x y\n": >= 6 bytes a node
     for (std::uint64_t i = 0; i < n; ++i) {
       const std::int64_t id = in.integer("a vertex number");
       if (i == 0) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -30,6 +31,14 @@ class TokenReader {
     throw ParseError(path_, tok_line_, what);
   }
 
+  /// Bytes not read yet.
+  std::size_t remaining() const { return data_.size() - pos_; }
+  /// How many items of at least `min_bytes` each the rest of the file can hold, at most
+  /// `announced`: what a reader may reserve for an announced count without trusting it (a
+  /// count of 1e9 in a 100-byte file must not allocate gigabytes before the file runs out).
+  std::size_t reservable(std::uint64_t announced, std::size_t min_bytes) const {
+    return static_cast<std::size_t>(std::min<std::uint64_t>(announced, remaining() / min_bytes));
+  }
   /// True when only whitespace and comments remain.
   bool at_end() {
     skip_space();
