@@ -758,6 +758,12 @@ TEST_F(MeshIo, a_huge_announced_count_is_a_parse_error_not_an_allocation) {
                               "$Nodes\n1 4000000000 1 4000000000\n3 1 0 2\n1\n2\n0 0 0\n1 0 0\n"
                               "$EndNodes\n");
   expect_throw_with<ParseError>([&] { (void)read_mesh<3>(b); }, {"huge41.msh:"});
+  // A block that announces more node tags than the file holds (fuzz_surface_msh, stop 13).
+  const std::string block = write("hugeblock41.msh",
+                                  "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+                                  "$Nodes\n1 2 1 2\n2 1 0 4000000000\n1\n2\n0 0 0\n"
+                                  "1 0 0\n$EndNodes\n");
+  expect_throw_with<ParseError>([&] { (void)read_mesh<3>(block); }, {"hugeblock41.msh:"});
   const std::string c = write("huge.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n"
                                            "4000000000\n0 0 0 1\n1 0 0 1\nEnd\n");
   expect_throw_with<ParseError>([&] { (void)read_mesh<3>(c); }, {"huge.mesh:"});

@@ -363,8 +363,11 @@ void read_msh41(TokenReader& in, RawMesh& raw) {
         in.int_value("an entity tag");
         const int parametric = in.int_value("the parametric flag");
         const std::uint64_t n = in.count("a number of nodes in the block");
-        std::vector<std::uint64_t> tags(n);
-        for (auto& t : tags) t = in.count("a node tag", std::numeric_limits<std::int64_t>::max());
+        // The count is the file's word: reserve only what the rest of the file can hold.
+        std::vector<std::uint64_t> tags;
+        tags.reserve(in.reservable(n, 2));  // "t\n": >= 2 bytes a tag
+        for (std::uint64_t i = 0; i < n; ++i)
+          tags.push_back(in.count("a node tag", std::numeric_limits<std::int64_t>::max()));
         for (std::uint64_t i = 0; i < n; ++i) {
           Vec<3> p;
           for (auto& x : p) x = in.real("a node coordinate");
@@ -484,8 +487,9 @@ class Msh41Binary {
       i32("an entity tag");
       const int parametric = i32("the parametric flag");
       const std::uint64_t n = sz("a number of nodes in the block");
-      std::vector<std::uint64_t> tags(n);
-      for (auto& t : tags) t = sz("a node tag", kTagMax);
+      std::vector<std::uint64_t> tags;
+      tags.reserve(in_.reservable(n, 8));  // a size_t a tag
+      for (std::uint64_t i = 0; i < n; ++i) tags.push_back(sz("a node tag", kTagMax));
       for (std::uint64_t i = 0; i < n; ++i) {
         Vec<3> p;
         for (auto& x : p) x = dbl("a node coordinate");
