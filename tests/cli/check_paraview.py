@@ -4,8 +4,8 @@ ParaView picks for the file name): the tree and its points, a 2D mesh and its bo
 with named groups and its boundary, and the .pvd collections. Checks the reader (the XML
 unstructured-grid reader, not Enzo's for "*.boundary.*"), the cell counts against --stats and
 the array names (CellData region / marker, the FieldData names of the groups).
-Skips (exit 77) unless ParaView is already installed: it does not install it, since Debian's
-ParaView removes libvtk9-dev (../shared/tools/pvbatch.sh).
+Skips (exit 77) unless ParaView is installed: scripts/install-deps installs it (without the
+python3-paraview that would remove libvtk9-dev; ../shared/tools/pvbatch.sh), this script does not.
 usage: check_paraview.py TREEMESH_CLI SOURCE_DIR WORK_DIR"""
 import json
 import os

@@ -843,6 +843,27 @@ TEST_F(MeshIo, a_vtu_with_short_or_repeated_arrays_is_an_input_error_not_a_crash
                          "</DataArray></CellData>"));
       },
       {"type.vtu: CellData array \"x\" has unknown type \"Foo\""});
+  // A negative NumberOfCells crashed VTK (SIGSEGV in SetupOutputData); a huge one made it print
+  // and allocate (fuzz_mesh_vtu, stop 13).
+  const std::string cell_data = "<CellData>" + region + "</CellData>";
+  expect_throw_with<InputError>([&] { read_mesh<3>(vtu("negative.vtu", "-1", cell_data)); },
+                                {"negative.vtu: piece 0 has NumberOfCells=\"-1\"", "not a count"});
+  expect_throw_with<InputError>(
+      [&] { read_mesh<3>(vtu("huge.vtu", "9000000000000000000", cell_data)); },
+      {"huge.vtu: piece 0 has NumberOfCells=\"9000000000000000000\"",
+       "more than this file can hold"});
+  // Points of two components: VTK's vtkPoints logged its complaint to stderr itself (its
+  // logger, not the reader's error event).
+  std::string two = vtu("two.vtu", "1", cell_data);
+  std::string text;
+  {
+    std::ifstream in(two);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  text.replace(text.find("NumberOfComponents=\"3\""), 22, "NumberOfComponents=\"2\"");
+  write("two.vtu", text);
+  expect_throw_with<InputError>([&] { read_mesh<3>(two); },
+                                {"two.vtu: not a readable VTK XML UnstructuredGrid file"});
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
   // Point arrays are not read (nothing uses them), so a short String one does no harm.
   const auto m = read_mesh<3>(vtu("string.vtu", "1",

@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -361,6 +362,8 @@ class GuardedVtuReader : public vtkXMLUnstructuredGridReader {
  public:
   static GuardedVtuReader* New();
   vtkTypeMacro(GuardedVtuReader, vtkXMLUnstructuredGridReader) std::string defect;
+  unsigned long long max_count = 0;  // the largest NumberOfPoints / NumberOfCells accepted
+  unsigned long long counted[2] = {0, 0};  // the points and cells of the pieces read so far
 
  protected:
   GuardedVtuReader() { no_point_data->SetName("CellData"); }
@@ -388,6 +391,28 @@ class GuardedVtuReader : public vtkXMLUnstructuredGridReader {
   }
   using Superclass::ReadPiece;
   int ReadPiece(vtkXMLDataElement* piece) override {
+    // VTK trusts the counts: a negative NumberOfCells crashes it, a huge one makes it allocate
+    // (fuzz_mesh_vtu). A count is at most what the file's bytes can encode: a cell takes a type
+    // byte and its connectivity in ASCII or raw binary, and zlib packs at most 1032 to 1 (LZMA
+    // packs a constant types array tighter, but not a mesh's connectivity or coordinates).
+    // The pieces' counts add up: their sum is bounded, not each.
+    for (int k = 0; k < 2; ++k) {
+      const char* count = k == 0 ? "NumberOfPoints" : "NumberOfCells";
+      const char* text = piece->GetAttribute(count);
+      if (!text) continue;
+      char* end = nullptr;
+      errno = 0;
+      const long long n = std::strtoll(text, &end, 10);
+      const bool number = end != text && *end == '\0' && errno != ERANGE;
+      if (!number || n < 0 || static_cast<unsigned long long>(n) > max_count - counted[k]) {
+        defect = "piece " + std::to_string(Piece) + " has " + count + "=\"" + text + "\"" +
+                 (number && n >= 0 ? ", more than this file can hold (" +
+                                         std::to_string(max_count) + " in all pieces)"
+                                   : ", which is not a count");
+        return 0;
+      }
+      counted[k] += static_cast<unsigned long long>(n);
+    }
     if (!Superclass::ReadPiece(piece)) return 0;
     if (!PointDataElements[Piece]) PointDataElements[Piece] = no_point_data;
     if (vtkXMLDataElement* cd = CellDataElements[Piece]) {
@@ -432,7 +457,9 @@ void read_vtu_into(const std::string& path, RawMesh& raw, bool facets_only) {
   } else {
     throw IoError("cannot open " + path + ": " + std::strerror(errno));
   }
+  const QuietVtkOutput quiet;
   vtkNew<GuardedVtuReader> r;
+  r->max_count = 1032ull * static_cast<unsigned long long>(fs::file_size(path, ec)) + 1032;
   vtkNew<VtkErrors> errors;
   errors->watch(r);
   r->SetReaderErrorObserver(errors);

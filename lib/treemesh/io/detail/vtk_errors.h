@@ -6,6 +6,9 @@
 #include <vtkAlgorithm.h>
 #include <vtkCommand.h>
 #include <vtkExecutive.h>
+#include <vtkLogger.h>
+#include <vtkOutputWindow.h>
+#include <vtkSmartPointer.h>
 
 #include <string>
 
@@ -32,6 +35,39 @@ class VtkErrors : public vtkCommand {
     }
   }
   std::string error, warning;
+};
+
+/// While alive, VTK prints nothing: neither its logger (which writes the errors of objects without
+/// an error observer, such as the cells and arrays a reader makes inside, to stderr) nor its
+/// output window. The library never prints; the reader's own errors still reach its `VtkErrors`.
+/// Not thread-safe: both are process-wide. The logger's level comes back as its cutoff (VTK has
+/// no getter for the stderr level alone; they are equal unless a log file or callback is set).
+class QuietVtkOutput {
+ public:
+  QuietVtkOutput()
+      : previous_(vtkOutputWindow::GetInstance()), level_(vtkLogger::GetCurrentVerbosityCutoff()) {
+    vtkOutputWindow::SetInstance(vtkSmartPointer<Silent>::Take(Silent::New()));
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+  }
+  ~QuietVtkOutput() {
+    vtkLogger::SetStderrVerbosity(level_);
+    vtkOutputWindow::SetInstance(previous_);
+  }
+  QuietVtkOutput(const QuietVtkOutput&) = delete;
+  QuietVtkOutput& operator=(const QuietVtkOutput&) = delete;
+
+ private:
+  class Silent : public vtkOutputWindow {
+   public:
+    static Silent* New() {
+      auto* s = new Silent;
+      s->InitializeObjectBase();
+      return s;
+    }
+    void DisplayText(const char*) override {}
+  };
+  vtkSmartPointer<vtkOutputWindow> previous_;
+  vtkLogger::Verbosity level_;
 };
 
 }  // namespace treemesh::io::detail
