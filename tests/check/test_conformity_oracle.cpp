@@ -2,10 +2,11 @@
 // grids, clean and with one defect each: a crack (coincident vertices), a vertex hanging in a face
 // or in an edge (where the boundary surface stays closed, so the fast path must reject its
 // certificate), an inverted tetrahedron, a duplicated tetrahedron, a face of three tetrahedra, and
-// two overlapping grids (two boundary components). The oracle compares every vertex with every
-// edge and face and counts faces in a std::map; the coordinates are multiples of 1/256 of size at
-// most 16, so plain double arithmetic is exact here. The fast check must give the same verdict and
-// name the same first violation.
+// two overlapping grids (two boundary components, boxes nested: the search), and two grids apart
+// (two components in boxes apart: the certificate), clean or with a hanging vertex. The oracle
+// compares every vertex with every edge and face and counts faces in a std::map; the coordinates
+// are multiples of 1/256 of size at most 16, so plain double arithmetic is exact here. The fast
+// check must give the same verdict and name the same first violation.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -169,6 +170,15 @@ void expect_agree(Tet m, const std::string& what) {
         << what << ": '" << phrase << "' not in: " << fast.message;
 }
 
+/// The fast check and the oracle agree that `m` does not conform, the oracle's violation
+/// containing `phrase`.
+void expect_found(const Tet& m, const std::string& what, const std::string& phrase) {
+  expect_agree(m, what);
+  const auto expected = oracle(m);
+  ASSERT_TRUE(expected.has_value()) << what;
+  EXPECT_NE((*expected)[1].find(phrase), std::string::npos) << what;
+}
+
 /// A random interior face of the grid (shared by two tetrahedra): its key and the two users.
 std::pair<Key3, std::vector<std::pair<std::uint32_t, Key3>>> random_interior_face(
     const Tet& m, std::mt19937& rng) {
@@ -176,6 +186,27 @@ std::pair<Key3, std::vector<std::pair<std::uint32_t, Key3>>> random_interior_fac
   for (const auto& entry : face_map(m))
     if (entry.second.size() == 2) interior.push_back(entry);
   return interior[std::uniform_int_distribution<std::size_t>(0, interior.size() - 1)(rng)];
+}
+
+/// Splits cell c at p = (a + b + 2c) / 4 on its face f = (a, b, c) (oriented outward of c) into
+/// three; the other cell on f keeps the whole face, so p hangs in it while the boundary stays
+/// closed. The new cells get c's region.
+void hang_in_face(Tet& m, std::uint32_t c, const Key3& f) {
+  const auto& va = m.vertices[f[0]];
+  const auto& vb = m.vertices[f[1]];
+  const auto& vc = m.vertices[f[2]];
+  const auto p = static_cast<std::uint32_t>(m.vertices.size());
+  m.vertices.push_back({(va[0] + vb[0] + 2 * vc[0]) / 4, (va[1] + vb[1] + 2 * vc[1]) / 4,
+                        (va[2] + vb[2] + 2 * vc[2]) / 4});
+  std::uint32_t apex = 0;
+  for (auto v : m.cells[c])
+    if (std::find(f.begin(), f.end(), v) == f.end()) apex = v;
+  // Outward face (f0, f1, f2) with the apex behind: (f0, f2, f1, apex) is positive.
+  const int region = m.cell_region[c];
+  m.cells[c] = {f[0], f[2], p, apex};
+  m.cells.push_back({f[2], f[1], p, apex});
+  m.cells.push_back({f[1], f[0], p, apex});
+  m.cell_region.resize(m.cells.size(), region);
 }
 
 class ConformityOracle : public ::testing::TestWithParam<int> {
@@ -217,25 +248,8 @@ TEST_P(ConformityOracle, a_vertex_hanging_in_a_face_is_found) {
   // three; the other keeps the whole face, so p hangs in it while the boundary stays closed.
   Tet m = perturbed_grid(n(), rng);
   const auto [key, users] = random_interior_face(m, rng);
-  const std::uint32_t c = users[0].first;
-  const Key3 f = users[0].second;  // oriented outward of c
-  const auto& va = m.vertices[f[0]];
-  const auto& vb = m.vertices[f[1]];
-  const auto& vc = m.vertices[f[2]];
-  const auto p = static_cast<std::uint32_t>(m.vertices.size());
-  m.vertices.push_back({(va[0] + vb[0] + 2 * vc[0]) / 4, (va[1] + vb[1] + 2 * vc[1]) / 4,
-                        (va[2] + vb[2] + 2 * vc[2]) / 4});
-  std::uint32_t apex = 0;
-  for (auto v : m.cells[c])
-    if (std::find(f.begin(), f.end(), v) == f.end()) apex = v;
-  // Outward face (f0, f1, f2) with the apex behind: (f0, f2, f1, apex) is positive.
-  m.cells[c] = {f[0], f[2], p, apex};
-  m.cells.push_back({f[2], f[1], p, apex});
-  m.cells.push_back({f[1], f[0], p, apex});
-  m.cell_region.resize(m.cells.size(), 0);
-  expect_agree(m, "hanging in a face");
-  ASSERT_TRUE(oracle(m).has_value());
-  EXPECT_NE((*oracle(m))[1].find("inside face"), std::string::npos);
+  hang_in_face(m, users[0].first, users[0].second);
+  expect_found(m, "hanging in a face", "inside face");
 }
 
 TEST_P(ConformityOracle, a_vertex_hanging_in_an_edge_is_found) {
@@ -252,9 +266,7 @@ TEST_P(ConformityOracle, a_vertex_hanging_in_an_edge_is_found) {
   m.cells[c] = {mid, t[1], t[2], t[3]};
   m.cells.push_back({t[0], mid, t[2], t[3]});
   m.cell_region.resize(m.cells.size(), 0);
-  expect_agree(m, "hanging in an edge");
-  ASSERT_TRUE(oracle(m).has_value());
-  EXPECT_NE((*oracle(m))[1].find("inside edge"), std::string::npos);
+  expect_found(m, "hanging in an edge", "inside edge");
 }
 
 TEST_P(ConformityOracle, an_inverted_tetrahedron_is_found) {
@@ -307,6 +319,144 @@ TEST_P(ConformityOracle, overlapping_grids_have_hanging_vertices) {
   EXPECT_TRUE(oracle(m).has_value());
 }
 
+/// Removes the cubes (i, j, k) of an n^3 perturbed grid (6 tetrahedra each, in the grid's order)
+/// for which `gone(i, j, k)`, and the vertices no tetrahedron uses then.
+template <class Gone>
+void remove_cubes(Tet& m, int n, Gone gone) {
+  Tet kept = m;
+  kept.cells.clear();
+  kept.cell_region.clear();
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        if (!gone(i, j, k))
+          for (int t = 0; t < 6; ++t) {
+            const std::size_t c = ((std::size_t(k) * n + j) * n + i) * 6 + t;
+            kept.cells.push_back(m.cells[c]);
+            kept.cell_region.push_back(m.cell_region[c]);
+          }
+  std::vector<std::uint32_t> index(m.vertices.size(), 0xffffffffu);
+  kept.vertices.clear();
+  for (auto& t : kept.cells)
+    for (auto& v : t) {
+      if (index[v] == 0xffffffffu) {
+        index[v] = static_cast<std::uint32_t>(kept.vertices.size());
+        kept.vertices.push_back(m.vertices[v]);
+      }
+      v = index[v];
+    }
+  m = kept;
+}
+
+/// Appends `b` to `m`, scaled by `scale` and moved by `shift`.
+void append(Tet& m, Tet b, double scale, V3 shift) {
+  const auto off = static_cast<std::uint32_t>(m.vertices.size());
+  for (const auto& v : b.vertices)
+    m.vertices.push_back(
+        {v[0] * scale + shift[0], v[1] * scale + shift[1], v[2] * scale + shift[2]});
+  for (auto t : b.cells) {
+    for (auto& v : t) v += off;
+    m.cells.push_back(t);
+    m.cell_region.push_back(1);
+  }
+}
+
+/// `m` and a second perturbed grid beside it (x from n + 1 on: boxes apart), appended.
+
+/// `m` and a second perturbed grid beside it (x from n + 1 on: boxes apart), appended.
+Tet with_grid_beside(Tet m, int n, std::mt19937& rng) {
+  append(m, perturbed_grid(2, rng), 1, {n + 1.0, 0.5, 0});
+  return m;
+}
+
+TEST_P(ConformityOracle, two_grids_apart_conform) {
+  // Two boundary components in boxes apart: the boundary certificate holds for both.
+  const Tet m = with_grid_beside(perturbed_grid(n(), rng), n(), rng);
+  expect_agree(m, "two grids apart");
+  EXPECT_TRUE(oracle(m) == std::nullopt);
+}
+
+TEST_P(ConformityOracle, a_vertex_hanging_in_one_of_two_grids_apart_is_found) {
+  // As a_vertex_hanging_in_a_face_is_found, in the first of two grids apart, or (odd seeds) in
+  // the second: the certificate must not hold for either component.
+  Tet m = with_grid_beside(perturbed_grid(n(), rng), n(), rng);
+  const bool second = GetParam() % 2 == 1;
+  const auto [key, users] = random_interior_face(m, rng);
+  std::uint32_t c = users[0].first;
+  Key3 f = users[0].second;
+  if (second != (m.cell_region[c] == 1)) {
+    // Another interior face, of the chosen grid.
+    for (const auto& entry : face_map(m))
+      if (entry.second.size() == 2 && (m.cell_region[entry.second[0].first] == 1) == second) {
+        c = entry.second[0].first;
+        f = entry.second[0].second;
+        break;
+      }
+  }
+  hang_in_face(m, c, f);
+  expect_found(m, "hanging in a face of one of two grids", "inside face");
+}
+
+TEST_P(ConformityOracle, a_component_nested_inside_with_a_vertex_in_a_face_is_found) {
+  // A lone small tetrahedron inside a cell t of the grid, one corner p inside t's face a b c:
+  // p hangs in that face, while no boundary face meets another. Only the nesting (its box
+  // inside the grid's) keeps the certificate from holding.
+  Tet m = perturbed_grid(n(), rng);
+  const auto [key, users] = random_interior_face(m, rng);
+  const std::uint32_t t = users[0].first;
+  const Key3 f = users[0].second;
+  std::uint32_t apex = 0;
+  for (auto v : m.cells[t])
+    if (std::find(f.begin(), f.end(), v) == f.end()) apex = v;
+  const V3 a = m.vertices[f[0]], b = m.vertices[f[1]], c = m.vertices[f[2]];
+  const V3 top = m.vertices[apex];
+  V3 p, q1, q2, q3;
+  for (int i = 0; i < 3; ++i) {
+    p[i] = (a[i] + b[i] + 2 * c[i]) / 4;
+    q1[i] = p[i] + (top[i] - p[i]) / 4;
+    q2[i] = p[i] + (top[i] - p[i]) / 8 + (a[i] - p[i]) / 8;
+    q3[i] = p[i] + (top[i] - p[i]) / 8 + (b[i] - p[i]) / 8;
+  }
+  const auto first = static_cast<std::uint32_t>(m.vertices.size());
+  m.vertices.insert(m.vertices.end(), {p, q1, q2, q3});
+  Tet::Cell lone{first, first + 1, first + 2, first + 3};
+  if (orient(p, q1, q2, q3) < 0) std::swap(lone[2], lone[3]);
+  m.cells.push_back(lone);
+  m.cell_region.push_back(0);
+  expect_found(m, "nested component", "inside face");
+}
+
+TEST_P(ConformityOracle, a_grid_with_a_cavity_conforms_and_a_hanging_vertex_in_it_is_found) {
+  // The middle cube of a 3^3 grid removed: two components, the cavity's inside the body's box.
+  Tet m = perturbed_grid(3, rng);
+  remove_cubes(m, 3, [](int i, int j, int k) { return i == 1 && j == 1 && k == 1; });
+  expect_agree(m, "cavity");
+  EXPECT_TRUE(oracle(m) == std::nullopt);
+  const auto [key, users] = random_interior_face(m, rng);
+  hang_in_face(m, users[0].first, users[0].second);
+  expect_agree(m, "cavity, hanging in a face");
+  EXPECT_TRUE(oracle(m).has_value());
+}
+
+TEST_P(ConformityOracle, a_body_in_a_cavity_and_a_body_in_a_notch_conform) {
+  // A 5^3 grid without its middle 3^3 cubes, a half-size cube floating in the cavity: three
+  // components, nested body / cavity / body.
+  Tet m = perturbed_grid(5, rng);
+  remove_cubes(m, 5, [](int i, int j, int k) {
+    return i >= 1 && i <= 3 && j >= 1 && j <= 3 && k >= 1 && k <= 3;
+  });
+  append(m, perturbed_grid(1, rng), 0.5, {2.25, 2.25, 2.25});
+  expect_agree(m, "body in a cavity");
+  EXPECT_TRUE(oracle(m) == std::nullopt);
+  // An L of three columns and a small cube in its notch: the cube's box lies in the L's, but
+  // the cube is outside the L.
+  Tet l = perturbed_grid(2, rng);
+  remove_cubes(l, 2, [](int i, int j, int) { return i == 1 && j == 1; });
+  append(l, perturbed_grid(1, rng), 0.5, {1.25, 1.25, 0.5});
+  expect_agree(l, "body in a notch");
+  EXPECT_TRUE(oracle(l) == std::nullopt);
+}
+
 TEST(ConformityOracleFixed, a_vertex_hanging_where_the_boundary_folds_onto_itself) {
   // Four tetrahedra fan once around the edge (0, 1) on the z axis; the last corner, 6, comes
   // back to the plane of the first face (0, 1, 2), inside it. The boundary is one closed,
@@ -321,9 +471,7 @@ TEST(ConformityOracleFixed, a_vertex_hanging_where_the_boundary_folds_onto_itsel
     m.cells.push_back(t);
     m.cell_region.push_back(0);
   }
-  expect_agree(m, "fold");
-  ASSERT_TRUE(oracle(m).has_value());
-  EXPECT_NE((*oracle(m))[1].find("inside face (0, 1, 2)"), std::string::npos);
+  expect_found(m, "fold", "inside face (0, 1, 2)");
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, ConformityOracle, ::testing::Range(1, 9));

@@ -14,6 +14,7 @@
 #include <CGAL/intersections.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -732,10 +733,165 @@ bool boundary_faces_meet(const SimplexMesh<3>& m, const std::array<std::uint32_t
   return faces_meet(a, b, shared);
 }
 
+/// The winding number around `v` of the closed, oriented faces `faces` (outward of their
+/// tetrahedra), by the signed crossings of a segment from v to a point beyond their box `box`
+/// (lo xyz, hi xyz): exact (CGAL's filtered predicates). `v` must lie on none of the faces. A
+/// segment through an edge, a vertex or a face's plane of the faces is degenerate: then other
+/// far points are tried; nullopt when eight were degenerate.
+std::optional<int> winding_number(const SimplexMesh<3>& m,
+                                  const std::vector<std::array<std::uint32_t, 3>>& faces,
+                                  const std::array<double, 6>& box, const Vec<3>& v) {
+  const auto pv = point<3>(v);
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    // Beyond the box in x, at irregular heights: degenerate directions are rare, and differ.
+    const double span = std::max({box[3] - box[0], box[4] - box[1], box[5] - box[2], 1e-300});
+    const double f1 = 0.3183098861837907 + 0.1 * attempt, f2 = 0.2718281828459045 - 0.07 * attempt;
+    const auto pp = K::Point_3(box[3] + span, box[1] + f1 * (box[4] - box[1]) + 0.01 * span,
+                               box[2] + f2 * (box[5] - box[2]) - 0.01 * span);
+    int w = 0;
+    bool degenerate = false;
+    for (const auto& f : faces) {
+      const auto a = point<3>(m.vertices[f[0]]), b = point<3>(m.vertices[f[1]]),
+                 c = point<3>(m.vertices[f[2]]);
+      const CGAL::Orientation o2 = CGAL::orientation(a, b, c, pp);
+      const CGAL::Orientation o1 = CGAL::orientation(a, b, c, pv);
+      if (o1 == o2 && o1 != CGAL::COPLANAR) continue;              // one side
+      if (o1 == CGAL::COPLANAR && o2 != CGAL::COPLANAR) continue;  // meets the plane at v only
+      if (o2 == CGAL::COPLANAR) {
+        degenerate = true;
+        break;
+      }
+      const CGAL::Orientation e1 = CGAL::orientation(pv, pp, a, b);
+      const CGAL::Orientation e2 = CGAL::orientation(pv, pp, b, c);
+      const CGAL::Orientation e3 = CGAL::orientation(pv, pp, c, a);
+      if (e1 == e2 && e2 == e3 && e1 != CGAL::COPLANAR) {
+        w += o1 == CGAL::NEGATIVE ? 1 : -1;  // from behind the outward face to its front
+      } else {
+        const bool pos = e1 == CGAL::POSITIVE || e2 == CGAL::POSITIVE || e3 == CGAL::POSITIVE;
+        const bool neg = e1 == CGAL::NEGATIVE || e2 == CGAL::NEGATIVE || e3 == CGAL::NEGATIVE;
+        if (!(pos && neg)) {
+          degenerate = true;  // through an edge or a corner
+          break;
+        }
+      }
+    }
+    if (!degenerate) return w;
+  }
+  return std::nullopt;
+}
+
+/// +1 when the closed faces (outward of their tetrahedra) enclose their region with outward
+/// normals (a body), -1 with inward ones (a cavity), from the signed volume and a rounding-error
+/// bound on it; 0 when the bound cannot decide.
+int enclosure_sign(const SimplexMesh<3>& m,
+                   const std::vector<std::array<std::uint32_t, 3>>& faces) {
+  const Vec<3>& o = m.vertices[faces[0][0]];
+  double volume = 0, bound = 0;
+  for (const auto& f : faces) {
+    double d[3][3], norm[3];
+    for (int i = 0; i < 3; ++i) {
+      norm[i] = 0;
+      for (int a = 0; a < 3; ++a) {
+        d[i][a] = m.vertices[f[i]][a] - o[a];
+        norm[i] += std::abs(d[i][a]);
+      }
+    }
+    volume += d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) -
+              d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
+              d[0][2] * (d[1][0] * d[2][1] - d[1][1] * d[2][0]);
+    bound += norm[0] * norm[1] * norm[2];
+  }
+  // Each term has a relative error of a few units of round-off in the product of its corners'
+  // norms (the differences included), and the sum adds at most n of them: a generous bound.
+  const double err = 64.0 * (static_cast<double>(faces.size()) + 8) *
+                     std::numeric_limits<double>::epsilon() * bound;
+  if (std::abs(volume) <= err) return 0;
+  // Outward faces: the region behind them has winding number +1 and the signed volume > 0.
+  return volume > 0 ? 1 : -1;
+}
+
+/// True when the edge-connected components of the boundary (`count` of them, union-find
+/// `parent` / `root` over the faces `bt.faces`, with boxes `boxes`) keep the number of
+/// tetrahedra over every point at 0 or 1 (conformity.h): with N[i][j] the winding number of
+/// component j around component i and S_i its sum over j, the count is S_i just outside
+/// component i's tetrahedra and S_i + 1 just inside when i is a body, S_i - 1 and S_i when i is
+/// a cavity; so S_i <= 0, or S_i = 1 for a cavity, for every i. N[i][j] is 0 unless i's box lies
+/// in j's; otherwise one exact ray cast from a vertex of i that j does not use. At most 4096
+/// components and 64 contained pairs (more: false).
+template <class Box, class Root>
+bool components_unnested(const SimplexMesh<3>& m, const BoundaryTable& bt,
+                         const std::vector<Box>& boxes, const std::vector<std::uint32_t>& parent,
+                         Root& root, std::size_t count) {
+  constexpr std::size_t kMaxComponents = 4096, kMaxContained = 64;
+  if (count > kMaxComponents) return false;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const std::size_t nb = parent.size();
+  std::vector<std::uint32_t> index(nb, 0xffffffffu);  // root -> component number
+  std::vector<std::uint32_t> comp(nb);                // face -> component number
+  std::vector<std::array<double, 6>> box;             // lo xyz, hi xyz
+  for (const Box& fb : boxes) {  // in any order (box_self_intersection_d reorders them)
+    const std::uint32_t k = fb.info();
+    std::uint32_t& c = index[root(k)];
+    if (c == 0xffffffffu) {
+      c = static_cast<std::uint32_t>(box.size());
+      box.push_back({inf, inf, inf, -inf, -inf, -inf});
+    }
+    comp[k] = c;
+    for (int a = 0; a < 3; ++a) {
+      box[c][a] = std::min(box[c][a], fb.min_coord(a));
+      box[c][3 + a] = std::max(box[c][3 + a], fb.max_coord(a));
+    }
+  }
+  auto inside = [&](std::size_t i, std::size_t j) {
+    for (int a = 0; a < 3; ++a)
+      if (box[i][a] < box[j][a] || box[i][3 + a] > box[j][3 + a]) return false;
+    return true;
+  };
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> contained;  // (i, j): box i in box j
+  // Sweep along x: only boxes whose x ranges overlap can contain one another.
+  std::vector<std::uint32_t> by_x(box.size());
+  for (std::uint32_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
+  std::sort(by_x.begin(), by_x.end(), [&](auto x, auto y) { return box[x][0] < box[y][0]; });
+  for (std::size_t s = 0; s < by_x.size(); ++s)
+    for (std::size_t t = s + 1; t < by_x.size() && box[by_x[t]][0] <= box[by_x[s]][3]; ++t) {
+      const std::uint32_t i = by_x[s], j = by_x[t];
+      if (inside(i, j)) contained.emplace_back(i, j);
+      if (inside(j, i)) contained.emplace_back(j, i);
+      if (contained.size() > kMaxContained) return false;
+    }
+  if (contained.empty()) return true;
+  // The faces of each component, and a vertex of each that only it uses.
+  std::vector<std::vector<std::array<std::uint32_t, 3>>> faces(box.size());
+  constexpr std::uint32_t kNone = 0xffffffffu, kShared = 0xfffffffeu;
+  std::vector<std::uint32_t> owner(m.vertices.size(), kNone);
+  for (std::uint32_t k = 0; k < nb; ++k) {
+    faces[comp[k]].push_back(bt.faces[k]);
+    for (auto v : bt.faces[k])
+      owner[v] = owner[v] == kNone || owner[v] == comp[k] ? comp[k] : kShared;
+  }
+  std::vector<std::uint32_t> own(box.size(), kNone);
+  for (std::uint32_t v = 0; v < owner.size(); ++v)
+    if (owner[v] < kShared && own[owner[v]] == kNone) own[owner[v]] = v;
+  std::vector<int> sum(box.size(), 0);
+  for (const auto& [i, j] : contained) {
+    if (own[i] == kNone) return false;
+    const auto w = winding_number(m, faces[j], box[j], m.vertices[own[i]]);
+    if (!w) return false;
+    sum[i] += *w;
+  }
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    if (sum[i] <= 0) continue;
+    if (sum[i] > 1 || enclosure_sign(m, faces[i]) != -1) return false;
+  }
+  return true;
+}
+
 /// True when the boundary surface alone proves that no vertex hangs (check 7 cannot fail):
-/// it passed check 8 and is one edge-connected surface whose faces meet only in the vertices
-/// and edges they share (exact; candidate pairs from box_self_intersection_d). The argument is
-/// in conformity.h. O(B log B + K) for B boundary faces and K pairs of touching boxes.
+/// it passed check 8, its faces meet only in the vertices and edges they share (exact; candidate
+/// pairs from box_self_intersection_d), and its edge-connected components are one, or not nested
+/// but as cavities in bodies (components_unnested). The argument is in conformity.h.
+/// O(B log B + K) for B boundary faces and K pairs of touching boxes, plus one ray cast over a
+/// component's faces per pair of components whose boxes lie one in the other.
 bool boundary_rules_out_hanging(const SimplexMesh<3>& m, const BoundaryTable& bt) {
   const std::size_t nb = bt.faces.size();
   if (nb == 0) return false;
@@ -751,7 +907,6 @@ bool boundary_rules_out_hanging(const SimplexMesh<3>& m, const BoundaryTable& bt
     const std::uint32_t x = root(bt.ridges[i].face), y = root(bt.ridges[i + 1].face);
     if (x != y) parent[x] = y, --components;
   }
-  if (components != 1) return false;
   using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::uint32_t>;
   std::vector<Box> boxes;
   boxes.reserve(nb);
@@ -773,7 +928,11 @@ bool boundary_rules_out_hanging(const SimplexMesh<3>& m, const BoundaryTable& bt
         if (!meet) meet = boundary_faces_meet(m, bt.faces[x.info()], bt.faces[y.info()]);
       },
       std::ptrdiff_t{1000});
-  return !meet;
+  if (meet) return false;
+  // Several components (embedded, so they meet at most in vertices): nested ones must alternate
+  // body / cavity (conformity.h). A few are the case to speed up (separate or linked bodies,
+  // cavities); many fall back to the search.
+  return components == 1 || components_unnested(m, bt, boxes, parent, root, components);
 }
 
 /// Check 9: every vertex is used by a cell.

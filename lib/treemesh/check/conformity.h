@@ -18,18 +18,30 @@
 ///  6. no two used vertices have the same coordinates;
 ///  7. no used vertex lies in the relative interior of an edge (2D and 3D) or of a face (3D) of
 ///     the mesh: hanging nodes / T-junctions. In 3D, when the boundary surface (faces of exactly
-///     one tetrahedron) is closed, consistently oriented (check 8), edge-connected and embedded
-///     (two boundary faces meet only in the vertices and the edge they share; exact, on the
-///     boundary faces alone), no vertex can hang and the search below is skipped: with checks
-///     4-5 passed, the number of tetrahedra covering a point is the winding number of the
-///     boundary surface around it (interior faces cancel in pairs), which such a surface keeps
-///     at 0 or 1; a vertex inside an interior face or edge, or an interior vertex inside any
-///     face or edge, would then cover some points twice (the cells around that face or edge, or
-///     around that vertex, cover a whole neighbourhood), and a boundary vertex inside a boundary
-///     face or edge makes two boundary faces meet outside what they share. Otherwise (and in
-///     2D) the candidates are the vertices in each edge's or face's bounding box, found by
-///     CGAL's box_intersection_d (O(n log^Dim n + k), graded or not, instead of #facets x #V);
-///     the reported violation is the same either way;
+///     one tetrahedron) is closed, consistently oriented (check 8) and embedded (two boundary
+///     faces meet only in the vertices and the edge they share; exact, on the boundary faces
+///     alone), and its edge-connected components are one, or nested only as cavities in bodies
+///     (below), no vertex can hang and the search below is skipped: with checks 4-5 passed, the
+///     number of tetrahedra covering a point is the winding number of the boundary surface
+///     around it (interior faces cancel in pairs), the sum of its components' winding numbers.
+///     One such component keeps its own at 0 or +-1 (+1 inside a body, whose faces point out of
+///     the region they enclose; -1 inside a cavity). Components meet at most in vertices, so
+///     component j's winding number N[i][j] is the same all over component i; with S_i the sum
+///     over j != i, the count is S_i and S_i + 1 on the two sides of a body i, S_i - 1 and S_i
+///     on those of a cavity i, and every bounded region of the complement has a component on
+///     its border. The count is 0 or 1 everywhere exactly when S_i <= 0 for every body and
+///     S_i <= 1 for every cavity. N[i][j] is 0 unless i's bounding box lies in j's (else one
+///     exact ray cast from a vertex of i that j does not use; a ray through an edge or vertex
+///     is replaced), and whether i is a body or a cavity is the sign of its signed volume
+///     (needed only when S_i = 1; with a rounding-error bound, undecided: the search). At most
+///     4096 components and 64 pairs of boxes in one another. With the count 0 or 1, a vertex
+///     inside an interior face or edge, or an interior vertex inside any face or edge, would then
+///     cover some points twice (the cells around that face or edge, or around that vertex, cover
+///     a whole neighbourhood), and a boundary vertex inside a boundary face or edge makes two
+///     boundary faces meet outside what they share. Otherwise (and in 2D) the candidates are the
+///     vertices in each edge's or face's bounding box, found by CGAL's box_intersection_d
+///     (O(n log^Dim n + k), graded or not, instead of #facets x #V); the reported violation is
+///     the same either way;
 ///  8. 3D only: the boundary surface (faces of exactly one tetrahedron) is closed and consistently
 ///     oriented: every edge of it is used by exactly two boundary faces, in opposite directions
 ///     (fails at non-manifold edges, where tetrahedra meet along an edge only);
