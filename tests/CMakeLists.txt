@@ -13,6 +13,12 @@ target_compile_definitions(treemesh_tests PRIVATE
   TREEMESH_CLI="$<TARGET_FILE:treemesh_cli>")
 add_dependencies(treemesh_tests treemesh_cli)
 gtest_discover_tests(treemesh_tests DISCOVERY_TIMEOUT 60)
+# Label slow: the long versions of property tests (TREEMESH_SLOW=1 makes them draw more cases;
+# the suite above runs each with a few). `ctest -LE slow` leaves them out.
+add_test(NAME stuffing_random_shapes_200
+         COMMAND treemesh_tests --gtest_filter=Stuffing.random_spheres_and_tori_hold_every_guarantee)
+set_tests_properties(stuffing_random_shapes_200 PROPERTIES LABELS slow ENVIRONMENT TREEMESH_SLOW=1
+                     TIMEOUT 900)
 
 # A downstream project that uses find_package(treemesh) against an installed copy.
 add_test(NAME consumer_find_package
@@ -36,7 +42,7 @@ if(Python3_Interpreter_FOUND)
                    ${CMAKE_CURRENT_BINARY_DIR}/duct_fem)
   set_tests_properties(duct_fem_exact_boundary PROPERTIES SKIP_RETURN_CODE 77)
   # Every .vtu kind (and the .pvd collections) opened by ParaView's own pvbatch; skipped unless
-  # ParaView is already installed (installing it removes libvtk9-dev).
+  # ParaView is installed (scripts/install-deps installs it without python3-paraview).
   add_test(NAME outputs_open_in_paraview
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_paraview.py
                    $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}

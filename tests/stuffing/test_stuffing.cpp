@@ -7,18 +7,20 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
 #include <string>
 #include <vector>
 
-#include "treemesh/core/error.h"
-#include "treemesh/lattice/bcc_lattice.h"
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/quality.h"
+#include "treemesh/core/error.h"
+#include "treemesh/lattice/bcc_lattice.h"
 #include "treemesh/stuffing/stuffing.h"
 #include "treemesh/tree/balance.h"
 
@@ -211,6 +213,115 @@ TEST(Stuffing, every_preset_holds_its_range_on_random_cutting_functions) {
     EXPECT_GE(lo, preset.min_dihedral - 1e-6);
     EXPECT_LE(hi, preset.max_dihedral + 1e-6);
   }
+}
+
+/// A random shape of disjoint spheres and tori (random centres, radii, axes), each at least
+/// `gap` from the others and from the unit cube's faces, resolved by at least four cells of
+/// side h (radius, tube radius, hole): what stuffing's topology and volume guarantees need.
+struct RandomShape {
+  struct Part {
+    bool torus;
+    Vec<3> c, axis;  // axis: the torus's (unit)
+    double R, r;     // sphere: radius R; torus: R to the tube's centre, tube radius r
+  };
+  std::vector<Part> parts;
+  /// Signed distance to the part, negative inside (exact for spheres and tori).
+  static double distance(const Part& q, const Vec<3>& p) {
+    const Vec<3> d{p[0] - q.c[0], p[1] - q.c[1], p[2] - q.c[2]};
+    if (!q.torus) return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - q.R;
+    const double z = d[0] * q.axis[0] + d[1] * q.axis[1] + d[2] * q.axis[2];
+    const double rho = std::sqrt(std::max(0.0, d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - z * z));
+    return std::sqrt((rho - q.R) * (rho - q.R) + z * z) - q.r;
+  }
+  /// The union's signed distance (exact outside, a bound inside: parts are disjoint).
+  double operator()(const Vec<3>& p) const {
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& q : parts) d = std::min(d, distance(q, p));
+    return d;
+  }
+  double volume() const {
+    double v = 0;
+    for (const auto& q : parts)
+      v += q.torus ? 2 * M_PI * M_PI * q.R * q.r * q.r : 4.0 / 3.0 * M_PI * q.R * q.R * q.R;
+    return v;
+  }
+  /// V - E + F of the boundary: 2 a sphere, 0 a torus.
+  long euler() const {
+    long e = 0;
+    for (const auto& q : parts) e += q.torus ? 0 : 2;
+    return e;
+  }
+  static RandomShape draw(std::mt19937_64& rng, double h) {
+    std::uniform_real_distribution<double> u(0, 1);
+    const double gap = 3 * h;
+    RandomShape s;
+    const int want = 1 + static_cast<int>(rng() % 3);
+    for (int tries = 0; tries < 200 && static_cast<int>(s.parts.size()) < want; ++tries) {
+      Part q;
+      q.torus = rng() % 3 == 0;
+      if (q.torus) {
+        q.r = (4 + 3 * u(rng)) * h;
+        q.R = q.r + (4 + 6 * u(rng)) * h;
+        const double phi = 2 * M_PI * u(rng), ct = 2 * u(rng) - 1, st = std::sqrt(1 - ct * ct);
+        q.axis = {st * std::cos(phi), st * std::sin(phi), ct};
+      } else {
+        q.R = (4 + 8 * u(rng)) * h;
+        q.r = 0;
+      }
+      const double extent = q.torus ? q.R + q.r : q.R;
+      for (int a = 0; a < 3; ++a) q.c[a] = extent + gap + u(rng) * (1 - 2 * (extent + gap));
+      if (extent + gap > 0.5) continue;
+      bool apart = true;  // bounding spheres apart by the gap
+      for (const auto& o : s.parts) {
+        const double oe = o.torus ? o.R + o.r : o.R;
+        double dd = 0;
+        for (int a = 0; a < 3; ++a) dd += (q.c[a] - o.c[a]) * (q.c[a] - o.c[a]);
+        apart = apart && std::sqrt(dd) > extent + oe + gap;
+      }
+      if (apart) s.parts.push_back(q);
+    }
+    return s;
+  }
+};
+
+TEST(Stuffing, random_spheres_and_tori_hold_every_guarantee) {
+  // Random shapes (24; 200 with TREEMESH_SLOW=1, the ctest label slow), uniform and graded
+  // lattices, the four presets in turn: a conforming mesh with a closed boundary of the shape's
+  // topology, its boundary vertices on the zero set, every dihedral angle in the preset's proven
+  // range, and the volume within 6% of the shape's.
+  const Preset presets[] = {kMinDihedralSafe, kMaxDihedralSafe, kMinDihedralUnsafe,
+                            kMaxDihedralUnsafe};
+  const char* slow = std::getenv("TREEMESH_SLOW");
+  const int shapes = slow && std::string(slow) == "1" ? 200 : 24;
+  std::mt19937_64 rng(2026);
+  int graded = 0, tori = 0;
+  for (int k = 0; k < shapes; ++k) {
+    const bool uniform = k % 4 == 0;
+    const int d = uniform ? 5 : 6;
+    const double h = std::ldexp(1.0, -d);
+    const RandomShape shape = RandomShape::draw(rng, h);
+    const Preset& preset = presets[k % 4];
+    SCOPED_TRACE("shape " + std::to_string(k) + " (" + std::to_string(shape.parts.size()) +
+                 " parts, " + (uniform ? "uniform" : "graded") + ", " + preset.name + ")");
+    ASSERT_FALSE(shape.parts.empty());
+    for (const auto& q : shape.parts) tori += q.torus;
+    const Octree t =
+        uniform ? uniform_tree(d) : band_tree(d, [&](const Vec<3>& p) { return shape(p); });
+    graded += !uniform;
+    Field f;
+    f.value = [&](const Vec<3>& p) { return -shape(p); };
+    const Result r = run(t, f, preset);
+    expect_valid(r, preset);
+    EXPECT_EQ(r.euler, shape.euler());
+    EXPECT_NEAR(r.volume, shape.volume(), 0.06 * shape.volume());
+    double worst = 0;
+    for (const auto& f3 : r.m.boundary)
+      for (auto v : f3) worst = std::max(worst, std::abs(shape(r.m.vertices[v])));
+    EXPECT_LE(worst, 1e-9);
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_EQ(graded, shapes - (shapes + 3) / 4);
+  EXPECT_GT(tori, shapes / 10);
 }
 
 TEST(Stuffing, errors) {
