@@ -22,9 +22,9 @@ namespace treemesh::cli {
 std::string with_flags(const std::string& message) {
   // The library's parameter names and the options that set them (docs/cli.md).
   static const std::pair<const char*, const char*> kFlags[] = {
-      {"min_size", "--min-size"},   {"max_size", "--max-size"},       {"min_angle", "--min-angle"},
-      {"max_depth", "--max-depth"}, {"capacity", "--capacity"},       {"convex_hull", "--convex-hull"},
-      {"margin", "--margin"}};
+      {"min_size", "--min-size"},   {"max_size", "--max-size"}, {"min_angle", "--min-angle"},
+      {"max_depth", "--max-depth"}, {"capacity", "--capacity"}, {"convex_hull", "--convex-hull"},
+      {"margin", "--margin"},       {"max_tets", "--max-tets"}, {"max_memory", "--max-memory"}};
   const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
   std::string out = message;
   for (const auto& [name, flag] : kFlags) {
