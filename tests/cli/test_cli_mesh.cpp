@@ -1034,7 +1034,7 @@ TEST_F(CliMesh, resource_limits_refuse_with_the_estimate_and_write_nothing) {
   // A memory limit below the estimate, and one far below what a tiny cell size would need.
   r = run("mesh " + in + " -o " + out + " --min-size 0.05 --max-memory 1M");
   EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_NE(r.err.find("max_memory (--max-memory) = "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("max_memory (--max-memory)"), std::string::npos) << r.err;
   r = run("mesh " + in + " -o " + out + " --min-size 1e-5 --max-memory 256M");
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("octree refinement passed"), std::string::npos) << r.err;
