@@ -30,6 +30,10 @@ add_test(NAME consumer_find_package
 # The .vtu files read back by an independent reader (meshio; scripts/install-deps installs it).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
+  # No pipeline stage includes a later one (docs/architecture.md, "Module map").
+  add_test(NAME module_layers
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/core/check_module_layers.py
+                   ${PROJECT_SOURCE_DIR})
   add_test(NAME tree_vtu_read_by_meshio
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_tree_vtu.py
                    $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
