@@ -864,6 +864,14 @@ TEST_F(MeshIo, a_vtu_with_short_or_repeated_arrays_is_an_input_error_not_a_crash
   write("two.vtu", text);
   expect_throw_with<InputError>([&] { read_mesh<3>(two); },
                                 {"two.vtu: not a readable VTK XML UnstructuredGrid file"});
+  // A cell type VTK does not know (20): named, where it was taken for a 2D mesh before.
+  text.replace(text.find("NumberOfComponents=\"2\""), 22, "NumberOfComponents=\"3\"");
+  text.replace(text.find("format=\"ascii\">10<"), 20, "format=\"ascii\">20<");
+  write("type20.vtu", text);
+  expect_throw_with<InputError>([&] { read_mesh<3>(path("type20.vtu")); },
+                                {"type20.vtu: cell 0 has cell type 20, which is no VTK cell type"});
+  expect_throw_with<InputError>([&] { (void)mesh_file_dimension(path("type20.vtu")); },
+                                {"type20.vtu: cell 0 has cell type 20"});
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
   // Point arrays are not read (nothing uses them), so a short String one does no harm.
   const auto m = read_mesh<3>(vtu("string.vtu", "1",

@@ -530,6 +530,9 @@ void read_vtu_into(const std::string& path, RawMesh& raw, bool facets_only) {
       raw.tetrahedra.add(refs.operator()<4>(), tag(region, marker, c), key);
     } else if (type != VTK_VERTEX && type != VTK_POLY_VERTEX && type != VTK_EMPTY_CELL) {
       generic->SetCellType(type);
+      if (generic->GetCellType() != type)  // VTK fell back to an empty cell
+        throw InputError(path + ": cell " + std::to_string(c) + " has cell type " +
+                         std::to_string(type) + ", which is no VTK cell type");
       raw.add_other(generic->GetCellDimension(),
                     std::string(vtkCellTypes::GetClassNameFromTypeId(type)) + " cells");
     }
