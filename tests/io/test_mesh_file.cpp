@@ -865,8 +865,9 @@ TEST_F(MeshIo, a_vtu_with_short_or_repeated_arrays_is_an_input_error_not_a_crash
   expect_throw_with<InputError>([&] { read_mesh<3>(two); },
                                 {"two.vtu: not a readable VTK XML UnstructuredGrid file"});
   // A cell type VTK does not know (20): named, where it was taken for a 2D mesh before.
-  text.replace(text.find("NumberOfComponents=\"2\""), 22, "NumberOfComponents=\"3\"");
-  text.replace(text.find("format=\"ascii\">10<"), 20, "format=\"ascii\">20<");
+  const std::string two_components = "NumberOfComponents=\"2\"", type10 = "format=\"ascii\">10<";
+  text.replace(text.find(two_components), two_components.size(), "NumberOfComponents=\"3\"");
+  text.replace(text.find(type10), type10.size(), "format=\"ascii\">20<");
   write("type20.vtu", text);
   expect_throw_with<InputError>([&] { read_mesh<3>(path("type20.vtu")); },
                                 {"type20.vtu: cell 0 has cell type 20, which is no VTK cell type"});
