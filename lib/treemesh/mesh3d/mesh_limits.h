@@ -25,7 +25,7 @@ namespace treemesh::mesh {
 inline constexpr double kLatticeTetsPerLeaf = 12.8;
 inline constexpr double kBytesPerLatticeTet = 56;
 inline constexpr double kBytesPerTet = 115;
-inline constexpr double kBytesPerInputTriangle = 400;
+inline constexpr double kBytesPerInputTriangle = 560;
 inline constexpr double kBaseBytes = 32e6;
 /// The early refusal of max_tets waits for the estimate to pass the limit by this factor (the
 /// real count is checked after stuffing).
