@@ -53,6 +53,7 @@
 /// pairs of touching boxes), and the box search of check 7 only when the boundary cannot rule
 /// hanging vertices out. At most 2^31 - 1 cells (more is reported as a violation).
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/tree/validate.h"
 
@@ -74,9 +75,9 @@ struct ConformityParams {
 };
 
 /// Checks the conformity of a triangle mesh (checks 1-7 and 9-11 above).
-Validation is_conforming(const SimplexMesh<2>& m, const ConformityParams& params = {});
+TREEMESH_API Validation is_conforming(const SimplexMesh<2>& m, const ConformityParams& params = {});
 
 /// Checks the conformity of a tetrahedral mesh (checks 1-11 above).
-Validation is_conforming(const SimplexMesh<3>& m, const ConformityParams& params = {});
+TREEMESH_API Validation is_conforming(const SimplexMesh<3>& m, const ConformityParams& params = {});
 
 }  // namespace treemesh::mesh

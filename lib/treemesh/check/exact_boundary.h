@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <string>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
 #include "treemesh/surface/surface_features.h"
@@ -33,8 +34,8 @@ struct ExactBoundaryReport {
   std::string first_problem;        ///< "" when ok
 };
 
-ExactBoundaryReport check_exact_boundary(const TetMesh& m, const TriangleSurface& s,
-                                         const SurfaceIndex& index, const SurfaceFeatures& f,
-                                         double tol);
+TREEMESH_API ExactBoundaryReport check_exact_boundary(const TetMesh& m, const TriangleSurface& s,
+                                                      const SurfaceIndex& index,
+                                                      const SurfaceFeatures& f, double tol);
 
 }  // namespace treemesh::mesh

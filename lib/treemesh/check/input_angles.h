@@ -9,9 +9,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "treemesh/pslg/input_domain.h"
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/pslg.h"
 #include "treemesh/geometry/simplex_mesh.h"
+#include "treemesh/pslg/input_domain.h"
 
 namespace treemesh::mesh {
 
@@ -23,15 +24,15 @@ struct InputWedge {
 
 /// The wedges of the domain (by `domain.classify` of a point on the bisector) smaller than
 /// `bound_deg` at every input vertex with at least two incident segments. O(S log S + W log V).
-std::vector<InputWedge> small_input_wedges(const Pslg& pslg, const InputDomain& domain,
-                                           double bound_deg);
+TREEMESH_API std::vector<InputWedge> small_input_wedges(const Pslg& pslg, const InputDomain& domain,
+                                                        double bound_deg);
 
 /// For each triangle of `m`: 1 when it is near a small wedge, i.e. a corner of it lies within
 /// `radius_factor` times the length of the shorter of the wedge's two segments from the
 /// wedge's apex (Delaunay refinement puts its concentric shells there), else 0.
 /// O(#C x W).
-std::vector<char> near_small_wedges(const TriMesh& m, const Pslg& pslg,
-                                    const std::vector<InputWedge>& wedges,
-                                    double radius_factor = 1.0);
+TREEMESH_API std::vector<char> near_small_wedges(const TriMesh& m, const Pslg& pslg,
+                                                 const std::vector<InputWedge>& wedges,
+                                                 double radius_factor = 1.0);
 
 }  // namespace treemesh::mesh

@@ -33,6 +33,7 @@
 #include <span>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
@@ -45,7 +46,8 @@ inline constexpr double kBestMinAngle = Dim == 2 ? 60.0 : 70.5287793655093086307
 /// The three interior angles of triangle (a, b, c), degrees, at a, b and c in that order.
 /// Computed as atan2(|cross|, dot) per corner, accurate for needles and caps. A zero-length edge
 /// gives 0 at both its ends. O(1).
-std::array<double, 3> triangle_angles(const Vec<2>& a, const Vec<2>& b, const Vec<2>& c);
+TREEMESH_API std::array<double, 3> triangle_angles(const Vec<2>& a, const Vec<2>& b,
+                                                   const Vec<2>& c);
 
 /// The six dihedral angles of tetrahedron (p0, p1, p2, p3), degrees, at the edges in the order
 ///
@@ -55,8 +57,8 @@ std::array<double, 3> triangle_angles(const Vec<2>& a, const Vec<2>& b, const Ve
 /// The angle at edge (i, j) is pi minus the angle between the normals of the two faces that
 /// contain the edge (the faces opposite the other two vertices). Orientation-independent. A face
 /// of zero area gives angles that mean nothing: callers use `cell_quality`, which flags it. O(1).
-std::array<double, 6> dihedral_angles(const Vec<3>& p0, const Vec<3>& p1, const Vec<3>& p2,
-                                      const Vec<3>& p3);
+TREEMESH_API std::array<double, 6> dihedral_angles(const Vec<3>& p0, const Vec<3>& p1,
+                                                   const Vec<3>& p2, const Vec<3>& p3);
 
 /// Quality measures of one simplex (see the table in the file comment).
 struct CellQuality {
@@ -73,22 +75,22 @@ struct CellQuality {
 
 /// Measures of the simplex with corners `p` (Dim + 1 points, in the cell's vertex order). O(1).
 template <int Dim>
-CellQuality cell_quality(const std::array<Vec<Dim>, Dim + 1>& p);
+TREEMESH_API CellQuality cell_quality(const std::array<Vec<Dim>, Dim + 1>& p);
 
 /// Measures of cell `c` of `m`. @throws InputError when c is out of range, the cell names a
 /// vertex that does not exist, or a corner is not finite. O(1).
 template <int Dim>
-CellQuality cell_quality(const SimplexMesh<Dim>& m, std::size_t c);
+TREEMESH_API CellQuality cell_quality(const SimplexMesh<Dim>& m, std::size_t c);
 
 /// Measures of every cell (#C entries, in cell order). @throws InputError as `cell_quality`.
 /// O(#C).
 template <int Dim>
-std::vector<CellQuality> cell_qualities(const SimplexMesh<Dim>& m);
+TREEMESH_API std::vector<CellQuality> cell_qualities(const SimplexMesh<Dim>& m);
 
 /// Counts of values per bin. With edges e_0 < e_1 < ... < e_n, bin i is [e_i, e_{i+1}) except the
 /// last, which is closed: [e_{n-1}, e_n]. Values outside [e_0, e_n] are counted in `below` /
 /// `above`, NaN in `nan`; every value is counted exactly once.
-struct Histogram {
+struct TREEMESH_API Histogram {
   std::vector<double> edges;         ///< n + 1 strictly increasing bin edges
   std::vector<std::size_t> counts;   ///< n counts
   std::size_t below = 0;             ///< values < e_0
@@ -100,13 +102,13 @@ struct Histogram {
 /// Histogram of `values` over the bins defined by `edges` (see `Histogram`). O(#values log n).
 /// @throws ParameterError when there are fewer than 2 edges, or they are not finite and strictly
 /// increasing.
-Histogram histogram(std::span<const double> values, std::vector<double> edges);
+TREEMESH_API Histogram histogram(std::span<const double> values, std::vector<double> edges);
 
 /// Edges 0, w, 2w, ... up to the first multiple of w that is >= hi (at least one bin; the last
 /// edge is raised to hi should rounding leave it just below).
 /// @throws ParameterError unless w > 0, hi > 0 and both are finite; or when it would take more
 /// than 10^6 bins.
-std::vector<double> uniform_edges(double w, double hi);
+TREEMESH_API std::vector<double> uniform_edges(double w, double hi);
 
 /// Parameters of `quality_report`.
 struct QualityParams {
@@ -140,12 +142,14 @@ struct QualityReport {
 /// Computes the report for `m`. @throws InputError as `cell_quality`; ParameterError for an
 /// angle_bin_width outside (0, 180]. O(#C).
 template <int Dim>
-QualityReport quality_report(const SimplexMesh<Dim>& m, const QualityParams& params = {});
+TREEMESH_API QualityReport quality_report(const SimplexMesh<Dim>& m,
+                                          const QualityParams& params = {});
 
 /// The same report, calling each(c, quality of cell c) for every cell on the way: one pass over
 /// the cells for callers that also need the per-cell values (without a vector of them all).
 template <int Dim>
-QualityReport quality_report(const SimplexMesh<Dim>& m, const QualityParams& params,
-                             const std::function<void(std::size_t, const CellQuality&)>& each);
+TREEMESH_API QualityReport
+quality_report(const SimplexMesh<Dim>& m, const QualityParams& params,
+               const std::function<void(std::size_t, const CellQuality&)>& each);
 
 }  // namespace treemesh::mesh

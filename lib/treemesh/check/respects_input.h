@@ -13,6 +13,7 @@
 /// exempt with `ignore_outside`: an input vertex that is not a mesh vertex must then lie in no
 /// mesh triangle (closed), and a segment with such an endpoint must have its midpoint in none.
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/pslg.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/tree/validate.h"
@@ -31,7 +32,7 @@ struct RespectsInputParams {
 /// Checks 1-2 above; the first violation is named (input element, coordinates).
 /// Complexity: O(V log V + sum over segments of chain length x vertex degree), plus O(#C) for
 /// each input element outside the mesh.
-tree::Validation respects_input(const TriMesh& m, const Pslg& input,
-                                const RespectsInputParams& params = {});
+TREEMESH_API tree::Validation respects_input(const TriMesh& m, const Pslg& input,
+                                             const RespectsInputParams& params = {});
 
 }  // namespace treemesh::mesh

@@ -13,6 +13,7 @@
 
 #include <cstddef>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
 
@@ -28,6 +29,7 @@ struct SurfaceDistance {
 
 /// Distances between the boundary triangles of `m` (m.boundary) and the surface `s`.
 /// @throws InputError if either has no triangles.
-SurfaceDistance boundary_distance(const TetMesh& m, const TriangleSurface& s, int refine = 0);
+TREEMESH_API SurfaceDistance boundary_distance(const TetMesh& m, const TriangleSurface& s,
+                                               int refine = 0);
 
 }  // namespace treemesh::mesh

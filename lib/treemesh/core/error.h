@@ -14,25 +14,27 @@
 #include <stdexcept>
 #include <string>
 
+#include "treemesh/core/export.h"
+
 namespace treemesh {
 
-class Error : public std::runtime_error {
+class TREEMESH_API Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-class ParameterError : public Error {
+class TREEMESH_API ParameterError : public Error {
  public:
   using Error::Error;
 };
 
-class InputError : public Error {
+class TREEMESH_API InputError : public Error {
  public:
   using Error::Error;
 };
 
 /// A malformed file: the message reads "FILE:LINE: what is wrong".
-class ParseError : public InputError {
+class TREEMESH_API ParseError : public InputError {
  public:
   ParseError(std::string file, std::size_t line, const std::string& what)
       : InputError(file + ":" + std::to_string(line) + ": " + what),
@@ -48,12 +50,12 @@ class ParseError : public InputError {
 
 /// The mesh would exceed a resource limit the caller set (or the default memory limit): raised
 /// from an estimate before the big arrays are allocated, naming the limit and the estimate.
-class LimitError : public InputError {
+class TREEMESH_API LimitError : public InputError {
  public:
   using InputError::InputError;
 };
 
-class IoError : public Error {
+class TREEMESH_API IoError : public Error {
  public:
   using Error::Error;
 };

@@ -4,9 +4,11 @@
 
 #include <cstddef>
 
+#include "treemesh/core/export.h"
+
 namespace treemesh {
 
 /// Physical memory in bytes (sysconf), or 0 when the system does not say.
-std::size_t physical_memory_bytes();
+TREEMESH_API std::size_t physical_memory_bytes();
 
 }  // namespace treemesh

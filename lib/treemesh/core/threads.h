@@ -7,15 +7,17 @@
 
 #include <functional>
 
+#include "treemesh/core/export.h"
+
 namespace treemesh {
 
 /// The threads a request means: n >= 1 as it is but at most the cores this process may use, 0
 /// as many as the enclosing with_threads allows (outside one: those cores).
 /// @throws ParameterError for n < 0.
-int thread_count(int threads);
+TREEMESH_API int thread_count(int threads);
 
 /// Runs f() with at most thread_count(threads) threads for the parallel stages inside it (the
 /// calling thread among them). Exceptions from f propagate. @throws ParameterError for threads < 0.
-void with_threads(int threads, const std::function<void()>& f);
+TREEMESH_API void with_threads(int threads, const std::function<void()>& f);
 
 }  // namespace treemesh

@@ -16,6 +16,7 @@
 #include <functional>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/fem/dof_map.h"
 #include "treemesh/geometry/simplex_mesh.h"
@@ -38,9 +39,9 @@ struct SparseSystem {
 /// `g_values` (optional, #dofs) gives the Dirichlet value of every boundary dof instead of g.
 /// @throws InputError when the system would exceed int indices. O(#C (n^2 + #rule n)).
 template <int Dim>
-SparseSystem assemble_poisson(const mesh::SimplexMesh<Dim>& m, const DofMap<Dim>& dofs,
-                              const std::function<double(const Vec<Dim>&)>& f,
-                              const std::function<double(const Vec<Dim>&)>& g,
-                              const std::vector<double>* g_values = nullptr);
+TREEMESH_API SparseSystem assemble_poisson(const mesh::SimplexMesh<Dim>& m, const DofMap<Dim>& dofs,
+                                           const std::function<double(const Vec<Dim>&)>& f,
+                                           const std::function<double(const Vec<Dim>&)>& g,
+                                           const std::vector<double>* g_values = nullptr);
 
 }  // namespace treemesh::fem

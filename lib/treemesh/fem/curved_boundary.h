@@ -13,6 +13,7 @@
 
 #include <cstddef>
 
+#include "treemesh/core/export.h"
 #include "treemesh/fem/dof_map.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
@@ -29,7 +30,8 @@ struct CurvedBoundaryStats {
 
 /// Moves the boundary midpoints of the order-2 dofs `d` of `m` onto `s` (see above).
 /// @throws ParameterError unless d.order == 2; InputError if s has no proper triangle.
-CurvedBoundaryStats curve_boundary_onto(DofMap<3>& d, const mesh::TetMesh& m,
-                                        const mesh::TriangleSurface& s, double min_jacobian = 0.2);
+TREEMESH_API CurvedBoundaryStats curve_boundary_onto(DofMap<3>& d, const mesh::TetMesh& m,
+                                                     const mesh::TriangleSurface& s,
+                                                     double min_jacobian = 0.2);
 
 }  // namespace treemesh::fem

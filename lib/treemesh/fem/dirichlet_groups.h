@@ -12,6 +12,7 @@
 #include <map>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/fem/dof_map.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
@@ -29,7 +30,7 @@ struct GroupDirichlet {
 /// dof (naming the groups and the point); ParameterError for an empty map or a non-finite value.
 /// O(#C log #C + #B).
 template <int Dim>
-GroupDirichlet restrict_dirichlet_to_groups(const mesh::SimplexMesh<Dim>& m, DofMap<Dim>& d,
-                                            const std::map<int, double>& value_by_marker);
+TREEMESH_API GroupDirichlet restrict_dirichlet_to_groups(
+    const mesh::SimplexMesh<Dim>& m, DofMap<Dim>& d, const std::map<int, double>& value_by_marker);
 
 }  // namespace treemesh::fem

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
@@ -39,12 +40,12 @@ struct DofMap {
 /// @throws InputError with a message naming the first offending cell or vertex, e.g.
 /// "cell 12 (vertices 3 7 9 4) is inverted (signed volume -0.0013)". O(#V + #C).
 template <int Dim>
-void check_fem_mesh(const mesh::SimplexMesh<Dim>& m);
+TREEMESH_API void check_fem_mesh(const mesh::SimplexMesh<Dim>& m);
 
 /// The dofs of the order-`order` Lagrange space on `m` (check_fem_mesh first).
 /// @throws ParameterError unless order is 1 or 2; InputError as check_fem_mesh.
 /// O(#C log #C).
 template <int Dim>
-DofMap<Dim> make_dof_map(const mesh::SimplexMesh<Dim>& m, int order);
+TREEMESH_API DofMap<Dim> make_dof_map(const mesh::SimplexMesh<Dim>& m, int order);
 
 }  // namespace treemesh::fem

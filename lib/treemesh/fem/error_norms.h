@@ -10,6 +10,7 @@
 #include <functional>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/fem/dof_map.h"
 #include "treemesh/geometry/simplex_mesh.h"
@@ -28,9 +29,10 @@ struct ErrorNorms {
 /// `m`) against u with gradient grad_u. `degree` <= 0 picks 2 order + 3.
 /// @throws ParameterError when uh has the wrong size or a function is missing. O(#C #rule).
 template <int Dim>
-ErrorNorms error_norms(const mesh::SimplexMesh<Dim>& m, const DofMap<Dim>& dofs,
-                       const std::vector<double>& uh,
-                       const std::function<double(const Vec<Dim>&)>& u,
-                       const std::function<Vec<Dim>(const Vec<Dim>&)>& grad_u, int degree = 0);
+TREEMESH_API ErrorNorms error_norms(const mesh::SimplexMesh<Dim>& m, const DofMap<Dim>& dofs,
+                                    const std::vector<double>& uh,
+                                    const std::function<double(const Vec<Dim>&)>& u,
+                                    const std::function<Vec<Dim>(const Vec<Dim>&)>& grad_u,
+                                    int degree = 0);
 
 }  // namespace treemesh::fem

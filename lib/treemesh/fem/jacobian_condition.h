@@ -11,6 +11,7 @@
 #include <array>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
@@ -19,11 +20,11 @@ namespace treemesh::fem {
 /// kappa of the simplex with corners `p` (cell vertex order); +infinity when its measure is
 /// <= 0 (inverted or degenerate). O(1).
 template <int Dim>
-double jacobian_condition(const std::array<Vec<Dim>, Dim + 1>& p);
+TREEMESH_API double jacobian_condition(const std::array<Vec<Dim>, Dim + 1>& p);
 
 /// kappa of every cell of `m` (#C, cell order). Precondition: cells name existing vertices.
 /// O(#C).
 template <int Dim>
-std::vector<double> jacobian_conditions(const mesh::SimplexMesh<Dim>& m);
+TREEMESH_API std::vector<double> jacobian_conditions(const mesh::SimplexMesh<Dim>& m);
 
 }  // namespace treemesh::fem

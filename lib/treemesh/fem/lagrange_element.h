@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/fem/quadrature.h"
 #include "treemesh/geometry/simplex_mesh.h"
@@ -69,29 +70,29 @@ struct ElementGeometry {
 /// Geometry of the simplex with corners `p`. A cell with measure <= 0 (inverted or degenerate)
 /// gets measure as computed and zero gradients: callers check `measure > 0` first. O(1).
 template <int Dim>
-ElementGeometry<Dim> element_geometry(const std::array<Vec<Dim>, Dim + 1>& p);
+TREEMESH_API ElementGeometry<Dim> element_geometry(const std::array<Vec<Dim>, Dim + 1>& p);
 
 /// Values and physical gradients of the local basis of `order` at barycentric point `lambda`:
 /// `values` and `grads` get local_dof_count<Dim>(order) entries. O(local dofs).
 template <int Dim>
-void lagrange_basis(int order, const std::array<double, Dim + 1>& lambda,
-                    const ElementGeometry<Dim>& g, double* values, Vec<Dim>* grads);
+TREEMESH_API void lagrange_basis(int order, const std::array<double, Dim + 1>& lambda,
+                                 const ElementGeometry<Dim>& g, double* values, Vec<Dim>* grads);
 
 /// Element stiffness matrix K_ij = integral of grad phi_i . grad phi_j, row-major n x n
 /// (n = local_dof_count<Dim>(order)), exact (quadrature of degree 2 (order - 1)).
 /// @throws ParameterError unless order is 1 or 2. O(n^2).
 template <int Dim>
-std::vector<double> element_stiffness(int order, const ElementGeometry<Dim>& g);
+TREEMESH_API std::vector<double> element_stiffness(int order, const ElementGeometry<Dim>& g);
 
 /// The same into `K` (n * n doubles, overwritten) with a rule the caller holds (degree at least
 /// 2 (order - 1)): the assembly loop's form, without allocations. Order unchecked. O(n^2 #rule).
 template <int Dim>
-void element_stiffness(int order, const ElementGeometry<Dim>& g, const QuadratureRule<Dim>& rule,
-                       double* K);
+TREEMESH_API void element_stiffness(int order, const ElementGeometry<Dim>& g,
+                                    const QuadratureRule<Dim>& rule, double* K);
 
 /// Element mass matrix M_ij = integral of phi_i phi_j, row-major n x n, exact (degree 2 order).
 /// @throws ParameterError unless order is 1 or 2. O(n^2).
 template <int Dim>
-std::vector<double> element_mass(int order, const ElementGeometry<Dim>& g);
+TREEMESH_API std::vector<double> element_mass(int order, const ElementGeometry<Dim>& g);
 
 }  // namespace treemesh::fem

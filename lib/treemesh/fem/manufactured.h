@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 
 namespace treemesh::fem {
@@ -33,11 +34,11 @@ struct ManufacturedProblem {
 };
 
 /// The names accepted by `manufactured_problem`, in table order.
-std::vector<std::string> manufactured_problem_names();
+TREEMESH_API std::vector<std::string> manufactured_problem_names();
 
 /// The problem called `name` (table above). @throws ParameterError for another name, listing
 /// the known ones. O(1).
 template <int Dim>
-ManufacturedProblem<Dim> manufactured_problem(const std::string& name);
+TREEMESH_API ManufacturedProblem<Dim> manufactured_problem(const std::string& name);
 
 }  // namespace treemesh::fem

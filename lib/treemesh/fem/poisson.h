@@ -17,6 +17,7 @@
 #include <map>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/fem/dof_map.h"
 #include "treemesh/geometry/simplex_mesh.h"
@@ -63,8 +64,8 @@ struct PoissonSolution {
 /// f or g (g not with dirichlet_groups); InputError as check_fem_mesh and
 /// restrict_dirichlet_to_groups. O(#C) assembly plus CG (about O(#dofs^(1 + 1/Dim))).
 template <int Dim>
-PoissonSolution<Dim> solve_poisson(const mesh::SimplexMesh<Dim>& m,
-                                   const PoissonProblem<Dim>& problem,
-                                   const PoissonParams& params = {});
+TREEMESH_API PoissonSolution<Dim> solve_poisson(const mesh::SimplexMesh<Dim>& m,
+                                                const PoissonProblem<Dim>& problem,
+                                                const PoissonParams& params = {});
 
 }  // namespace treemesh::fem

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "treemesh/core/export.h"
+
 namespace treemesh::fem {
 
 /// Points and weights of a rule on a simplex.
@@ -33,11 +35,11 @@ struct QuadratureRule {
 /// The n-point Gauss-Legendre rule on [0, 1]: (node, weight) pairs, nodes increasing, weights
 /// summing to 1; exact for polynomials of degree <= 2n - 1. Nodes by Newton's iteration on the
 /// Legendre polynomial P_n. @throws ParameterError unless 1 <= n <= 64. O(n^2).
-std::vector<std::pair<double, double>> gauss_legendre(int n);
+TREEMESH_API std::vector<std::pair<double, double>> gauss_legendre(int n);
 
 /// A rule on the Dim-simplex exact for polynomials of total degree <= `degree` (see the file
 /// comment). @throws ParameterError unless 0 <= degree <= 40. O(n^Dim) points.
 template <int Dim>
-QuadratureRule<Dim> simplex_quadrature(int degree);
+TREEMESH_API QuadratureRule<Dim> simplex_quadrature(int degree);
 
 }  // namespace treemesh::fem

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::fem {
@@ -31,7 +32,7 @@ struct StiffnessCondition {
 /// The estimates for the P1 stiffness matrix of `m`. @throws InputError as check_fem_mesh (and
 /// when the mesh has no interior vertex). O(#iterations nnz) plus the factorisation.
 template <int Dim>
-StiffnessCondition stiffness_condition(const mesh::SimplexMesh<Dim>& m,
-                                       const ConditionParams& params = {});
+TREEMESH_API StiffnessCondition stiffness_condition(const mesh::SimplexMesh<Dim>& m,
+                                                    const ConditionParams& params = {});
 
 }  // namespace treemesh::fem

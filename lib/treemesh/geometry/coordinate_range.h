@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 
 namespace treemesh::mesh {
@@ -22,7 +23,7 @@ inline constexpr double kMinRelativeExtent = 1e-10;
 /// the message ("vertex", "point"). @throws InputError for a non-finite coordinate, a magnitude
 /// above kMaxCoordinate (naming the point), or an extent below kMinRelativeExtent times the
 /// largest magnitude. O(n).
-void check_coordinate_range(const std::vector<Vec<3>>& points, const std::string& what,
-                            const std::vector<std::uint32_t>* ids = nullptr);
+TREEMESH_API void check_coordinate_range(const std::vector<Vec<3>>& points, const std::string& what,
+                                         const std::vector<std::uint32_t>* ids = nullptr);
 
 }  // namespace treemesh::mesh

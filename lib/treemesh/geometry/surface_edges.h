@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/surface.h"
 
 namespace treemesh::mesh {
@@ -21,7 +22,7 @@ struct HalfEdge {
 
 /// The 3T half-edges of a triangle surface sorted by undirected edge: group g is one undirected
 /// edge with all the triangle sides on it (any number: a closed manifold has two per edge).
-class SurfaceEdges {
+class TREEMESH_API SurfaceEdges {
  public:
   /// O(T log T). The triangles' indices are not checked (see surface_check.h).
   explicit SurfaceEdges(const TriangleSurface& s);
@@ -46,13 +47,13 @@ class SurfaceEdges {
 /// vertex, or whose vertices merely coincide in space, are in different components.
 /// @throws InputError when a triangle names a vertex that does not exist.
 /// Complexity: O(T log T).
-std::vector<int> components(const TriangleSurface& s);
+TREEMESH_API std::vector<int> components(const TriangleSurface& s);
 
 /// Orients every triangle the way of its component's first triangle (by index): across every
 /// edge with exactly two triangles, the two traverse it in opposite directions afterwards where
 /// the component is orientable. Flips triangles by swapping their last two corners; returns how
 /// many were flipped. A non-orientable component, or edges with one or more than two triangles,
 /// are left for surface/surface_check.h to report. Indices must be valid. O(T log T).
-std::size_t orient_consistently(TriangleSurface& s);
+TREEMESH_API std::size_t orient_consistently(TriangleSurface& s);
 
 }  // namespace treemesh::mesh

@@ -6,6 +6,7 @@
 #include <functional>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::mesh {
@@ -13,11 +14,11 @@ namespace treemesh::mesh {
 /// Faces of exactly one tet, oriented outward (face k of (a, b, c, d) opposite vertex k, as in
 /// conformity.h), marker 0, in sorted-key order. Replaces m.boundary and m.boundary_marker.
 /// O(#C log d) for vertex degree d; about 16 bytes per tet of scratch.
-void compute_tet_boundary(TetMesh& m);
+TREEMESH_API void compute_tet_boundary(TetMesh& m);
 
 /// The same, for a caller that knows a face interior when all three of its vertices are flagged
 /// in `inner` (#V entries): such faces are not looked at (the stuffing's inside vertices).
-void compute_tet_boundary(TetMesh& m, const std::vector<char>* inner);
+TREEMESH_API void compute_tet_boundary(TetMesh& m, const std::vector<char>* inner);
 
 /// Visits every distinct face of the tets of m once, in ascending order of its sorted vertex
 /// triple: f(uses, n) gets the n >= 1 uses of the face as 4 * tet + k (face k of the tet,
@@ -25,9 +26,9 @@ void compute_tet_boundary(TetMesh& m, const std::vector<char>* inner);
 /// sort) and sorted within a bucket, so the scratch is 4 bytes per face plus 4 per vertex.
 /// With `skip` (an entry for every vertex id used), faces whose three vertices are all flagged
 /// are left out. Precondition: #C < 2^30.
-void for_each_tet_face(const TetMesh& m,
-                       const std::function<void(const std::uint32_t* uses, std::size_t n)>& f,
-                       const std::vector<char>* skip = nullptr);
+TREEMESH_API void for_each_tet_face(
+    const TetMesh& m, const std::function<void(const std::uint32_t* uses, std::size_t n)>& f,
+    const std::vector<char>* skip = nullptr);
 
 /// The vertices of face k of cell c, outward for a positive tet (face 0: (v1, v2, v3), 1:
 /// (v0, v3, v2), 2: (v0, v1, v3), 3: (v0, v2, v1)).

@@ -13,9 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
+
 namespace treemesh::io {
 
-class OutputTransaction {
+class TREEMESH_API OutputTransaction {
  public:
   OutputTransaction() = default;
   OutputTransaction(const OutputTransaction&) = delete;

@@ -14,10 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
+
 namespace treemesh::io {
 
 /// @throws IoError when the file cannot be read; ParseError ("FILE:LINE: what") for a line
 /// that is not two non-negative integers below 2^32.
-std::vector<std::array<std::uint32_t, 2>> read_feature_edges(const std::string& path);
+TREEMESH_API std::vector<std::array<std::uint32_t, 2>> read_feature_edges(const std::string& path);
 
 }  // namespace treemesh::io

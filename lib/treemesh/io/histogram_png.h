@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
+
 namespace treemesh::io {
 
 struct HistogramSeries {
@@ -30,7 +32,7 @@ struct HistogramPlot {
 
 /// Writes the plot to `path` (all or nothing). @throws ParameterError for an empty range,
 /// bin <= 0 or a size below 200 x 150; IoError when the file cannot be written.
-void write_histogram_png(const std::string& path, const HistogramPlot& plot,
-                         const std::vector<HistogramSeries>& series);
+TREEMESH_API void write_histogram_png(const std::string& path, const HistogramPlot& plot,
+                                      const std::vector<HistogramSeries>& series);
 
 }  // namespace treemesh::io

@@ -85,6 +85,7 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::io {
@@ -118,12 +119,12 @@ struct MeshWriteOptions {
 /// finite, a negative region or marker in .msh); IoError when a file cannot be written.
 /// O(#V + #C + #B).
 template <int Dim>
-void write_mesh(const mesh::SimplexMesh<Dim>& m, const std::string& path,
-                const MeshWriteOptions& options = {});
+TREEMESH_API void write_mesh(const mesh::SimplexMesh<Dim>& m, const std::string& path,
+                             const MeshWriteOptions& options = {});
 
 /// The boundary companion of a .vtu mesh: "DIR/OUT.vtu" -> "DIR/OUT_boundary.vtu" (any other
 /// extension is kept and "_boundary.vtu" appended; vtk_collection.h says why not a dot).
-std::string boundary_vtu_path_for(const std::string& vtu_path);
+TREEMESH_API std::string boundary_vtu_path_for(const std::string& vtu_path);
 
 /// Reads a mesh of dimension Dim from `path` (.vtu, .msh 4.1 ASCII or binary / 2.2 ASCII, .node
 /// or .ele, .mesh).
@@ -135,7 +136,7 @@ std::string boundary_vtu_path_for(const std::string& vtu_path);
 /// dimension Dim that are not simplices, or no cells of dimension Dim at all while it has some of
 /// another. O(file size) (plus the element sort for .msh).
 template <int Dim>
-mesh::SimplexMesh<Dim> read_mesh(const std::string& path);
+TREEMESH_API mesh::SimplexMesh<Dim> read_mesh(const std::string& path);
 
 /// The dimension of the mesh in `path`: 3 when it has tetrahedra (or, without triangles, other
 /// 3D cells); 2 when it has triangles (or other 2D cells) and no tetrahedra, and all its z
@@ -144,6 +145,6 @@ mesh::SimplexMesh<Dim> read_mesh(const std::string& path);
 /// of non-simplex cells gets its dimension here and its InputError from read_mesh.
 /// @throws as read_mesh, and InputError for a triangle surface in 3D (z varies). Reads the whole
 /// file: O(file size).
-int mesh_file_dimension(const std::string& path);
+TREEMESH_API int mesh_file_dimension(const std::string& path);
 
 }  // namespace treemesh::io

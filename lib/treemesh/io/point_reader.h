@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 
 namespace treemesh::io {
@@ -32,6 +33,6 @@ struct PointSet {
 /// non-numeric or non-finite coordinates, a wrong count; InputError for an empty file or one
 /// without points; IoError when the file cannot be opened or read; ParameterError for an
 /// unknown extension.
-PointSet read_points(const std::string& path);
+TREEMESH_API PointSet read_points(const std::string& path);
 
 }  // namespace treemesh::io

@@ -28,6 +28,7 @@
 
 #include <string>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/pslg.h"
 
 namespace treemesh::io {
@@ -40,6 +41,6 @@ namespace treemesh::io {
 ///   InputError for an empty file (nothing but blanks and comments);
 ///   IoError when the file (or the `.node` companion) cannot be opened or read.
 /// Complexity: linear in the file size.
-mesh::Pslg read_poly(const std::string& path);
+TREEMESH_API mesh::Pslg read_poly(const std::string& path);
 
 }  // namespace treemesh::io

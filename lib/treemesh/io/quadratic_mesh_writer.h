@@ -26,6 +26,7 @@
 
 #include <string>
 
+#include "treemesh/core/export.h"
 #include "treemesh/fem/dof_map.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
@@ -36,7 +37,7 @@ namespace treemesh::io {
 /// InputError for a negative region in .msh; IoError when a file cannot be written.
 /// O(#dofs + #C).
 template <int Dim>
-void write_quadratic_mesh(const mesh::SimplexMesh<Dim>& m, const fem::DofMap<Dim>& dofs,
-                          const std::string& path);
+TREEMESH_API void write_quadratic_mesh(const mesh::SimplexMesh<Dim>& m,
+                                       const fem::DofMap<Dim>& dofs, const std::string& path);
 
 }  // namespace treemesh::io

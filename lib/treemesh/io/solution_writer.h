@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/fem/dof_map.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
@@ -30,7 +31,8 @@ struct PointField {
 /// @throws InputError when a field does not have one value per dof or two fields share a name;
 /// IoError when the file cannot be written. O(#dofs #fields + #C).
 template <int Dim>
-void write_solution_vtu(const mesh::SimplexMesh<Dim>& m, const fem::DofMap<Dim>& dofs,
-                        const std::vector<PointField>& fields, const std::string& path);
+TREEMESH_API void write_solution_vtu(const mesh::SimplexMesh<Dim>& m, const fem::DofMap<Dim>& dofs,
+                                     const std::vector<PointField>& fields,
+                                     const std::string& path);
 
 }  // namespace treemesh::io

@@ -73,6 +73,7 @@
 
 #include <string>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/surface.h"
 
 namespace treemesh::io {
@@ -89,6 +90,6 @@ namespace treemesh::io {
 ///   InputError for an empty file or one without any triangle.
 /// Complexity: linear in the file size (expected, for the STL welding hash), plus O(n^2) per
 /// non-convex n-gon (O(n^3) in contrived cases).
-mesh::TriangleSurface read_surface(const std::string& path);
+TREEMESH_API mesh::TriangleSurface read_surface(const std::string& path);
 
 }  // namespace treemesh::io

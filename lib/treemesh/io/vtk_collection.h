@@ -24,14 +24,16 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
+
 namespace treemesh::io {
 
 /// "DIR/OUT.vtu" -> "DIR/OUT" + suffix + ".vtu" (any other extension is kept and suffix +
 /// ".vtu" appended): the name of a secondary .vtu beside `vtu_path`, e.g. suffix "_boundary".
-std::string companion_vtu_path(const std::string& vtu_path, const std::string& suffix);
+TREEMESH_API std::string companion_vtu_path(const std::string& vtu_path, const std::string& suffix);
 
 /// "DIR/OUT.vtu" -> "DIR/OUT.pvd" (any other extension is kept and ".pvd" appended).
-std::string collection_path_for(const std::string& vtu_path);
+TREEMESH_API std::string collection_path_for(const std::string& vtu_path);
 
 /// One block of a collection: its name in ParaView's pipeline browser and its file.
 struct CollectionPart {
@@ -41,12 +43,13 @@ struct CollectionPart {
 
 /// The text of a .pvd collection (above) at `pvd_path` naming `parts`, each as one block.
 /// Names and paths are XML-escaped. O(#parts).
-std::string collection_xml(const std::string& pvd_path, const std::vector<CollectionPart>& parts);
+TREEMESH_API std::string collection_xml(const std::string& pvd_path,
+                                        const std::vector<CollectionPart>& parts);
 
 /// Writes collection_xml(pvd_path, parts) to `path` (which may be a temporary name of an
 /// OutputTransaction; pvd_path is where the collection will finally live).
 /// @throws IoError when the file cannot be written.
-void write_collection(const std::string& path, const std::string& pvd_path,
-                      const std::vector<CollectionPart>& parts);
+TREEMESH_API void write_collection(const std::string& path, const std::string& pvd_path,
+                                   const std::vector<CollectionPart>& parts);
 
 }  // namespace treemesh::io

@@ -10,6 +10,7 @@
 
 #include <string>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/progress.h"
 #include "treemesh/tree/orthtree.h"
 
@@ -17,14 +18,14 @@ namespace treemesh::io {
 
 /// The points file that goes with a tree file: "OUT.vtu" -> "OUT_points.vtu" (one dot: ParaView
 /// picks its reader by everything after the first dot, vtk_collection.h).
-std::string points_path_for(const std::string& tree_path);
+TREEMESH_API std::string points_path_for(const std::string& tree_path);
 
 /// Writes the leaves to `tree_path` and the points to `points_path` (skipped when empty), and
 /// with the points the collection collection_path_for(tree_path) of both.
 /// @throws IoError when a file cannot be written.
 /// `progress` (optional) gets stage "write" with leaves done / total.
 template <int Dim>
-void write_tree_vtu(const tree::Orthtree<Dim>& t, const std::string& tree_path,
-                    const std::string& points_path, const ProgressFn& progress = {});
+TREEMESH_API void write_tree_vtu(const tree::Orthtree<Dim>& t, const std::string& tree_path,
+                                 const std::string& points_path, const ProgressFn& progress = {});
 
 }  // namespace treemesh::io

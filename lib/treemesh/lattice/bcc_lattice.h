@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/progress.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/simplex_mesh.h"
@@ -42,7 +43,7 @@ enum class VertexKind : std::uint8_t { corner, centre, edge_midpoint, face_centr
 /// Which template a lattice tet comes from.
 enum class TetKind : std::uint8_t { bcc, bisected, half_pyramid, quadrisected, boundary_fan };
 
-struct BccLattice {
+struct TREEMESH_API BccLattice {
   std::vector<Vec<3>> vertices;
   std::vector<VertexKind> vertex_kind;           ///< #vertices
   std::vector<std::array<std::uint32_t, 4>> tets;
@@ -63,6 +64,6 @@ struct LatticeParams {
 /// locally: a face or edge neighbour more than one level finer), naming the leaf.
 /// Complexity: O(#leaves (d + 1)) neighbour queries for a tree of depth d; vertices found by an
 /// open-addressing table of integer coordinates (about 2.1 vertices and 13 tets per leaf).
-BccLattice graded_bcc_lattice(const tree::Octree& t, const LatticeParams& params = {});
+TREEMESH_API BccLattice graded_bcc_lattice(const tree::Octree& t, const LatticeParams& params = {});
 
 }  // namespace treemesh::lattice

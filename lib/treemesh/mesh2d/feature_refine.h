@@ -16,6 +16,7 @@
 #include <functional>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/pslg.h"
 #include "treemesh/tree/orthtree.h"
 
@@ -42,6 +43,7 @@ struct RefinedQuadtree {
 };
 
 /// @throws InputError when the depth limit is reached (names the place).
-RefinedQuadtree refine_around_features(const Pslg& pslg, const FeatureRefineParams& params);
+TREEMESH_API RefinedQuadtree refine_around_features(const Pslg& pslg,
+                                                    const FeatureRefineParams& params);
 
 }  // namespace treemesh::mesh

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <functional>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/progress.h"
 #include "treemesh/geometry/pslg.h"
 #include "treemesh/geometry/simplex_mesh.h"
@@ -65,10 +66,11 @@ struct Mesh2dStats {
 /// The cells [0, stats.template_triangles) are the template triangles (exactly right isosceles).
 /// Precondition: check_pslg(pslg) passes. @throws InputError (no enclosed region, features too
 /// close), ParameterError (bad parameters).
-TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params = {}, Mesh2dStats* stats = nullptr);
+TREEMESH_API TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params = {},
+                               Mesh2dStats* stats = nullptr);
 
 /// A PSLG for a point set: the points plus the outline of their bounding box grown by
 /// `margin` times its larger extent on every side (marker 1). Default margin 0.1.
-Pslg pslg_for_points(const std::vector<Vec<2>>& points, double margin = 0.1);
+TREEMESH_API Pslg pslg_for_points(const std::vector<Vec<2>>& points, double margin = 0.1);
 
 }  // namespace treemesh::mesh

@@ -20,9 +20,10 @@
 
 #include <functional>
 
-#include "treemesh/pslg/input_domain.h"
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/pslg.h"
 #include "treemesh/geometry/simplex_mesh.h"
+#include "treemesh/pslg/input_domain.h"
 
 namespace treemesh::mesh {
 
@@ -30,7 +31,7 @@ struct Mesh2dStats;
 
 /// True when every vertex has integer coordinates of magnitude below 2^30 and every segment
 /// is horizontal, vertical or at +-45 degrees (|dx| == |dy|). O(V + S).
-bool is_octilinear_integer(const Pslg& p);
+TREEMESH_API bool is_octilinear_integer(const Pslg& p);
 
 /// Meshes an octilinear integer PSLG as above. `size_bound` (may be empty) bounds the cell
 /// side at a point (the 2D mesher's combination of max_size, size function and area bounds);
@@ -38,8 +39,8 @@ bool is_octilinear_integer(const Pslg& p);
 /// Precondition: is_octilinear_integer(p) and check_pslg(p). Fills `stats` (leaves, kept
 /// leaves, template triangles, depth, refine_s) when given.
 /// @throws InputError when the domain is empty or a size bound needs more than 40 levels.
-TriMesh mesh_octilinear(const Pslg& p, const InputDomain& domain, double max_size,
-                        const std::function<double(const Vec<2>&)>& size_bound,
-                        Mesh2dStats* stats);
+TREEMESH_API TriMesh mesh_octilinear(const Pslg& p, const InputDomain& domain, double max_size,
+                                     const std::function<double(const Vec<2>&)>& size_bound,
+                                     Mesh2dStats* stats);
 
 }  // namespace treemesh::mesh

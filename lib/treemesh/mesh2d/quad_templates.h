@@ -19,6 +19,7 @@
 #include <array>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/tree/orthtree.h"
 
@@ -27,10 +28,10 @@ namespace treemesh::mesh {
 using Triangle2 = std::array<Vec<2>, 3>;
 
 /// The template for a side-midpoint mask (0..15) in the given square; appends to `out`.
-void template_triangles(int mask, const Box<2>& cell, std::vector<Triangle2>& out);
+TREEMESH_API void template_triangles(int mask, const Box<2>& cell, std::vector<Triangle2>& out);
 
 /// Bit i set when the neighbour across side i of leaf n is split (so side i has its midpoint).
 /// Precondition: t is face balanced.
-int midpoint_mask(const tree::Quadtree& t, tree::NodeId n);
+TREEMESH_API int midpoint_mask(const tree::Quadtree& t, tree::NodeId n);
 
 }  // namespace treemesh::mesh

@@ -18,6 +18,7 @@
 #include <functional>
 #include <span>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/progress.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/surface/surface_index.h"
@@ -40,7 +41,7 @@ struct BandRefineParams {
 
 /// The refined octree (not balanced). point_splits: cells split for the refine_points only.
 /// @throws LimitError when the leaves pass max_leaves.
-tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
-                         std::size_t* point_splits = nullptr);
+TREEMESH_API tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
+                                      std::size_t* point_splits = nullptr);
 
 }  // namespace treemesh::mesh

@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
@@ -93,7 +94,7 @@ struct FeatureMatchStats {
 /// that free them), face vertices on their group, interior vertices freely; vertices away from the
 /// features not at all (so the tets there keep the stuffing's proven range). Refers to the surface,
 /// which must outlive it.
-class FeatureConstraints {
+class TREEMESH_API FeatureConstraints {
  public:
   FeatureConstraints() = default;
   /// Vertices that must not move (corners, boundary vertices that matched nothing, and every
@@ -124,8 +125,10 @@ class FeatureConstraints {
 /// boundary markers to the matched groups; `h` is the finest cell side. Tets stay positively
 /// oriented (peeled tets removed, the boundary recomputed, unused vertices dropped). @throws
 /// ParameterError for search_radius <= 0.
-void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
-                    const SurfaceFeatures& f, double h, const FeatureMatchParams& params = {},
-                    FeatureMatchStats* stats = nullptr, FeatureConstraints* constraints = nullptr);
+TREEMESH_API void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
+                                 const SurfaceFeatures& f, double h,
+                                 const FeatureMatchParams& params = {},
+                                 FeatureMatchStats* stats = nullptr,
+                                 FeatureConstraints* constraints = nullptr);
 
 }  // namespace treemesh::mesh

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::mesh {
@@ -31,12 +32,12 @@ struct ManifoldRepairStats {
 
 /// Boundary edges used by other than two boundary triangles (edge_key of simplex_mesh.h),
 /// ascending. O(#B log #B).
-std::vector<std::uint64_t> non_manifold_boundary_edges(const TetMesh& m);
+TREEMESH_API std::vector<std::uint64_t> non_manifold_boundary_edges(const TetMesh& m);
 
 /// Removes tets until the boundary is edge-manifold (see above); recomputes m.boundary (markers
 /// 0) and drops unreferenced vertices. Region ids of kept tets are kept. Returns false if
 /// `max_passes` did not suffice (the mesh is then left as after the last pass).
-bool repair_non_manifold_edges(TetMesh& m, ManifoldRepairStats* stats = nullptr,
-                               int max_passes = 32);
+TREEMESH_API bool repair_non_manifold_edges(TetMesh& m, ManifoldRepairStats* stats = nullptr,
+                                            int max_passes = 32);
 
 }  // namespace treemesh::mesh

@@ -19,6 +19,7 @@
 #include <functional>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/progress.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
@@ -111,13 +112,13 @@ struct Mesh3dStats {
 inline constexpr double kDefaultCellsAcross = 32;
 
 /// The finest side used for a bound h > 0: the largest power of two not above h.
-double finest_side_for(double h);
+TREEMESH_API double finest_side_for(double h);
 
 /// Meshes the inside of a closed surface (even-odd rule for nested components). Tets positively
 /// oriented, region id = face-connected component by decreasing volume (tet_regions.h); boundary
 /// triangles outward with the tag of the nearest input triangle.
 /// Precondition: check_closed_surface(s). @throws ParameterError, InputError.
-TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params = {},
-                     Mesh3dStats* stats = nullptr);
+TREEMESH_API TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params = {},
+                                  Mesh3dStats* stats = nullptr);
 
 }  // namespace treemesh::mesh

@@ -11,11 +11,12 @@
 
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
-#include "treemesh/mesh3d/mesh3d.h"
-#include "treemesh/mesh3d/point_vertices.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
+#include "treemesh/mesh3d/mesh3d.h"
+#include "treemesh/mesh3d/point_vertices.h"
 
 namespace treemesh::mesh {
 
@@ -38,12 +39,13 @@ struct PointMesh3dStats {
 /// two), as a closed, outward surface of 12 triangles, tagged by side: 0 xmin, 1 xmax, 2 ymin, 3
 /// ymax, 4 zmin, 5 zmax (tag_names). @throws InputError for no points or a non-finite coordinate
 /// (naming the point), ParameterError for margin <= 0.
-TriangleSurface enlarged_box_surface(const std::vector<Vec<3>>& points, double margin);
+TREEMESH_API TriangleSurface enlarged_box_surface(const std::vector<Vec<3>>& points, double margin);
 
 /// Meshes the domain of a point set: inside `domain` when given (closed: check_closed_surface),
 /// else inside enlarged_box_surface(points, margin). @throws as mesh_surface and
 /// insert_points_as_vertices.
-TetMesh mesh_points(const std::vector<Vec<3>>& points, const TriangleSurface* domain,
-                    const PointMesh3dParams& params = {}, PointMesh3dStats* stats = nullptr);
+TREEMESH_API TetMesh mesh_points(const std::vector<Vec<3>>& points, const TriangleSurface* domain,
+                                 const PointMesh3dParams& params = {},
+                                 PointMesh3dStats* stats = nullptr);
 
 }  // namespace treemesh::mesh

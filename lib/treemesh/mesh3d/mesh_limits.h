@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <string>
 
+#include "treemesh/core/export.h"
 #include "treemesh/surface/surface_index.h"
 #include "treemesh/tree/orthtree.h"
 
@@ -42,7 +43,7 @@ struct MeshLimits {
 };
 
 /// The limit max_memory stands for (0 resolved to the default; SIZE_MAX when there is none).
-std::size_t memory_limit(const MeshLimits& limits);
+TREEMESH_API std::size_t memory_limit(const MeshLimits& limits);
 
 struct MeshEstimate {
   std::size_t leaves = 0;
@@ -51,19 +52,20 @@ struct MeshEstimate {
 
 /// Estimates the mesh from the balanced band octree (leaf centres sampled at a stride of at most
 /// 4096 samples, `side` > 0 counting as inside). O(leaves + 4096 log T).
-MeshEstimate estimate_mesh(const tree::Octree& t, const SurfaceIndex& index,
-                           std::size_t input_triangles);
+TREEMESH_API MeshEstimate estimate_mesh(const tree::Octree& t, const SurfaceIndex& index,
+                                        std::size_t input_triangles);
 
 /// The leaf count at which the band refinement stops: its lattice alone would exceed the memory
 /// limit (SIZE_MAX when there is none).
-std::size_t refinement_leaf_cap(const MeshLimits& limits, std::size_t input_triangles);
+TREEMESH_API std::size_t refinement_leaf_cap(const MeshLimits& limits, std::size_t input_triangles);
 
 /// @throws LimitError naming max_tets or max_memory, the estimate and the limit, when the
 /// estimate exceeds max_memory or kTetEstimateSlack * max_tets. `stage` says when it was made
 /// ("after balancing the octree").
-void enforce_limits(const MeshEstimate& e, const MeshLimits& limits, const std::string& stage);
+TREEMESH_API void enforce_limits(const MeshEstimate& e, const MeshLimits& limits,
+                                 const std::string& stage);
 
 /// @throws LimitError when the finished mesh has more than max_tets tets.
-void enforce_tet_limit(std::size_t tets, const MeshLimits& limits);
+TREEMESH_API void enforce_tet_limit(std::size_t tets, const MeshLimits& limits);
 
 }  // namespace treemesh::mesh

@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/mesh3d/cavity_mesher.h"
@@ -52,8 +53,8 @@ struct PointVertexStats {
 /// The cavity mesher's tets come last: the last stats->strip_tets cells.
 /// @throws ParameterError for cavity_factor < 0.5 or no cavity_mesher; Error if the cavity
 /// mesher fails or does not keep the input points in order.
-void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
-                               const PointVertexParams& params = {},
-                               PointVertexStats* stats = nullptr);
+TREEMESH_API void insert_points_as_vertices(TetMesh& m, const std::vector<Vec<3>>& points,
+                                            const PointVertexParams& params = {},
+                                            PointVertexStats* stats = nullptr);
 
 }  // namespace treemesh::mesh

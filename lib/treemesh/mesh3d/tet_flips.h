@@ -32,6 +32,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::mesh {
@@ -64,12 +65,13 @@ struct TetFlipStats {
 };
 
 /// The tets with a vertex in params.active (all if empty) outside the targets (quality < 1).
-std::size_t count_bad_tets(const TetMesh& m, const TetFlipParams& params);
+TREEMESH_API std::size_t count_bad_tets(const TetMesh& m, const TetFlipParams& params);
 
 /// Flips in place (cells and cell_region change, boundary triangles only by boundary edge
 /// removal; vertices and markers do not). @throws ParameterError for targets outside
 /// 0 < min_target < 60 < max_target < 180, passes < 0 or an `active` / `pinned` of the wrong
 /// size.
-void flip_tets(TetMesh& m, const TetFlipParams& params = {}, TetFlipStats* stats = nullptr);
+TREEMESH_API void flip_tets(TetMesh& m, const TetFlipParams& params = {},
+                            TetFlipStats* stats = nullptr);
 
 }  // namespace treemesh::mesh

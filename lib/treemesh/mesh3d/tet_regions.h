@@ -4,6 +4,7 @@
 
 #include <cstddef>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::mesh {
@@ -12,6 +13,6 @@ namespace treemesh::mesh {
 /// decreasing volume (region 0 is the largest solid). Returns the number of regions.
 /// For the 3D mesher this is one region per enclosed solid of the input (a solid with cavities
 /// is one region); parts joined or split by the lattice resolution follow the mesh. O(#C log #C).
-std::size_t label_tet_regions(TetMesh& m);
+TREEMESH_API std::size_t label_tet_regions(TetMesh& m);
 
 }  // namespace treemesh::mesh

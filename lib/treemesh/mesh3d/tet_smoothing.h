@@ -38,6 +38,7 @@
 #include <functional>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/progress.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
@@ -103,7 +104,7 @@ struct TetSmoothStats {
 /// Precondition: every tet positively oriented (as every mesher's output).
 /// @throws InputError when a cell names a missing vertex or is not positively oriented;
 /// ParameterError for parameters out of range.
-void smooth_tets(TetMesh& m, const TriangleSurface* surface, const SurfaceIndex* index,
-                 const TetSmoothParams& params = {}, TetSmoothStats* stats = nullptr);
+TREEMESH_API void smooth_tets(TetMesh& m, const TriangleSurface* surface, const SurfaceIndex* index,
+                              const TetSmoothParams& params = {}, TetSmoothStats* stats = nullptr);
 
 }  // namespace treemesh::mesh

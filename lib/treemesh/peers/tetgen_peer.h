@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
 #include "treemesh/mesh3d/cavity_mesher.h"
@@ -32,13 +33,13 @@ struct TetgenPlc {
 
 /// @throws ParameterError for switches with other characters than letters, digits, . / - +;
 /// Error when TetGen fails (its error code in the message).
-mesh::TetMesh tetgen_mesh(const mesh::TriangleSurface& s, const std::string& switches,
-                          TetgenStats* stats = nullptr);
-mesh::TetMesh tetgen_mesh(const TetgenPlc& plc, const std::string& switches,
-                          TetgenStats* stats = nullptr);
+TREEMESH_API mesh::TetMesh tetgen_mesh(const mesh::TriangleSurface& s, const std::string& switches,
+                                       TetgenStats* stats = nullptr);
+TREEMESH_API mesh::TetMesh tetgen_mesh(const TetgenPlc& plc, const std::string& switches,
+                                       TetgenStats* stats = nullptr);
 
 /// The cavity mesher of `treemesh mesh --points-as-vertices`: TetGen with `switches` plus 'Y'
 /// (the cavity's boundary triangles kept whole). @throws ParameterError for bad switches.
-mesh::CavityMesher tetgen_cavity_mesher(const std::string& switches = "pq1.414");
+TREEMESH_API mesh::CavityMesher tetgen_cavity_mesher(const std::string& switches = "pq1.414");
 
 }  // namespace treemesh::peers

@@ -12,6 +12,7 @@
 
 #include <memory>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/pslg.h"
 
@@ -24,7 +25,7 @@ struct DomainPoint {
   double max_area = -1;   ///< area bound of the region, negative = none
 };
 
-class InputDomain {
+class TREEMESH_API InputDomain {
  public:
   /// @throws InputError when no part of the plane is enclosed (open segments, no `convex_hull`).
   InputDomain(const Pslg& pslg, bool convex_hull);
@@ -49,6 +50,6 @@ class InputDomain {
 /// segments with marker 1 (Triangle's marker for hull edges). Hull edges run between
 /// consecutive hull vertices, collinear ones included, so no vertex lies inside one. The hull
 /// of a valid PSLG (check_pslg) is computed with exact predicates (CGAL). O(V log V + S).
-Pslg close_with_convex_hull(const Pslg& p);
+TREEMESH_API Pslg close_with_convex_hull(const Pslg& p);
 
 }  // namespace treemesh::mesh

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/pslg.h"
 
@@ -23,10 +24,10 @@ namespace treemesh::mesh {
 /// @throws InputError when a ring has fewer than 3 points (after dropping a repeated closing
 ///   point). Geometry is not checked: run check_pslg.
 /// Complexity: linear in the number of points.
-Pslg pslg_from_polygons(const std::vector<std::vector<Vec<2>>>& rings,
-                        const std::vector<Vec<2>>& holes = {});
+TREEMESH_API Pslg pslg_from_polygons(const std::vector<std::vector<Vec<2>>>& rings,
+                                     const std::vector<Vec<2>>& holes = {});
 
 /// A PSLG of vertices only (no segments, holes or regions), e.g. for a point-set triangulation.
-Pslg pslg_from_points(const std::vector<Vec<2>>& points);
+TREEMESH_API Pslg pslg_from_points(const std::vector<Vec<2>>& points);
 
 }  // namespace treemesh::mesh

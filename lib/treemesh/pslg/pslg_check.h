@@ -4,6 +4,7 @@
 /// repair or trip over (duplicate vertices, crossing segments, T-junctions, misplaced seeds) is
 /// reported here, precisely, instead.
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/pslg.h"
 
 namespace treemesh::mesh {
@@ -38,6 +39,6 @@ namespace treemesh::mesh {
 /// Complexity: O(V log V + S log S + K) with K the segment pairs and vertex-segment pairs that
 /// share a cell of a uniform grid of about S cells; linear-ish for well-spread input,
 /// quadratic only when many segments crowd one cell (e.g. a vertex of huge degree).
-void check_pslg(const Pslg& p);
+TREEMESH_API void check_pslg(const Pslg& p);
 
 }  // namespace treemesh::mesh

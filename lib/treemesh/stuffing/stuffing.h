@@ -19,10 +19,11 @@
 #include <functional>
 #include <string>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/progress.h"
 #include "treemesh/core/vec.h"
-#include "treemesh/lattice/bcc_lattice.h"
 #include "treemesh/geometry/simplex_mesh.h"
+#include "treemesh/lattice/bcc_lattice.h"
 
 namespace treemesh::stuffing {
 
@@ -68,8 +69,8 @@ struct StuffingStats {
 /// lower corner. Returns the inside mesh (region 0) with its boundary faces (marker 0).
 /// @throws InputError for a non-finite field value (naming the point) or a surface that crosses
 /// a graded tet; Error if an internal post-condition fails (a bug).
-mesh::TetMesh stuff(const lattice::BccLattice& lattice, const Vec<3>& origin, double unit,
-                    const Field& field, const StuffingParams& params = {},
-                    StuffingStats* stats = nullptr);
+TREEMESH_API mesh::TetMesh stuff(const lattice::BccLattice& lattice, const Vec<3>& origin,
+                                 double unit, const Field& field, const StuffingParams& params = {},
+                                 StuffingStats* stats = nullptr);
 
 }  // namespace treemesh::stuffing

@@ -10,12 +10,13 @@
 #include <map>
 #include <memory>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/surface.h"
 
 namespace treemesh::mesh {
 
-class GroupIndex {
+class TREEMESH_API GroupIndex {
  public:
   explicit GroupIndex(const TriangleSurface& s);
   ~GroupIndex();
@@ -36,9 +37,11 @@ class GroupIndex {
 };
 
 /// The closest point to p on triangle (a, b, c) (Ericson's region test, in doubles).
-Vec<3> closest_on_triangle(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b, const Vec<3>& c);
+TREEMESH_API Vec<3> closest_on_triangle(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b,
+                                        const Vec<3>& c);
 
 /// The closest point to p on segment [a, b], with its parameter t in [0, 1].
-Vec<3> closest_on_segment(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b, double* t = nullptr);
+TREEMESH_API Vec<3> closest_on_segment(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b,
+                                       double* t = nullptr);
 
 }  // namespace treemesh::mesh

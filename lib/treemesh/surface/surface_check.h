@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/surface.h"
 #include "treemesh/geometry/surface_edges.h"
 
@@ -55,6 +56,6 @@ namespace treemesh::mesh {
 /// @throws InputError naming the defect as above.
 /// Complexity: O(T log T + K) with K the pairs of triangles whose bounding boxes meet (about
 /// 15 T for a typical surface mesh).
-void check_closed_surface(const TriangleSurface& s);
+TREEMESH_API void check_closed_surface(const TriangleSurface& s);
 
 }  // namespace treemesh::mesh

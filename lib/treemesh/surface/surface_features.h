@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/geometry/surface.h"
 #include "treemesh/surface/surface_index.h"
 
@@ -64,7 +65,7 @@ struct SurfaceFeatures {
 /// check_closed_surface first); `index` is s's surface index.
 /// @throws ParameterError for feature_angle outside [0, 180) or a user edge that is not an edge
 /// of s (naming it). O(T log T), plus one inside query per component.
-SurfaceFeatures detect_features(const TriangleSurface& s, const SurfaceIndex& index,
-                                const FeatureParams& params = {});
+TREEMESH_API SurfaceFeatures detect_features(const TriangleSurface& s, const SurfaceIndex& index,
+                                             const FeatureParams& params = {});
 
 }  // namespace treemesh::mesh

@@ -8,12 +8,13 @@
 
 #include <memory>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/geometry/surface.h"
 
 namespace treemesh::mesh {
 
-class SurfaceIndex {
+class TREEMESH_API SurfaceIndex {
  public:
   /// @throws InputError when the triangles do not form a polygon mesh CGAL can build (run
   /// check_closed_surface first for a precise message).

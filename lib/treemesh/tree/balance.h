@@ -24,6 +24,7 @@
 
 #include <cstddef>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/progress.h"
 #include "treemesh/tree/direction.h"
 #include "treemesh/tree/orthtree.h"
@@ -52,6 +53,6 @@ struct BalanceStats {
 
 /// Refines t until it is 2:1 balanced for params.kind. Idempotent: a balanced tree is unchanged.
 template <int Dim>
-BalanceStats balance(Orthtree<Dim>& t, const BalanceParams& params = {});
+TREEMESH_API BalanceStats balance(Orthtree<Dim>& t, const BalanceParams& params = {});
 
 }  // namespace treemesh::tree

@@ -17,6 +17,8 @@
 #include <string_view>
 #include <vector>
 
+#include "treemesh/core/export.h"
+
 namespace treemesh::tree {
 
 template <int Dim>
@@ -81,8 +83,8 @@ Direction<Dim> face_direction(int axis, int side) {
 }
 
 /// "face", "face_edge", "corner".
-std::string_view to_string(BalanceKind k);
+TREEMESH_API std::string_view to_string(BalanceKind k);
 /// Parses the names of to_string; throws ParameterError naming the bad value otherwise.
-BalanceKind parse_balance_kind(std::string_view s);
+TREEMESH_API BalanceKind parse_balance_kind(std::string_view s);
 
 }  // namespace treemesh::tree

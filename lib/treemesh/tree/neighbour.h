@@ -16,13 +16,15 @@
 
 #include <optional>
 
+#include "treemesh/core/export.h"
 #include "treemesh/tree/direction.h"
 #include "treemesh/tree/orthtree.h"
 
 namespace treemesh::tree {
 
 template <int Dim>
-std::optional<NodeId> neighbour(const Orthtree<Dim>& t, NodeId v, const Direction<Dim>& delta);
+TREEMESH_API std::optional<NodeId> neighbour(const Orthtree<Dim>& t, NodeId v,
+                                             const Direction<Dim>& delta);
 
 /// The face neighbour across the low (side -1) or high (side +1) face of axis `axis`; in 2D,
 /// (axis 1, side +1) is the lecture's NordNachbar.

@@ -38,6 +38,7 @@
 #include <span>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/progress.h"
 #include "treemesh/core/segmented_vector.h"
 #include "treemesh/core/vec.h"
@@ -62,7 +63,7 @@ struct OrthtreeParams {
 };
 
 template <int Dim>
-class Orthtree {
+class TREEMESH_API Orthtree {
   static_assert(Dim == 2 || Dim == 3, "Orthtree is instantiated for Dim = 2 and 3 only");
 
  public:

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/tree/orthtree.h"
 
@@ -18,13 +19,14 @@ struct QueryStats {
 /// Ids of all live points p with box.lo <= p <= box.hi (closed box), in leaf order.
 /// Visits only nodes whose cells meet the box. O(visited nodes + tested points).
 template <int Dim>
-std::vector<PointId> points_in_box(const Orthtree<Dim>& t, const Box<Dim>& box,
-                                   QueryStats* stats = nullptr);
+TREEMESH_API std::vector<PointId> points_in_box(const Orthtree<Dim>& t, const Box<Dim>& box,
+                                                QueryStats* stats = nullptr);
 
 /// The live point nearest to q (Euclidean), or kNoPoint for a tree without points; ties go to
 /// the smaller id. Best-first search over cells ordered by their distance to q (q may lie
 /// outside the root).
 template <int Dim>
-PointId nearest_point(const Orthtree<Dim>& t, const typename Orthtree<Dim>::Point& q, QueryStats* stats = nullptr);
+TREEMESH_API PointId nearest_point(const Orthtree<Dim>& t, const typename Orthtree<Dim>::Point& q,
+                                   QueryStats* stats = nullptr);
 
 }  // namespace treemesh::tree

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
 #include "treemesh/tree/loose_orthtree.h"
 #include "treemesh/tree/object_bounds.h"
@@ -27,11 +28,12 @@ using Triangle3 = std::array<Vec<3>, 3>;
 
 /// Parameter t in [0, 1] where segment a -> b meets the closed triangle, or nullopt (a segment in
 /// the triangle's plane: nullopt, as for CGAL's first crossing the mesher never needs it).
-std::optional<double> segment_triangle(const Vec<3>& a, const Vec<3>& b, const Triangle3& t);
+TREEMESH_API std::optional<double> segment_triangle(const Vec<3>& a, const Vec<3>& b,
+                                                    const Triangle3& t);
 /// Squared distance from p to the closed triangle.
-double point_triangle_squared_distance(const Vec<3>& p, const Triangle3& t);
+TREEMESH_API double point_triangle_squared_distance(const Vec<3>& p, const Triangle3& t);
 /// Does the closed box meet the closed triangle (separating axes)?
-bool box_meets_triangle(const Box<3>& box, const Triangle3& t);
+TREEMESH_API bool box_meets_triangle(const Box<3>& box, const Triangle3& t);
 
 /// Parameters of `TriangleIndex`.
 struct TriangleIndexParams {
@@ -41,7 +43,7 @@ struct TriangleIndexParams {
   int max_depth = 12;
 };
 
-class TriangleIndex {
+class TREEMESH_API TriangleIndex {
  public:
   /// Indexes `triangles` (indices into `vertices`; both copied).
   /// @throws InputError for an empty set, an index out of range or a non-finite vertex.

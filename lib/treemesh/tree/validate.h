@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "treemesh/core/export.h"
 #include "treemesh/tree/direction.h"
 #include "treemesh/tree/orthtree.h"
 
@@ -22,13 +23,13 @@ struct Validation {
 /// that every live point is listed in exactly one leaf whose cell holds it under the tie rule, and
 /// that every leaf holds at most `capacity` points unless it is at max_depth. O(nodes + points).
 template <int Dim>
-Validation is_valid(const Orthtree<Dim>& t);
+TREEMESH_API Validation is_valid(const Orthtree<Dim>& t);
 
 /// Checks 2:1 balance of the given kind without the neighbour-finding code: for each leaf A at
 /// level l and each constrained direction, the same-size cell across that direction is looked up
 /// from the root by its integer coordinates; if it is an internal node with an internal child on
 /// A's side, cells of level l + 2 touch A. O(leaves * directions * depth).
 template <int Dim>
-Validation is_balanced(const Orthtree<Dim>& t, BalanceKind kind);
+TREEMESH_API Validation is_balanced(const Orthtree<Dim>& t, BalanceKind kind);
 
 }  // namespace treemesh::tree
