@@ -12,9 +12,14 @@ target_include_directories(treemesh PUBLIC
 target_link_libraries(treemesh PRIVATE ${VTK_LIBRARIES} CGAL::CGAL Eigen3::Eigen TBB::tbb $<BUILD_INTERFACE:treemesh_tetgen>
                       $<BUILD_INTERFACE:treemesh_warnings>)
 
-# Exported symbols: those of the treemesh API only (treemesh.map); CGAL's, VTK's and the standard
-# library's instantiations compiled into the library stay local (a link-time rule: the compile
-# flags stay as they are).
+# Exported symbols: the public API only. Compiled with hidden visibility, so that a symbol is
+# exported only if its declaration carries TREEMESH_API (core/export.h: the functions and
+# classes of the installed headers, docs/api.md "Symbols"); inline functions stay hidden too.
+set_target_properties(treemesh PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# The version script (treemesh.map) then keeps local what the mark cannot: the standard
+# library's templates are declared with default visibility (namespace std), so their
+# instantiations over default-visible types (std::vector<double>, std::string algorithms, ...)
+# compiled into the library would otherwise be exported as weak symbols.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
   target_link_options(treemesh PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/treemesh.map")
   set_property(TARGET treemesh APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/treemesh.map)
