@@ -1,8 +1,11 @@
 // A downstream program built against the installed treemesh (find_package): balances a quadtree
 // and meshes a closed surface (a cube made in code) with the 3D mesher, then checks both with
-// the library's validators and the mesh's volume. Exit 0 when everything holds.
+// the library's validators and the mesh's volume, and catches an error the library throws by
+// its type (the exception classes' typeinfo is exported: core/export.h). Exit 0 when
+// everything holds.
 #include <treemesh/check/conformity.h>
 #include <treemesh/check/quality.h>
+#include <treemesh/core/error.h>
 #include <treemesh/mesh3d/mesh3d.h>
 #include <treemesh/surface/surface_check.h>
 #include <treemesh/tree/balance.h>
@@ -39,6 +42,24 @@ treemesh::mesh::TriangleSurface cube() {
   return s;
 }
 
+/// An open surface (the cube without its last face) is refused with an InputError, caught here
+/// by its type and by its base class.
+bool open_surface_refused() {
+  treemesh::mesh::TriangleSurface s = cube();
+  s.triangles.resize(10);
+  s.triangle_tag.resize(10);
+  try {
+    treemesh::mesh::check_closed_surface(s);
+  } catch (const treemesh::InputError&) {
+    try {
+      throw;
+    } catch (const treemesh::Error&) {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 int main() {
@@ -49,7 +70,9 @@ int main() {
   double volume = 0;
   for (std::size_t c = 0; c < m.cells.size(); ++c) volume += mesh::cell_quality(m, c).measure;
   const bool mesh_ok = mesh::is_conforming(m).ok && std::abs(volume - 1.0) < 0.1;
-  std::printf("quadtree %s; cube: %zu tets, volume %.4f, %s\n", quadtree_ok() ? "ok" : "FAILED",
-              m.cells.size(), volume, mesh_ok ? "ok" : "FAILED");
-  return quadtree_ok() && mesh_ok ? 0 : 1;
+  const bool refused = open_surface_refused();
+  std::printf("quadtree %s; cube: %zu tets, volume %.4f, %s; open surface %s\n",
+              quadtree_ok() ? "ok" : "FAILED", m.cells.size(), volume, mesh_ok ? "ok" : "FAILED",
+              refused ? "refused" : "NOT REFUSED");
+  return quadtree_ok() && mesh_ok && refused ? 0 : 1;
 }
