@@ -3,11 +3,13 @@ include(GoogleTest)
 
 # One test executable; every tests/<module>/test_*.cpp is a suite.
 file(GLOB TREEMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
-add_executable(treemesh_tests ${TREEMESH_TEST_SOURCES})
+add_executable(treemesh_tests ${TREEMESH_TEST_SOURCES} support/paths.cpp)
 target_link_libraries(treemesh_tests PRIVATE treemesh::treemesh TBB::tbb GTest::gtest GTest::gtest_main
                       treemesh_warnings)
 target_include_directories(treemesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(treemesh_tests PRIVATE
+# The absolute paths go to support/paths.cpp alone (support/paths.h): as definitions of every
+# test source they would make each one a ccache miss in a clone at another path.
+set_property(SOURCE support/paths.cpp PROPERTY COMPILE_DEFINITIONS
   TREEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TREEMESH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   TREEMESH_CLI="$<TARGET_FILE:treemesh_cli>")

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "support/cli_run.h"
+#include "support/paths.h"
 #include "support/temp_dir_test.h"
 #include "treemesh/io/mesh_file.h"
 
@@ -867,7 +868,7 @@ TEST_F(CliMesh, bad_surfaces_and_3d_options) {
 }
 
 TEST_F(CliMesh, exact_boundary_on_the_duct_names_its_groups_and_reports_the_contract) {
-  const std::string in = std::string(TREEMESH_SOURCE_DIR) + "/meshes/duct.obj";
+  const std::string in = std::string(treemesh::testing::source_dir()) + "/meshes/duct.obj";
   const auto r = run("mesh " + in + " --boundary exact --min-size 0.0625 -o " + path("d.msh") +
                      " --stats " + path("d.json"));
   ASSERT_EQ(r.code, 0) << r.out << r.err;
@@ -1008,7 +1009,7 @@ TEST_F(CliMesh, point_set_3d_inside_a_surface_and_bad_options) {
 }
 
 TEST_F(CliMesh, resource_limits_refuse_with_the_estimate_and_write_nothing) {
-  const std::string in = std::string(TREEMESH_SOURCE_DIR) + "/meshes/torus.off";
+  const std::string in = std::string(treemesh::testing::source_dir()) + "/meshes/torus.off";
   const std::string out = path("t.vtu");
   auto r = run("mesh " + in + " -o " + out + " --min-size 0.05 --stats " + path("t.json"));
   ASSERT_EQ(r.code, 0) << r.out << r.err;

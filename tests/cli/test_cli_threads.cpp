@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "support/cli_run.h"
+#include "support/paths.h"
 #include "support/temp_dir_test.h"
 
 namespace {
@@ -22,7 +23,7 @@ std::string slurp(const std::string& path) {
 }
 
 std::string bundled(const std::string& name) {
-  return std::string(TREEMESH_SOURCE_DIR) + "/meshes/" + name;
+  return std::string(treemesh::testing::source_dir()) + "/meshes/" + name;
 }
 
 class CliThreads : public treemesh::testing::TempDirTest {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "support/cli_run.h"
+#include "support/paths.h"
 
 namespace {
 
@@ -43,7 +44,7 @@ class CliTree : public ::testing::Test {
 };
 
 TEST_F(CliTree, writes_tree_points_and_stats_and_reports_checks) {
-  const auto in = std::string(TREEMESH_SOURCE_DIR) + "/meshes/clustered2d.xyz";
+  const auto in = std::string(treemesh::testing::source_dir()) + "/meshes/clustered2d.xyz";
   const auto r = run("tree " + in + " -o " + path("t.vtu") + " --balance corner --stats " +
                      path("t.json"));
   ASSERT_EQ(r.code, 0) << r.out;

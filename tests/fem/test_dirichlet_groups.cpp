@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fem/fem_meshes.h"
+#include "support/paths.h"
 #include "treemesh/core/error.h"
 #include "treemesh/fem/dirichlet_groups.h"
 #include "treemesh/fem/poisson.h"
@@ -96,7 +97,8 @@ TEST(FemDirichletGroups, refuses_conflicts_missing_groups_and_bad_values) {
 
 /// max |u - u_exact| for u = 1 on inlet, 0 on outlet of the rotated duct meshed in `mode`.
 double duct_error(mesh::BoundaryMode mode) {
-  const auto s = io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/duct.obj");
+  const auto s =
+      io::read_surface(std::string(treemesh::testing::source_dir()) + "/meshes/duct.obj");
   mesh::Mesh3dParams p;
   p.min_size = 0.0625;
   p.boundary = mode;

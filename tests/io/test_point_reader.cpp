@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/paths.h"
 #include "support/temp_dir_test.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/point_reader.h"
@@ -731,7 +732,7 @@ std::size_t announced_count(const fs::path& p) {
 }
 
 TEST(PointReaderCorpus, ReadsEveryPointFile) {
-  const fs::path root = fs::path(TREEMESH_SHARED_DIR) / "corpus";
+  const fs::path root = fs::path(treemesh::testing::shared_dir()) / "corpus";
   if (!fs::is_directory(root / "points2d")) GTEST_SKIP() << "no corpus at " << root;
   int files = 0;
   for (const char* sub : {"points2d", "points3d"}) {

@@ -21,10 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "support/paths.h"
 #include "support/temp_dir_test.h"
 #include "treemesh/core/error.h"
-#include "treemesh/io/surface_reader.h"
 #include "treemesh/geometry/surface.h"
+#include "treemesh/io/surface_reader.h"
 #include "treemesh/surface/surface_check.h"
 
 namespace {
@@ -796,7 +797,7 @@ TEST_F(SurfaceReader, ply_binary_data_errors_name_the_element) {
 // The corpus against CGAL's readers (CGAL::IO::read_polygon_soup)
 
 TEST(SurfaceReaderCorpus, agrees_with_cgal_polygon_soup_readers) {
-  const auto root = std::filesystem::path(TREEMESH_SHARED_DIR) / "corpus";
+  const auto root = std::filesystem::path(treemesh::testing::shared_dir()) / "corpus";
   if (!std::filesystem::is_directory(root / "surfaces")) GTEST_SKIP() << "no corpus at " << root;
   using Point = CGAL::Simple_cartesian<double>::Point_3;
   std::size_t compared = 0;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "support/paths.h"
 #include "support/solids.h"
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/exact_boundary.h"
@@ -51,7 +52,7 @@ ExactRun mesh_exact(TriangleSurface s, double min_size = 0) {
 }
 
 TriangleSurface bundled(const char* name) {
-  return io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/" + name);
+  return io::read_surface(std::string(treemesh::testing::source_dir()) + "/meshes/" + name);
 }
 
 /// What holds for every exact-mode mesh, met contract or not.

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "support/paths.h"
 #include "support/solids.h"
 #include "treemesh/core/error.h"
 #include "treemesh/core/machine.h"
@@ -20,7 +21,7 @@ namespace treemesh::mesh {
 namespace {
 
 TriangleSurface torus() {
-  return io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/torus.off");
+  return io::read_surface(std::string(treemesh::testing::source_dir()) + "/meshes/torus.off");
 }
 
 struct Case {

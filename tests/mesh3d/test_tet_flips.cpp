@@ -11,6 +11,7 @@
 #include <random>
 #include <set>
 
+#include "support/paths.h"
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/quality.h"
 #include "treemesh/core/error.h"
@@ -192,7 +193,8 @@ TEST(TetFlips, a_long_diagonal_in_a_flat_face_is_flipped_and_the_face_keeps_its_
 }
 
 TEST(TetFlips, on_a_roughened_stuffed_mesh_keep_everything_but_mend_tets) {
-  const auto s = io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/torus.off");
+  const auto s =
+      io::read_surface(std::string(treemesh::testing::source_dir()) + "/meshes/torus.off");
   TetMesh m = mesh_surface(s);
   std::mt19937 rng(7);
   std::vector<char> on_boundary(m.vertices.size(), 0);
@@ -236,7 +238,8 @@ TEST(TetFlips, on_a_roughened_stuffed_mesh_keep_everything_but_mend_tets) {
 }
 
 TEST(TetFlips, only_active_vertices_flip_and_parameters_are_checked) {
-  const auto s = io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/torus.off");
+  const auto s =
+      io::read_surface(std::string(treemesh::testing::source_dir()) + "/meshes/torus.off");
   TetMesh m = mesh_surface(s);
   TetFlipParams p;
   p.active.assign(m.vertices.size(), 0);

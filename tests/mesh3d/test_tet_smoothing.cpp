@@ -18,13 +18,14 @@
 #include <string>
 #include <vector>
 
+#include "support/paths.h"
+#include "treemesh/check/conformity.h"
+#include "treemesh/check/quality.h"
 #include "treemesh/core/error.h"
 #include "treemesh/io/surface_reader.h"
-#include "treemesh/check/conformity.h"
 #include "treemesh/mesh3d/mesh3d.h"
-#include "treemesh/check/quality.h"
-#include "treemesh/surface/surface_index.h"
 #include "treemesh/mesh3d/tet_smoothing.h"
+#include "treemesh/surface/surface_index.h"
 #include "treemesh/tree/triangle_index.h"
 
 namespace treemesh::mesh {
@@ -195,7 +196,8 @@ TEST(TetSmoothing, tori_in_code_and_from_file) {
   EXPECT_GT(r.st.max_moves, 0u);
   EXPECT_GE(r.after.min_angle, r1.after.min_angle);
   EXPECT_LE(r.after.max_angle, r1.after.max_angle);
-  const auto f = io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/torus.off");
+  const auto f =
+      io::read_surface(std::string(treemesh::testing::source_dir()) + "/meshes/torus.off");
   smooth_and_check(mesh_of(f, 0), f, "torus.off");
 }
 
@@ -307,7 +309,7 @@ TEST(TetSmoothing, refuses_bad_input_and_parameters) {
 // The corpus numbers of docs/mesh3d.md: run with --gtest_also_run_disabled_tests, models from
 // TREEMESH_SMOOTH_MODELS (space separated, default bunny fandisk armadillo).
 TEST(TetSmoothing, DISABLED_corpus) {
-  const auto root = std::filesystem::path(TREEMESH_SHARED_DIR) / "corpus" / "surfaces";
+  const auto root = std::filesystem::path(treemesh::testing::shared_dir()) / "corpus" / "surfaces";
   const char* env = std::getenv("TREEMESH_SMOOTH_MODELS");
   std::string list = env ? env : "bunny.off fandisk.off armadillo.off";
   std::size_t at = 0;

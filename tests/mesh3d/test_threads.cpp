@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "support/paths.h"
 #include "treemesh/check/quality.h"
 #include "treemesh/check/surface_distance.h"
 #include "treemesh/core/error.h"
@@ -19,7 +20,7 @@ using namespace treemesh;
 using namespace treemesh::mesh;
 
 std::string bundled(const std::string& name) {
-  return std::string(TREEMESH_SOURCE_DIR) + "/meshes/" + name;
+  return std::string(treemesh::testing::source_dir()) + "/meshes/" + name;
 }
 
 struct Run {

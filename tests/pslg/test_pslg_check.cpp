@@ -19,10 +19,11 @@
 #include <string>
 #include <vector>
 
+#include "support/paths.h"
 #include "support/temp_dir_test.h"
 #include "treemesh/core/error.h"
-#include "treemesh/io/poly_reader.h"
 #include "treemesh/geometry/pslg.h"
+#include "treemesh/io/poly_reader.h"
 #include "treemesh/pslg/pslg_build.h"
 #include "treemesh/pslg/pslg_check.h"
 
@@ -500,7 +501,7 @@ TEST(PslgCheckScale, one_crossing_among_100k_segments_and_long_spokes_is_found) 
 // The shared corpus of Triangle .poly files
 
 TEST(PslgCheckCorpus, every_poly2d_file_reads_and_the_documented_ones_are_valid) {
-  const fs::path dir = fs::path(TREEMESH_SHARED_DIR) / "corpus" / "poly2d";
+  const fs::path dir = fs::path(treemesh::testing::shared_dir()) / "corpus" / "poly2d";
   if (!fs::is_directory(dir)) GTEST_SKIP() << "no corpus at " << dir;
   // From corpus/README.md: nodes, segments, holes, regions; none has duplicate nodes, crossings
   // or touching segments, so all must pass check_pslg.

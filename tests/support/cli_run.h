@@ -1,5 +1,5 @@
 #pragma once
-// Runs the treemesh CLI (TREEMESH_CLI, set by tests/CMakeLists.txt) as a user would, for the CLI
+// Runs the treemesh CLI (testing::cli_path(), support/paths.h) as a user would, for the CLI
 // tests: exit code, stdout, stderr.
 
 #include <sys/wait.h>
@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/paths.h"
+
 namespace treemesh::testing {
 
 struct CliResult {
@@ -18,11 +20,11 @@ struct CliResult {
   std::string err;  ///< stderr
 };
 
-/// Runs `TREEMESH_CLI args`. stderr goes through `err_file` (removed afterwards; it must lie
+/// Runs `cli_path() args`. stderr goes through `err_file` (removed afterwards; it must lie
 /// outside a directory whose contents a test counts), or into `out` when err_file is empty.
 inline CliResult run_cli(const std::string& args, const std::string& err_file = "") {
-  const std::string cmd =
-      std::string(TREEMESH_CLI) + " " + args + " 2>" + (err_file.empty() ? "&1" : err_file);
+  const std::string cmd = std::string(treemesh::testing::cli_path()) + " " + args + " 2>" +
+                          (err_file.empty() ? "&1" : err_file);
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;

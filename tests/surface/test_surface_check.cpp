@@ -17,9 +17,10 @@
 #include <string>
 #include <vector>
 
+#include "support/paths.h"
 #include "treemesh/core/error.h"
-#include "treemesh/io/surface_reader.h"
 #include "treemesh/geometry/surface.h"
+#include "treemesh/io/surface_reader.h"
 #include "treemesh/surface/surface_check.h"
 
 namespace {
@@ -294,7 +295,7 @@ TEST(SurfaceCheck, defects_are_reported_in_the_documented_order) {
 // The corpus
 
 std::filesystem::path corpus_dir(const char* sub) {
-  return std::filesystem::path(TREEMESH_SHARED_DIR) / "corpus" / sub;
+  return std::filesystem::path(treemesh::testing::shared_dir()) / "corpus" / sub;
 }
 
 std::vector<std::filesystem::path> files_in(const std::filesystem::path& dir) {
