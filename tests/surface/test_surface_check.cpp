@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "support/paths.h"
+#include "support/time_scale.h"
 #include "treemesh/core/error.h"
 #include "treemesh/geometry/surface.h"
 #include "treemesh/io/surface_reader.h"
@@ -338,7 +339,7 @@ TEST(SurfaceCorpus, every_surface_reads_and_is_closed) {
     } catch (const std::exception& e) {
       ADD_FAILURE() << e.what();
     }
-    EXPECT_LT(seconds_since(t0), 3.0);
+    EXPECT_LT(seconds_since(t0), 3.0 * treemesh::testing::time_scale);
   }
   EXPECT_GE(read.size(), 20u);
   // Counts from the corpus README (T after triangulating polygons; STL welded).
@@ -401,7 +402,7 @@ TEST(SurfaceCorpus, bad_files_give_a_surface_or_name_the_defect) {
       ADD_FAILURE() << "not an InputError: " << e.what();
       continue;
     }
-    EXPECT_LT(seconds_since(t0), 3.0);
+    EXPECT_LT(seconds_since(t0), 3.0 * treemesh::testing::time_scale);
     const auto it = expected.find(name);
     if (it == expected.end()) {  // a file added to the corpus later: any clean outcome
       continue;
