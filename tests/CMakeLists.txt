@@ -14,7 +14,52 @@ set_property(SOURCE support/paths.cpp PROPERTY COMPILE_DEFINITIONS
   TREEMESH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   TREEMESH_CLI="$<TARGET_FILE:treemesh_cli>")
 add_dependencies(treemesh_tests treemesh_cli)
-gtest_discover_tests(treemesh_tests DISCOVERY_TIMEOUT 60)
+# Label `slow`: the tests that ran longer than 10 s each in the sanitizer build (scripts/test
+# --sanitize, docs/reliability.md "Sanitizers"): these 36 gtest cases and three script tests
+# below, 1827 of the 2397 s of test time there. CI's sanitizer stage runs `-LE slow`; the normal
+# build and `scripts/test --sanitize` run everything. A test renamed without this list falls
+# into the other discovery below, so it still runs everywhere.
+set(TREEMESH_SLOW_TESTS
+  MeshLimits.EstimateAfterBalanceIsCloseToTheMesh
+  MeshLimits.TetLimitBetweenEstimateAndCountRefusesAfterStuffing
+  MeshLimits.TetLimitBelowTheEstimateRefusesBeforeTheLattice
+  MeshLimits.MemoryLimitBelowTheEstimateRefuses
+  CliMesh.resource_limits_refuse_with_the_estimate_and_write_nothing
+  CliMesh.point_set_3d_box_domain_and_points_as_vertices
+  CliMesh.point_set_3d_inside_a_surface_and_bad_options
+  CliMesh.exact_boundary_on_the_duct_names_its_groups_and_reports_the_contract
+  CliThreads.ExactDuctIsTheSameForEveryThreadCount
+  CliThreads.TorusVtuIsTheSameForEveryThreadCount
+  CliThreads.TorusMshIsTheSameForEveryThreadCount
+  Threads.SmoothedTorusIsTheSameForEveryThreadCount
+  Threads.ExactBoundaryDuctIsTheSameForEveryThreadCount
+  Threads.GradedTorusIsTheSameForEveryThreadCount
+  Threads.QualityAndFidelityAreTheSameForEveryThreadCount
+  TetSmoothing.tori_in_code_and_from_file
+  TetSmoothing.pushed_interior_vertices_come_back
+  TetSmoothing.graded_sphere
+  TetSmoothing.random_blobs
+  TetSmoothing.sphere_min_dihedral_rises
+  Mesh3d.the_smoothing_option_raises_the_minimum_and_keeps_the_rest
+  Mesh3d.one_region_per_solid_largest_first
+  Mesh3d.a_plate_thinner_than_a_cell_is_repaired_to_a_manifold_boundary
+  Mesh3d.a_nested_component_is_a_cavity
+  Mesh3dPoints.the_box_is_meshed_exactly_and_graded_around_the_points
+  PointVertices.separate_clusters_give_separate_cavities_and_boundary_points_are_skipped
+  PointVertices.smoothing_moves_only_the_cavity_steiner_vertices
+  ExactBoundary.a_faceted_cylinder_keeps_its_rim_loops
+  ExactBoundary.is_deterministic
+  ExactBoundary.the_bracket_keeps_every_corner_curve_and_face
+  ExactBoundary.the_rotated_duct_keeps_its_corners_and_group_names
+  FemDirichletGroups.the_rotated_duct_is_exact_only_with_the_exact_boundary
+  FemCurvedBoundary.sphere_midpoints_on_the_surface_tets_valid_volume_closer
+  TetFlips.on_a_roughened_stuffed_mesh_keep_everything_but_mend_tets
+  SurfaceCorpus.every_surface_reads_and_is_closed
+  BalanceTest/1.validator_agrees_with_brute_force_over_leaf_pairs)  # the 3D one
+list(JOIN TREEMESH_SLOW_TESTS ":" slow_filter)
+gtest_discover_tests(treemesh_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${slow_filter}"
+                     PROPERTIES LABELS slow)
+gtest_discover_tests(treemesh_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${slow_filter}")
 
 # A downstream project that uses find_package(treemesh) against an installed copy.
 add_test(NAME consumer_find_package
@@ -36,7 +81,7 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_duct_fem.py
                    $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/duct_fem)
-  set_tests_properties(duct_fem_exact_boundary PROPERTIES SKIP_RETURN_CODE 77)
+  set_tests_properties(duct_fem_exact_boundary PROPERTIES SKIP_RETURN_CODE 77 LABELS slow)
   # Every .vtu kind (and the .pvd collections) opened by ParaView's own pvbatch; skipped unless
   # ParaView is already installed (installing it removes libvtk9-dev).
   add_test(NAME outputs_open_in_paraview
@@ -66,6 +111,8 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mesh3d_files.py
                    $<TARGET_FILE:treemesh_cli> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/mesh3d_files_check)
+  set_tests_properties(killed_run_leaves_no_output mesh3d_binary_files_read_by_meshio
+                       PROPERTIES LABELS slow)
 endif()
 
 # Under TREEMESH_SANITIZE (scripts/test --sanitize) two tests build their own, uninstrumented copy
