@@ -14,6 +14,7 @@
 #include <random>
 #include <string>
 
+#include "support/paths.h"
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/quality.h"
 #include "treemesh/check/surface_distance.h"
@@ -91,7 +92,7 @@ class Invariance : public ::testing::TestWithParam<Model> {};
 TEST_P(Invariance, rigid_motions_and_power_of_two_scalings_keep_the_mesh_within_bounds) {
   const Model& model = GetParam();
   const TriangleSurface s =
-      io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/" + model.file);
+      io::read_surface(std::string(treemesh::testing::source_dir()) + "/meshes/" + model.file);
   const std::size_t base = mesh_and_check(s, model.h, model.max_distance, "untransformed");
   std::mt19937_64 rng(17);
   std::uniform_int_distribution<int> k(-30, 30);
@@ -108,7 +109,7 @@ TEST_P(Invariance, rigid_motions_and_power_of_two_scalings_keep_the_mesh_within_
 TEST_P(Invariance, arbitrary_scalings_stay_valid) {
   const Model& model = GetParam();
   const TriangleSurface s =
-      io::read_surface(std::string(TREEMESH_SOURCE_DIR) + "/meshes/" + model.file);
+      io::read_surface(std::string(treemesh::testing::source_dir()) + "/meshes/" + model.file);
   std::mt19937_64 rng(29);
   std::uniform_real_distribution<double> e(-8, 8);
   for (int i = 0; i < 3; ++i) {

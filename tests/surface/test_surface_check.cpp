@@ -17,9 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "support/paths.h"
+#include "support/time_scale.h"
 #include "treemesh/core/error.h"
-#include "treemesh/io/surface_reader.h"
 #include "treemesh/geometry/surface.h"
+#include "treemesh/io/surface_reader.h"
 #include "treemesh/surface/surface_check.h"
 
 namespace {
@@ -294,7 +296,7 @@ TEST(SurfaceCheck, defects_are_reported_in_the_documented_order) {
 // The corpus
 
 std::filesystem::path corpus_dir(const char* sub) {
-  return std::filesystem::path(TREEMESH_SHARED_DIR) / "corpus" / sub;
+  return std::filesystem::path(treemesh::testing::shared_dir()) / "corpus" / sub;
 }
 
 std::vector<std::filesystem::path> files_in(const std::filesystem::path& dir) {
@@ -337,7 +339,7 @@ TEST(SurfaceCorpus, every_surface_reads_and_is_closed) {
     } catch (const std::exception& e) {
       ADD_FAILURE() << e.what();
     }
-    EXPECT_LT(seconds_since(t0), 3.0);
+    EXPECT_LT(seconds_since(t0), 3.0 * treemesh::testing::time_scale);
   }
   EXPECT_GE(read.size(), 20u);
   // Counts from the corpus README (T after triangulating polygons; STL welded).
@@ -400,7 +402,7 @@ TEST(SurfaceCorpus, bad_files_give_a_surface_or_name_the_defect) {
       ADD_FAILURE() << "not an InputError: " << e.what();
       continue;
     }
-    EXPECT_LT(seconds_since(t0), 3.0);
+    EXPECT_LT(seconds_since(t0), 3.0 * treemesh::testing::time_scale);
     const auto it = expected.find(name);
     if (it == expected.end()) {  // a file added to the corpus later: any clean outcome
       continue;
