@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -188,9 +190,18 @@ TEST(Stuffing, every_preset_holds_its_range_on_random_cutting_functions) {
                                 1 - al + 1e-7, 1 - as + 1e-7, 1e-9, 1 - 1e-9, 0.5};
       Field f;
       f.value = [&](const Vec<3>& p) { return values.at({p[0], p[1], p[2]}); };
-      f.cut = [&, rng2 = std::mt19937_64(seed)](const Vec<3>&, const Vec<3>&) mutable {
-        const auto k = rng2() % 16;
-        return k < 13 ? choices[k] : std::uniform_real_distribution<double>(0, 1)(rng2);
+      // stuff() calls the field from several threads at once (stuffing.h): the cut is a hash of
+      // the edge's ends, not a shared generator (a data race UBSan caught in the sanitizer stage).
+      f.cut = [&, seed](const Vec<3>& in, const Vec<3>& out) {
+        std::uint64_t h = seed * 0x9E3779B97F4A7C15ull;
+        for (const Vec<3>* q : {&in, &out})
+          for (double x : *q) {
+            h ^= std::bit_cast<std::uint64_t>(x) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+            h = (h ^ (h >> 31)) * 0xBF58476D1CE4E5B9ull;
+          }
+        h ^= h >> 29;
+        const auto k = h % 16;
+        return k < 13 ? choices[k] : (static_cast<double>(h >> 11) + 0.5) * 0x1p-53;
       };
       StuffingParams p;
       p.preset = preset;
