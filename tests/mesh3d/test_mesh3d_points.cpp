@@ -85,7 +85,9 @@ TEST(BandRefine, point_octree_rule_band_rule_and_size_function) {
       // Random points lie on no split plane, so the closed-box count is the leaf's count.
       EXPECT_LE(inside, 1u) << "leaf at level " << int(t.node(n).level);
       EXPECT_FALSE(index.meets(g)) << "a band leaf above the finest level";
-      if (index.side(c) > 0) EXPECT_LE(h, size(c));
+      if (index.side(c) > 0) {
+        EXPECT_LE(h, size(c));
+      }
     } else if (inside >= 2) {
       ++finest_with_two;
     }
@@ -228,8 +230,9 @@ TEST(PointVertices, smoothing_moves_only_the_cavity_steiner_vertices) {
   const std::set<Vec<3>> given(pts.begin(), pts.end());
   std::size_t moved = 0;
   for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-    if (template_vertex[v] || given.count(plain.vertices[v]))
+    if (template_vertex[v] || given.count(plain.vertices[v])) {
       EXPECT_EQ(m.vertices[v], plain.vertices[v]) << v;
+    }
     moved += m.vertices[v] != plain.vertices[v];
   }
   EXPECT_GT(moved, 0u);

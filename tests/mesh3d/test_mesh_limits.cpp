@@ -126,6 +126,7 @@ TEST(MeshLimits, TinyCellSizeStopsTheRefinementAtTheMemoryLimit) {
     EXPECT_NE(std::string(e.what()).find("octree refinement passed " + std::to_string(cap)),
               std::string::npos)
         << e.what();
+    EXPECT_NE(std::string(e.what()).find("max_memory = 67 MB"), std::string::npos) << e.what();
   }
   EXPECT_LE(leaves_seen, cap + 8 * 4096);
 }

@@ -270,16 +270,20 @@ std::pair<int, int> gmsh_type(int type) {
 }
 // clang-format on
 
-/// One element with `tag` (region / marker) and element tag `etag`; `node_index` maps node
-/// tags to point indices. `dim` is the element's dimension when the type is unknown.
-void add_msh_element(TokenReader& in, RawMesh& raw,
-                     const std::unordered_map<std::uint64_t, std::uint32_t>& node_index, int type,
-                     int dim, int tag, std::uint64_t etag) {
-  const auto [tdim, nodes] = gmsh_type(type);
+using NodeIndex = std::unordered_map<std::uint64_t, std::uint32_t>;
+constexpr std::uint64_t kTagMax = std::numeric_limits<std::int64_t>::max();
+
+/// One element of Gmsh `type` with `tag` (region / marker) and element tag `etag`: its node
+/// tags come from `node_tag()` and map to point indices through `node_index`. Other types are
+/// counted in raw.add_other (as dimension `dim` when the type is unknown) and their nodes
+/// passed over by `skip_nodes(n)`, n = 0 when the type and so its node count are unknown.
+template <class NodeTag, class SkipNodes>
+void add_msh_element(TokenReader& in, RawMesh& raw, const NodeIndex& node_index, int type, int dim,
+                     int tag, std::uint64_t etag, NodeTag node_tag, SkipNodes skip_nodes) {
   auto refs = [&]<std::size_t N>() {
     std::array<std::uint32_t, N> e;
     for (std::size_t i = 0; i < N; ++i) {
-      const std::uint64_t t = in.count("a node tag", std::numeric_limits<std::int64_t>::max());
+      const std::uint64_t t = node_tag();
       auto it = node_index.find(t);
       if (it == node_index.end())
         in.fail("element " + std::to_string(etag) + " refers to node " + std::to_string(t) +
@@ -290,21 +294,20 @@ void add_msh_element(TokenReader& in, RawMesh& raw,
   };
   switch (type) {
     case 1:
-      raw.lines.add(refs.operator()<2>(), tag, etag);
+      raw.lines.add(refs.template operator()<2>(), tag, etag);
       break;
     case 2:
-      raw.triangles.add(refs.operator()<3>(), tag, etag);
+      raw.triangles.add(refs.template operator()<3>(), tag, etag);
       break;
     case 4:
-      raw.tetrahedra.add(refs.operator()<4>(), tag, etag);
+      raw.tetrahedra.add(refs.template operator()<4>(), tag, etag);
       break;
-    default:
+    default: {
+      const auto [tdim, nodes] = gmsh_type(type);
       if (tdim != 0)
         raw.add_other(tdim >= 0 ? tdim : dim, "Gmsh elements of type " + std::to_string(type));
-      if (nodes > 0)
-        for (int i = 0; i < nodes; ++i) in.token("a node tag");
-      else
-        in.skip_line();
+      skip_nodes(nodes);
+    }
   }
 }
 
@@ -322,102 +325,12 @@ void read_physical_names(TokenReader& in, RawMesh& raw) {
   in.skip_to("$EndPhysicalNames");
 }
 
-void read_msh41(TokenReader& in, RawMesh& raw) {
-  // (dim, entity tag) -> first physical tag (0: none).
-  std::array<std::unordered_map<int, int>, 4> physical;
-  std::unordered_map<std::uint64_t, std::uint32_t> node_index;
-  bool have_nodes = false;
-  while (!in.at_end()) {
-    const std::string section(in.token("a section"));
-    if (section.empty() || section[0] != '$') in.fail("expected a $Section, got '" + section + "'");
-    if (section == "$PhysicalNames") {
-      read_physical_names(in, raw);
-    } else if (section == "$Entities") {
-      std::array<std::uint64_t, 4> n;
-      for (auto& x : n) x = in.count("an entity count");
-      for (int d = 0; d < 4; ++d)
-        for (std::uint64_t i = 0; i < n[d]; ++i) {
-          const int tag = in.int_value("an entity tag");
-          for (int k = 0; k < (d == 0 ? 3 : 6); ++k) in.real("an entity bounding box");
-          const std::uint64_t np = in.count("a number of physical tags");
-          int first = 0;
-          for (std::uint64_t k = 0; k < np; ++k) {
-            const int p = in.int_value("a physical tag");
-            if (k == 0) first = std::abs(p);
-          }
-          physical[d][tag] = first;
-          if (d > 0) {
-            const std::uint64_t nb = in.count("a number of bounding entities");
-            for (std::uint64_t k = 0; k < nb; ++k) in.int_value("a bounding entity tag");
-          }
-        }
-      in.skip_to("$EndEntities");
-    } else if (section == "$Nodes") {
-      const std::uint64_t blocks = in.count("a number of node blocks");
-      const std::uint64_t total = in.count("a number of nodes");
-      in.count("the minimum node tag", std::numeric_limits<std::int64_t>::max());
-      in.count("the maximum node tag", std::numeric_limits<std::int64_t>::max());
-      raw.points.reserve(in.reservable(total, 8));  // "t x y z\n": >= 8 bytes a node
-      for (std::uint64_t b = 0; b < blocks; ++b) {
-        const int dim = in.int_value("an entity dimension");
-        in.int_value("an entity tag");
-        const int parametric = in.int_value("the parametric flag");
-        const std::uint64_t n = in.count("a number of nodes in the block");
-        // The count is the file's word: reserve only what the rest of the file can hold.
-        std::vector<std::uint64_t> tags;
-        tags.reserve(in.reservable(n, 2));  // "t\n": >= 2 bytes a tag
-        for (std::uint64_t i = 0; i < n; ++i)
-          tags.push_back(in.count("a node tag", std::numeric_limits<std::int64_t>::max()));
-        for (std::uint64_t i = 0; i < n; ++i) {
-          Vec<3> p;
-          for (auto& x : p) x = in.real("a node coordinate");
-          if (parametric)
-            for (int k = 0; k < dim; ++k) in.real("a parametric coordinate");
-          if (!node_index.try_emplace(tags[i], static_cast<std::uint32_t>(raw.points.size()))
-                   .second)
-            in.fail("node tag " + std::to_string(tags[i]) + " appears twice");
-          raw.points.push_back(p);
-        }
-      }
-      if (raw.points.size() != total)
-        in.fail("$Nodes announced " + std::to_string(total) + " nodes but has " +
-                std::to_string(raw.points.size()));
-      have_nodes = true;
-      in.skip_to("$EndNodes");
-    } else if (section == "$Elements") {
-      if (!have_nodes) in.fail("$Elements before $Nodes");
-      const std::uint64_t blocks = in.count("a number of element blocks");
-      in.count("a number of elements", std::numeric_limits<std::int64_t>::max());
-      in.count("the minimum element tag", std::numeric_limits<std::int64_t>::max());
-      in.count("the maximum element tag", std::numeric_limits<std::int64_t>::max());
-      for (std::uint64_t b = 0; b < blocks; ++b) {
-        const int dim = in.int_value("an entity dimension");
-        const int entity = in.int_value("an entity tag");
-        const int type = in.int_value("an element type");
-        const std::uint64_t n =
-            in.count("a number of elements in the block", std::numeric_limits<std::int64_t>::max());
-        if (dim < 0 || dim > 3) in.fail("entity dimension " + std::to_string(dim) + " is not 0-3");
-        auto it = physical[dim].find(entity);
-        const int phys = it == physical[dim].end() ? 0 : it->second;
-        const int tag = phys > 0 ? phys - 1 : std::max(0, std::abs(entity) - 1);
-        for (std::uint64_t i = 0; i < n; ++i) {
-          const std::uint64_t etag =
-              in.count("an element tag", std::numeric_limits<std::int64_t>::max());
-          add_msh_element(in, raw, node_index, type, dim, tag, etag);
-        }
-      }
-      in.skip_to("$EndElements");
-    } else {
-      in.skip_to("$End" + section.substr(1));
-    }
-  }
-}
-
-/// MSH 4.1 binary (`4.1 1 8`, little-endian): the sections of read_msh41 with their data as raw
-/// int32 / uint64 / double values after the header line.
-class Msh41Binary {
+/// MSH 4.1, ASCII or binary (`4.1 1 8`, little-endian): the same sections; in the binary file
+/// each section's data are raw int32 / uint64 / double values after its header line.
+template <bool Binary>
+class Msh41Reader {
  public:
-  Msh41Binary(TokenReader& in, RawMesh& raw) : in_(in), raw_(raw) {}
+  Msh41Reader(TokenReader& in, RawMesh& raw) : in_(in), raw_(raw) {}
 
   void read() {
     while (!in_.at_end()) {
@@ -425,7 +338,7 @@ class Msh41Binary {
       if (section.empty() || section[0] != '$')
         in_.fail("expected a $Section, got '" + section + "'");
       if (section == "$PhysicalNames") {
-        read_physical_names(in_, raw_);
+        read_physical_names(in_, raw_);  // ASCII in both
         continue;
       }
       if (section == "$Entities") {
@@ -440,61 +353,81 @@ class Msh41Binary {
   }
 
  private:
-  int i32(const char* what) { return in_.binary<std::int32_t>(what); }
-  std::uint64_t sz(const char* what, std::uint64_t max = std::uint64_t(1) << 32) {
+  // The fewest bytes a node tag and a node take ("t\n", "t x y z\n"; a uint64, 3 doubles):
+  // counts are the file's word, so only what the rest of the file can hold is reserved.
+  static constexpr std::size_t kTagBytes = Binary ? 8 : 2, kNodeBytes = Binary ? 24 : 8;
+
+  void begin_data() {
+    if constexpr (Binary) in_.end_line();
+  }
+  std::uint64_t count(const char* what, std::uint64_t max = std::uint64_t(1) << 32) {
+    if constexpr (!Binary) return in_.count(what, max);
     const auto x = in_.binary<std::uint64_t>(what);
     if (x > max) in_.fail(std::string(what) + " " + std::to_string(x) + " is out of range");
     return x;
   }
-  double dbl(const char* what) {
+  int integer(const char* what) {
+    if constexpr (Binary)
+      return in_.binary<std::int32_t>(what);
+    else
+      return in_.int_value(what);
+  }
+  double real(const char* what) {
+    if constexpr (!Binary) return in_.real(what);
     const double x = in_.binary<double>(what);
     if (!std::isfinite(x)) in_.fail(std::string(what) + " is not finite");
     return x;
   }
-  static constexpr std::uint64_t kTagMax = std::numeric_limits<std::int64_t>::max();
+  /// A value read only to get past it (bounding boxes, parametric coordinates).
+  void skip_real(const char* what) {
+    if constexpr (Binary)
+      in_.binary<double>(what);
+    else
+      in_.real(what);
+  }
 
   void entities() {
-    in_.end_line();
+    begin_data();
     std::array<std::uint64_t, 4> n;
-    for (auto& x : n) x = sz("an entity count");
+    for (auto& x : n) x = count("an entity count");
     for (int d = 0; d < 4; ++d)
       for (std::uint64_t i = 0; i < n[d]; ++i) {
-        const int tag = i32("an entity tag");
-        for (int k = 0; k < (d == 0 ? 3 : 6); ++k) in_.binary<double>("an entity bounding box");
-        const std::uint64_t np = sz("a number of physical tags");
+        const int tag = integer("an entity tag");
+        for (int k = 0; k < (d == 0 ? 3 : 6); ++k) skip_real("an entity bounding box");
+        const std::uint64_t np = count("a number of physical tags");
         int first = 0;
         for (std::uint64_t k = 0; k < np; ++k) {
-          const int p = i32("a physical tag");
+          const int p = integer("a physical tag");
           if (k == 0) first = std::abs(p);
         }
         physical_[d][tag] = first;
         if (d > 0) {
-          const std::uint64_t nb = sz("a number of bounding entities");
-          for (std::uint64_t k = 0; k < nb; ++k) i32("a bounding entity tag");
+          const std::uint64_t nb = count("a number of bounding entities");
+          for (std::uint64_t k = 0; k < nb; ++k) integer("a bounding entity tag");
         }
       }
   }
 
   void nodes() {
-    in_.end_line();
-    const std::uint64_t blocks = sz("a number of node blocks");
-    const std::uint64_t total = sz("a number of nodes");
-    sz("the minimum node tag", kTagMax);
-    sz("the maximum node tag", kTagMax);
-    raw_.points.reserve(in_.reservable(total, 24));  // 3 doubles a node
+    begin_data();
+    const std::uint64_t blocks = count("a number of node blocks");
+    const std::uint64_t total = count("a number of nodes");
+    count("the minimum node tag", kTagMax);
+    count("the maximum node tag", kTagMax);
+    raw_.points.reserve(in_.reservable(total, kNodeBytes));
     for (std::uint64_t b = 0; b < blocks; ++b) {
-      const int dim = i32("an entity dimension");
-      i32("an entity tag");
-      const int parametric = i32("the parametric flag");
-      const std::uint64_t n = sz("a number of nodes in the block");
+      const int dim = integer("an entity dimension");
+      integer("an entity tag");
+      const int parametric = integer("the parametric flag");
+      const std::uint64_t n = count("a number of nodes in the block");
       std::vector<std::uint64_t> tags;
-      tags.reserve(in_.reservable(n, 8));  // a size_t a tag
-      for (std::uint64_t i = 0; i < n; ++i) tags.push_back(sz("a node tag", kTagMax));
+      tags.reserve(in_.reservable(n, kTagBytes));
+      for (std::uint64_t i = 0; i < n; ++i) tags.push_back(count("a node tag", kTagMax));
       for (std::uint64_t i = 0; i < n; ++i) {
         Vec<3> p;
-        for (auto& x : p) x = dbl("a node coordinate");
+        for (auto& x : p) x = real("a node coordinate");
         if (parametric)
-          for (int k = 0; k < dim; ++k) in_.binary<double>("a parametric coordinate");
+          for (int k = 0; k < dim; ++k) skip_real("a parametric coordinate");
         if (!node_index_.try_emplace(tags[i], static_cast<std::uint32_t>(raw_.points.size()))
                  .second)
           in_.fail("node tag " + std::to_string(tags[i]) + " appears twice");
@@ -507,52 +440,33 @@ class Msh41Binary {
     have_nodes_ = true;
   }
 
-  template <std::size_t N>
-  std::array<std::uint32_t, N> refs(std::uint64_t etag) {
-    std::array<std::uint32_t, N> e;
-    for (std::size_t i = 0; i < N; ++i) {
-      const std::uint64_t t = sz("a node tag", kTagMax);
-      auto it = node_index_.find(t);
-      if (it == node_index_.end())
-        in_.fail("element " + std::to_string(etag) + " refers to node " + std::to_string(t) +
-                 ", which is not in $Nodes");
-      e[i] = it->second;
-    }
-    return e;
-  }
-
   void elements() {
     if (!have_nodes_) in_.fail("$Elements before $Nodes");
-    in_.end_line();
-    const std::uint64_t blocks = sz("a number of element blocks");
-    sz("a number of elements", kTagMax);
-    sz("the minimum element tag", kTagMax);
-    sz("the maximum element tag", kTagMax);
+    begin_data();
+    const std::uint64_t blocks = count("a number of element blocks");
+    count("a number of elements", kTagMax);
+    count("the minimum element tag", kTagMax);
+    count("the maximum element tag", kTagMax);
     for (std::uint64_t b = 0; b < blocks; ++b) {
-      const int dim = i32("an entity dimension");
-      const int entity = i32("an entity tag");
-      const int type = i32("an element type");
-      const std::uint64_t n = sz("a number of elements in the block", kTagMax);
+      const int dim = integer("an entity dimension");
+      const int entity = integer("an entity tag");
+      const int type = integer("an element type");
+      const std::uint64_t n = count("a number of elements in the block", kTagMax);
       if (dim < 0 || dim > 3) in_.fail("entity dimension " + std::to_string(dim) + " is not 0-3");
-      const auto [tdim, nodes] = gmsh_type(type);
-      if (nodes == 0)
+      if (Binary && gmsh_type(type).second == 0)
         in_.fail("unknown element type " + std::to_string(type) +
                  " (a binary file cannot be read past it)");
       auto it = physical_[dim].find(entity);
       const int phys = it == physical_[dim].end() ? 0 : it->second;
       const int tag = phys > 0 ? phys - 1 : std::max(0, std::abs(entity) - 1);
+      const auto node_tag = [&] { return count("a node tag", kTagMax); };
+      const auto skip_nodes = [&](int nodes) {
+        if (!Binary && nodes == 0) in_.skip_line();
+        for (int k = 0; k < nodes; ++k) Binary ? void(node_tag()) : void(in_.token("a node tag"));
+      };
       for (std::uint64_t i = 0; i < n; ++i) {
-        const std::uint64_t etag = sz("an element tag", kTagMax);
-        if (type == 1) {
-          raw_.lines.add(refs<2>(etag), tag, etag);
-        } else if (type == 2) {
-          raw_.triangles.add(refs<3>(etag), tag, etag);
-        } else if (type == 4) {
-          raw_.tetrahedra.add(refs<4>(etag), tag, etag);
-        } else {
-          if (tdim != 0) raw_.add_other(tdim, "Gmsh elements of type " + std::to_string(type));
-          for (int k = 0; k < nodes; ++k) sz("a node tag", kTagMax);
-        }
+        const std::uint64_t etag = count("an element tag", kTagMax);
+        add_msh_element(in_, raw_, node_index_, type, dim, tag, etag, node_tag, skip_nodes);
       }
     }
   }
@@ -560,12 +474,12 @@ class Msh41Binary {
   TokenReader& in_;
   RawMesh& raw_;
   std::array<std::unordered_map<int, int>, 4> physical_;  // (dim, entity) -> physical tag
-  std::unordered_map<std::uint64_t, std::uint32_t> node_index_;
+  NodeIndex node_index_;
   bool have_nodes_ = false;
 };
 
 void read_msh22(TokenReader& in, RawMesh& raw) {
-  std::unordered_map<std::uint64_t, std::uint32_t> node_index;
+  NodeIndex node_index;
   bool have_nodes = false;
   while (!in.at_end()) {
     const std::string section(in.token("a section"));
@@ -576,7 +490,7 @@ void read_msh22(TokenReader& in, RawMesh& raw) {
       const std::uint64_t n = in.count("a number of nodes");
       raw.points.reserve(in.reservable(n, 8));  // "t x y z\n": >= 8 bytes a node
       for (std::uint64_t i = 0; i < n; ++i) {
-        const std::uint64_t t = in.count("a node number", std::numeric_limits<std::int64_t>::max());
+        const std::uint64_t t = in.count("a node number", kTagMax);
         Vec<3> p;
         for (auto& x : p) x = in.real("a node coordinate");
         if (!node_index.try_emplace(t, static_cast<std::uint32_t>(raw.points.size())).second)
@@ -587,11 +501,9 @@ void read_msh22(TokenReader& in, RawMesh& raw) {
       in.skip_to("$EndNodes");
     } else if (section == "$Elements") {
       if (!have_nodes) in.fail("$Elements before $Nodes");
-      const std::uint64_t n =
-          in.count("a number of elements", std::numeric_limits<std::int64_t>::max());
+      const std::uint64_t n = in.count("a number of elements", kTagMax);
       for (std::uint64_t i = 0; i < n; ++i) {
-        const std::uint64_t etag =
-            in.count("an element number", std::numeric_limits<std::int64_t>::max());
+        const std::uint64_t etag = in.count("an element number", kTagMax);
         const int type = in.int_value("an element type");
         if (gmsh_type(type).first < 0) in.fail("unknown element type " + std::to_string(type));
         const std::uint64_t ntags = in.count("a number of tags", 1000);
@@ -602,7 +514,13 @@ void read_msh22(TokenReader& in, RawMesh& raw) {
           if (k == 1) elementary = t;
         }
         const int tag = phys > 0 ? phys - 1 : elementary > 0 ? elementary - 1 : 0;
-        add_msh_element(in, raw, node_index, type, -1, tag, etag);
+        add_msh_element(
+            in, raw, node_index, type, -1, tag, etag,
+            [&] { return in.count("a node tag", kTagMax); },
+            [&](int nodes) {
+              if (nodes == 0) in.skip_line();
+              for (int k = 0; k < nodes; ++k) in.token("a node tag");
+            });
       }
       in.skip_to("$EndElements");
     } else {
@@ -638,9 +556,9 @@ RawMesh read_msh(const std::string& path) {
   }
   in.skip_to("$EndMeshFormat");
   if (file_type == 1)
-    Msh41Binary(in, raw).read();
+    Msh41Reader<true>(in, raw).read();
   else if (v41)
-    read_msh41(in, raw);
+    Msh41Reader<false>(in, raw).read();
   else
     read_msh22(in, raw);
   raw.lines.sort();

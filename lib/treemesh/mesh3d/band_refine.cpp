@@ -40,8 +40,11 @@ tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
       if (t.leaf_count() > p.max_leaves)
         throw LimitError("the octree refinement passed " + std::to_string(p.max_leaves) +
                          " leaves at finest side " + number_string(hf) +
-                         ", where their lattice alone would exceed max_memory; raise min_size "
-                         "or max_memory");
+                         ", where their lattice alone would exceed max_memory" +
+                         (p.max_memory
+                              ? " = " + number_string(std::round(p.max_memory / 1e6)) + " MB"
+                              : std::string()) +
+                         "; raise min_size or max_memory");
     }
     if (t.node(e.node).level >= p.depth) continue;
     const Box<3> b = t.cell(e.node);

@@ -37,6 +37,7 @@ struct BandRefineParams {
   /// Stop with a LimitError once the tree has more leaves than this (mesh_limits.h derives it
   /// from max_memory), checked as the refinement goes.
   std::size_t max_leaves = static_cast<std::size_t>(-1);
+  std::size_t max_memory = 0;  ///< the memory bound behind max_leaves, bytes, for the message
 };
 
 /// The refined octree (not balanced). point_splits: cells split for the refine_points only.

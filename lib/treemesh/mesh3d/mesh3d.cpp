@@ -61,6 +61,7 @@ TetMesh mesh_once(const SurfaceIndex& index, std::size_t input_triangles, const 
     rp.refine_points = params.refine_points;
     rp.progress = params.progress;
     rp.max_leaves = refinement_leaf_cap(params.limits, input_triangles);
+    rp.max_memory = memory_limit(params.limits);
     auto t = refine_band(index, rp, &st.point_splits);
     if (params.progress) params.progress({"balance", 0, 0});
     tree::balance(t, {.kind = tree::BalanceKind::face_edge, .progress = params.progress});
