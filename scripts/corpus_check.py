@@ -295,6 +295,8 @@ EXACT3D_HELD = {"bracket.off", "cube.off", "duct.obj", "joint.off", "pipe.off", 
 # ... and where ../shared/tools/check_exact.py agrees today (on curved creases it wants chords
 # within 5% of the median edge, which ours exceed in places: docs/mesh3d.md).
 EXACT3D_CHECK_HELD = {"duct.obj", "sphere.off", "sphere.ply", "sphere.stl", "star.off"}
+# Where it does not hold yet: the curves matched today, as floors (a regression fails the stage).
+EXACT3D_MIN_CURVES = {"fandisk.off": 34, "anchor.off": 30, "casting.off": 91, "rotor.off": 7}
 # check_exact.py runs for minutes on models with thousands of feature edges (scans at 30 degrees).
 EXACT3D_CHECK_MAX_EDGES = 1000
 
@@ -343,6 +345,8 @@ def stage_exact3d(cli, corpus, out):
                 verdict = "check_exact.py: no verdict within 180 s"
         if f.name in EXACT3D_HELD and e.get("contract_ok") is not True:
             why.append("the contract no longer holds")
+        if e.get("curves_matched", 0) < EXACT3D_MIN_CURVES.get(f.name, 0):
+            why.append(f"fewer than {EXACT3D_MIN_CURVES[f.name]} curves matched")
         ok = not why
         print(f"  {'ok  ' if ok else 'FAIL'} {f.name}: {s.get('tetrahedra', '?')} tets,"
               f" corners {e.get('corners_matched', '?')}/{e.get('corners', '?')},"

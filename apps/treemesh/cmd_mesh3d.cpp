@@ -299,6 +299,7 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("patches", fm.patches)
       .add("sharpest_convex_crease", ms.sharpest_convex_crease)
       .add("refused_moves", fm.refused_moves)
+      .add("curve_detours", fm.curve_detours)
       .add("straddling_vertices", fm.straddling_vertices)
       .add("max_move", fm.max_move)
       .add("problem_count", fm.problem_count)
@@ -432,9 +433,9 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
     const auto& fm = ms.matching;
     std::printf(
         "  %-8s %8.3f s  %zu feature edges (sharpest convex crease %.1f deg): corners %zu/%zu, "
-        "curves %zu/%zu, %zu patches; %zu moves refused, max move %.2f cells\n",
+        "curves %zu/%zu, %zu patches; %zu moves refused, %zu detours, max move %.2f cells\n",
         "exact", fm.seconds, ms.feature_edges, ms.sharpest_convex_crease, fm.corners_matched,
-        fm.corners, fm.curves_matched, fm.curves, fm.patches, fm.refused_moves,
+        fm.corners, fm.curves_matched, fm.curves, fm.patches, fm.refused_moves, fm.curve_detours,
         fm.max_move / ms.finest_side);
     if (ms.flips.passes > 0)
       std::printf("  %-8s %8s    flips: %zu 2-3, %zu edge removals (%zu on flat faces); band tets outside 18-150 deg: %zu -> %zu\n",

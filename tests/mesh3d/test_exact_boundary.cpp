@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <numbers>
 #include <string>
@@ -138,8 +139,36 @@ TEST(ExactBoundary, parameters_out_of_range) {
   p.matching.search_radius = 0;
   EXPECT_THROW(mesh_surface(s, p), ParameterError);
   p.matching.search_radius = 2;
+  p.matching.band_min_target = 61;
+  EXPECT_THROW(mesh_surface(s, p), ParameterError);
+  p.matching.band_min_target = 18;
+  p.matching.band_max_target = 181;
+  EXPECT_THROW(mesh_surface(s, p), ParameterError);
+  p.matching.band_max_target = 150;
   p.features.feature_angle = 180;
   EXPECT_THROW(mesh_surface(s, p), ParameterError);
+}
+
+/// Corpus CAD models (skipped without ../shared): the optimisation's targets 18 / 150 degrees
+/// on every tet, band or not; measured after curve vertices could slide and the tets outside
+/// the targets joined the band (docs/mesh3d.md, "Exact boundaries"). A floor against
+/// regressions where the target is not met yet.
+TEST(ExactBoundary, corpus_cad_models_reach_the_angle_targets_where_they_did) {
+  const std::filesystem::path dir =
+      std::filesystem::path(treemesh::testing::shared_dir()) / "corpus" / "surfaces";
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << "no corpus at " << dir;
+  struct Case {
+    const char* name;
+    double min_floor, max_cap;
+  };
+  // Measured: fandisk [18.97, 146.80] (the target), anchor [18.86, 169.14] (4 tets above 150).
+  for (const Case c : {Case{"fandisk.off", 18, 150}, Case{"anchor.off", 18, 170}}) {
+    const ExactRun r = mesh_exact(io::read_surface((dir / c.name).string()));
+    expect_sound(r);
+    const QualityReport q = quality_report(r.m);
+    EXPECT_GE(q.min_angle, c.min_floor) << c.name;
+    EXPECT_LE(q.max_angle, c.max_cap) << c.name;
+  }
 }
 
 }  // namespace

@@ -41,7 +41,10 @@ struct Motion {
 Motion random_motion(std::mt19937_64& rng, double scale, double size) {
   std::normal_distribution<double> g;
   double q[4], n = 0;
-  for (auto& x : q) n += (x = g(rng)) * x;
+  for (auto& x : q) {
+    x = g(rng);
+    n += x * x;
+  }
   n = std::sqrt(n);
   for (auto& x : q) x /= n;
   const double w = q[0], x = q[1], y = q[2], z = q[3];

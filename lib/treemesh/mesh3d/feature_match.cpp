@@ -77,6 +77,8 @@ class Matcher {
         h_(h),
         r_(params.search_radius * h),
         floor_(params.angle_floor),
+        band_min_(params.band_min_target),
+        band_max_(params.band_max_target),
         st_(st),
         groups_(std::make_shared<GroupIndex>(s)) {
     build_incidence();
@@ -166,14 +168,28 @@ class Matcher {
   /// Drops path[i] while path[i - 1] and path[i + 1] share a boundary edge: otherwise their
   /// boundary triangle would have all three corners on the curve (flat).
   void shortcut(std::vector<std::uint32_t>& path) const;
-  bool place_on_curve(const std::vector<std::uint32_t>& path, const Polyline& line,
-                      std::size_t index);
+  /// Curve parameters of the path's vertices: nearest points, made increasing along the path
+  /// (one not beyond its predecessor goes evenly between its neighbours), from t0 to t1.
+  std::vector<double> path_parameters(const std::vector<std::uint32_t>& path, const Polyline& line,
+                                      double t0, double t1) const;
+  /// Moves the inner path vertices onto the curve; a run of refused ones is replaced by a
+  /// detour (another boundary path between its placed ends, through movable vertices) when one
+  /// exists. Returns whether every vertex of the final path is on the curve.
+  bool place_on_curve(std::vector<std::uint32_t>& path, const Polyline& line, std::size_t index,
+                      const Candidates& d);
+  /// Tries the moves of path[1 .. n - 2] to parameters t, in order, then the refused ones again
+  /// (up to twice, after make_room). Returns the indices still refused.
+  /// The windows (window_) of the curve vertices of a placed path.
+  void set_windows(const std::vector<std::uint32_t>& path, const Polyline& line, std::size_t index);
+  std::vector<std::size_t> move_onto_curve(const std::vector<std::uint32_t>& path,
+                                           const std::vector<double>& t, const Polyline& line,
+                                           std::size_t index);
 
   TetMesh& m_;
   const TriangleSurface& s_;
   const SurfaceIndex& index_;
   const SurfaceFeatures& f_;
-  double h_, r_, floor_;
+  double h_, r_, floor_, band_min_, band_max_;
   FeatureMatchStats& st_;
   std::shared_ptr<const GroupIndex> groups_;  // shared with FeatureConstraints
   std::vector<Vec<3>> start_;                   // positions before matching
@@ -183,6 +199,11 @@ class Matcher {
   std::vector<std::uint8_t> role_;
   std::vector<char> moved_;
   std::vector<int> curve_of_;  // curve vertices: their curve
+  // Curve vertices: the piece of their curve they may slide along in the optimisation, from
+  // 40% of the way back to their predecessor on the path to 40% of the way to their successor
+  // (so neighbours never cross).
+  std::unordered_map<std::uint32_t, std::vector<Vec<3>>> window_;
+  std::unordered_map<std::uint32_t, double> placed_at_;  // curve vertices: their curve parameter
   std::vector<int> group_of_;  // face vertices: their group
   std::vector<char> has_group_, straddles_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid_;
@@ -561,13 +582,13 @@ void Matcher::shortcut(std::vector<std::uint32_t>& path) const {
   }
 }
 
-bool Matcher::place_on_curve(const std::vector<std::uint32_t>& path, const Polyline& line,
-                             std::size_t index) {
+std::vector<double> Matcher::path_parameters(const std::vector<std::uint32_t>& path,
+                                             const Polyline& line, double t0, double t1) const {
   // Nearest curve parameter of every inner vertex; where one is not beyond its predecessor, it
   // goes halfway between that and the next one that is (the path's order is kept).
   const std::size_t n = path.size();
-  std::vector<double> t(n, 0);
-  t[n - 1] = line.length();
+  std::vector<double> t(n, t0);
+  t[n - 1] = t1;
   for (std::size_t i = 1; i + 1 < n; ++i) {
     const Vec<3>& x = m_.vertices[path[i]];
     double best = 1e300;
@@ -587,15 +608,22 @@ bool Matcher::place_on_curve(const std::vector<std::uint32_t>& path, const Polyl
              (t[j] - t[i - 1]) * static_cast<double>(k - i + 1) / static_cast<double>(j - i + 1);
     i = j - 1;
   }
+  return t;
+}
+
+std::vector<std::size_t> Matcher::move_onto_curve(const std::vector<std::uint32_t>& path,
+                                                  const std::vector<double>& t,
+                                                  const Polyline& line, std::size_t index) {
   // Moves in path order; the refused ones are retried (up to twice) once the others are placed,
   // as those moves change what is valid around them.
   std::vector<std::size_t> pending;
-  for (std::size_t i = 1; i + 1 < n; ++i) pending.push_back(i);
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) pending.push_back(i);
   for (int round = 0; round < 3 && !pending.empty(); ++round) {
     std::vector<std::size_t> refused;
     for (std::size_t i : pending) {
       if (round > 0) make_room(path[i], line);
       if (move(path[i], line.at(t[i]))) {
+        placed_at_[path[i]] = t[i];
         role_[path[i]] = kCurve;
         curve_of_[path[i]] = static_cast<int>(index);
         ++st_.curve_vertices;
@@ -605,13 +633,105 @@ bool Matcher::place_on_curve(const std::vector<std::uint32_t>& path, const Polyl
     }
     pending = std::move(refused);
   }
-  const bool ok = pending.empty();
-  for (std::size_t i : pending)
+  return pending;
+}
+
+void Matcher::set_windows(const std::vector<std::uint32_t>& path, const Polyline& line,
+                          std::size_t index) {
+  // The parameters the vertices were placed at (the path's ends: 0 and the length).
+  const std::size_t n = path.size();
+  const auto param = [&](std::size_t i, double& t) {
+    if (i == 0 || i + 1 == n) {
+      t = i == 0 ? 0 : line.length();
+      return true;
+    }
+    const auto it = placed_at_.find(path[i]);
+    if (it == placed_at_.end() || role_[path[i]] != kCurve ||
+        curve_of_[path[i]] != static_cast<int>(index))
+      return false;
+    t = it->second;
+    return true;
+  };
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const std::uint32_t v = path[i];
+    double tp = 0, t = 0, tn = 0;
+    if (!param(i - 1, tp) || !param(i, t) || !param(i + 1, tn)) continue;
+    const double lo = t - 0.4 * (t - tp), hi = t + 0.4 * (tn - t);
+    if (!(lo < t && t < hi)) continue;
+    std::vector<Vec<3>> w{line.at(lo)};
+    for (std::size_t k = 0; k < line.p.size(); ++k)
+      if (line.arc[k] > lo && line.arc[k] < hi) w.push_back(line.p[k]);
+    w.push_back(line.at(hi));
+    window_[v] = std::move(w);
+  }
+}
+
+bool Matcher::place_on_curve(std::vector<std::uint32_t>& path, const Polyline& line,
+                             std::size_t index, const Candidates& d) {
+  const std::vector<double> t = path_parameters(path, line, 0, line.length());
+  const std::vector<std::size_t> refused = move_onto_curve(path, t, line, index);
+  // Each run of refused vertices path[i .. j - 1] (its ends path[i - 1], path[j] placed): a
+  // detour between the ends through free vertices that can move now, avoiding the path; it
+  // replaces the run when all its vertices reach the curve (none does otherwise: the detour's
+  // moves are undone where one is refused, so no stray vertex is left on the curve).
+  std::vector<std::uint32_t> out{path.front()};
+  std::vector<Vec<3>> unplaced;
+  std::size_t r = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    if (r == refused.size() || refused[r] != i) {
+      out.push_back(path[i]);
+      continue;
+    }
+    std::size_t j = i;
+    while (r < refused.size() && refused[r] == j) ++r, ++j;
+    const std::unordered_set<std::uint32_t> blocked(path.begin(), path.end());
+    auto detour = shortest_path(path[i - 1], path[j], d, blocked, kNone, true);
+    bool ok = detour.size() >= 2;
+    if (ok && detour.size() > 2) {
+      const std::vector<double> td = path_parameters(detour, line, t[i - 1], t[j]);
+      std::vector<std::pair<std::uint32_t, Vec<3>>> undo;
+      for (std::size_t k = 1; ok && k + 1 < detour.size(); ++k) {
+        const std::uint32_t w = detour[k];
+        const Vec<3> before = m_.vertices[w];
+        if (move(w, line.at(td[k]))) {
+          placed_at_[w] = td[k];
+          undo.emplace_back(w, before);
+          role_[w] = kCurve;
+          curve_of_[w] = static_cast<int>(index);
+          ++st_.curve_vertices;
+        } else {
+          ok = false;
+        }
+      }
+      if (!ok)
+        for (auto it = undo.rbegin(); it != undo.rend(); ++it) {
+          // Back where it was where that is valid (neighbours that relaxed or dragged stay, as
+          // after any refused move); else it stays, a free vertex on the curve, on the surface.
+          if (valid_at(it->first, it->second)) m_.vertices[it->first] = it->second;
+          role_[it->first] = kFree;
+          curve_of_[it->first] = -1;
+          --st_.curve_vertices;
+        }
+    }
+    if (ok) {
+      ++st_.curve_detours;
+      out.insert(out.end(), detour.begin() + 1, detour.end());
+    } else {
+      for (std::size_t k = i; k < j; ++k) unplaced.push_back(line.at(t[k]));
+      out.insert(out.end(), path.begin() + static_cast<std::ptrdiff_t>(i),
+                 path.begin() + static_cast<std::ptrdiff_t>(j + 1));
+    }
+    i = j;
+  }
+  path = std::move(out);
+  set_windows(path, line, index);
+  for (const auto& q : unplaced)
     problem(
         "curve " + std::to_string(index) + ": a vertex cannot move onto it without inverting a tet",
-        line.at(t[i]));
-  for (std::size_t i = 0; i + 1 < n; ++i) curve_edges_.insert(edge_key(path[i], path[i + 1]));
-  return ok;
+        q);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    curve_edges_.insert(edge_key(path[i], path[i + 1]));
+  return unplaced.empty();
 }
 
 bool Matcher::match_curve(std::size_t index, const FeatureCurve& c) {
@@ -694,7 +814,7 @@ bool Matcher::match_curve(std::size_t index, const FeatureCurve& c) {
       oriented = Polyline(std::move(reversed));
     }
   }
-  return place_on_curve(path, oriented, index);
+  return place_on_curve(path, oriented, index, d);
 }
 
 void Matcher::match_curves() {
@@ -800,14 +920,19 @@ class FeatureConstraintsBuilder {
     c.fixed_.clear();
     c.movable_.clear();
     c.pinned_.clear();
+    c.sliding_.clear();
   }
   static void set_curve(FeatureConstraints& c, std::uint32_t v, int curve) { c.where_[v] = curve; }
+  static void set_window(FeatureConstraints& c, std::uint32_t v, std::vector<Vec<3>> w) {
+    c.windows_[v] = std::move(w);
+  }
   static void set_group(FeatureConstraints& c, std::uint32_t v, int group) {
     c.where_[v] = -1 - group;
   }
-  static void add(FeatureConstraints& c, std::uint32_t v, bool movable, bool pinned) {
+  static void add(FeatureConstraints& c, std::uint32_t v, bool movable, bool pinned, bool sliding) {
     (movable ? c.movable_ : c.fixed_).push_back(v);
     if (pinned) c.pinned_.push_back(v);
+    if (sliding) c.sliding_.push_back(v);
   }
 };
 
@@ -817,7 +942,9 @@ Vec<3> FeatureConstraints::project(std::uint32_t v, const Vec<3>& x, Vec<3>* nor
     return x;
   }
   if (where_[v] >= 0) {
-    const auto& p = curves_[static_cast<std::size_t>(where_[v])].p;
+    const auto it = windows_.find(v);
+    const auto& p =
+        it != windows_.end() ? it->second : curves_[static_cast<std::size_t>(where_[v])].p;
     Vec<3> best = p.front();
     double bd = 1e300;
     for (std::size_t k = 1; k < p.size(); ++k) {
@@ -855,6 +982,19 @@ std::vector<char> Matcher::band() const {
       if (!removed_[inc_[k]])
         for (auto u : m_.cells[inc_[k]]) band[u] = 1;
   }
+  // Tets outside the targets. Only tets with a boundary vertex can be: the lattice's uncut
+  // tets are within [45, 120] degrees, and every warped vertex and cut point is on the boundary.
+  for (std::size_t t = 0; t < m_.cells.size(); ++t) {
+    const auto& c = m_.cells[t];
+    if (removed_[t] ||
+        !(on_boundary_[c[0]] || on_boundary_[c[1]] || on_boundary_[c[2]] || on_boundary_[c[3]]))
+      continue;
+    const auto& x = m_.vertices;
+    const auto ang = dihedral_angles(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
+    const auto [lo, hi] = std::minmax_element(ang.begin(), ang.end());
+    if (*lo < band_min_ || *hi > band_max_)
+      for (auto u : c) band[u] = 1;
+  }
   return band;
 }
 
@@ -865,14 +1005,20 @@ void Matcher::constraints(FeatureConstraints& c, const std::vector<std::uint32_t
   for (std::uint32_t v = 0; v < nv; ++v) {
     const std::uint32_t w = to.empty() ? v : to[v];
     if (w == kNone) continue;
-    // Corners and curve vertices stay (sliding along a curve can reorder its vertices); so do
-    // boundary vertices that matched nothing.
+    // Corners stay, and so do boundary vertices that matched nothing; curve vertices slide in
+    // their windows (none crosses a neighbour) but count as pinned for the flips.
     const bool pinned = role_[v] == kCorner || role_[v] == kCurve ||
                         (on_boundary_[v] && role_[v] == kFree && (straddles_[v] || !has_group_[v]));
-    if (role_[v] == kCurve) FeatureConstraintsBuilder::set_curve(c, w, curve_of_[v]);
+    bool slides = false;
+    if (role_[v] == kCurve) {
+      FeatureConstraintsBuilder::set_curve(c, w, curve_of_[v]);
+      const auto it = window_.find(v);
+      if (it != window_.end()) FeatureConstraintsBuilder::set_window(c, w, it->second);
+      slides = it != window_.end();
+    }
     if (role_[v] == kFree && has_group_[v])
       FeatureConstraintsBuilder::set_group(c, w, group_of_[v]);
-    FeatureConstraintsBuilder::add(c, w, band[v] && !pinned, pinned);
+    FeatureConstraintsBuilder::add(c, w, band[v] && (!pinned || slides), pinned, band[v] && slides);
   }
 }
 
@@ -917,6 +1063,13 @@ void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
   if (!(params.angle_floor >= 0 && params.angle_floor < 60))
     throw ParameterError("angle_floor must be in [0, 60) degrees (got " +
                          std::to_string(params.angle_floor) + ")");
+  if (!(params.band_min_target >= 0 && params.band_min_target <= 60 &&
+        params.band_max_target >= 60 && params.band_max_target <= 180))
+    throw ParameterError(
+        "band_min_target must be in [0, 60] and band_max_target in [60, 180] "
+        "degrees (got " +
+        std::to_string(params.band_min_target) + ", " + std::to_string(params.band_max_target) +
+        ")");
   const auto t0 = std::chrono::steady_clock::now();
   FeatureMatchStats st;
   Matcher matcher(m, s, index, f, h, params, st);

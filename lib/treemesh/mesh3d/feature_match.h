@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "treemesh/core/export.h"
@@ -56,10 +57,14 @@ struct FeatureMatchParams {
   /// dihedral angle >= angle_floor. A higher floor refuses more moves (fewer features matched).
   /// In [0, 60).
   double angle_floor = 1;
-  /// After matching, optimise the feature band (the moved vertices and their neighbours): the
-  /// smoothing pass of tet_smoothing.h with corners and curve vertices fixed and face vertices
-  /// sliding on their groups. The minimum dihedral angle only rises.
+  /// After matching, optimise the feature band (the moved vertices and their neighbours, and
+  /// the vertices of every tet outside [band_min_target, band_max_target] degrees, wherever it
+  /// is): the smoothing pass of tet_smoothing.h with corners fixed, curve vertices sliding along
+  /// their curves and face vertices on their groups. The minimum dihedral angle only rises.
   bool optimise = true;
+  /// With optimise: tets outside this range join the band (stuffing's own, away from the
+  /// features, included), so the optimisation aims at the 18 / 150 degrees everywhere.
+  double band_min_target = 18, band_max_target = 150;
   /// With optimise: then 2-3 / 3-2 flips in the band (tet_flips.h) toward 18 / 150 degrees;
   /// boundary triangles and vertices do not change, the band's worst quality only rises.
   bool flips = true;
@@ -78,6 +83,7 @@ struct FeatureMatchStats {
   std::size_t patches = 0;
   std::size_t face_vertices = 0;        ///< boundary vertices projected onto their group
   std::size_t refused_moves = 0;        ///< moves not made (they would invert a tet)
+  std::size_t curve_detours = 0;        ///< runs of refused curve vertices replaced by another path
   std::size_t peeled_tets = 0;          ///< boundary tets a move flattened, removed
   std::size_t straddling_vertices = 0;  ///< vertices between patches of two groups, off every curve
   double max_move = 0;                  ///< largest vertex move, model units
@@ -90,10 +96,12 @@ struct FeatureMatchStats {
 };
 
 /// Where each vertex of a matched mesh may move, for the optimisation that follows matching:
-/// corners and curve vertices nowhere (project() keeps a curve vertex on its curve, for callers
-/// that free them), face vertices on their group, interior vertices freely; vertices away from the
-/// features not at all (so the tets there keep the stuffing's proven range). Refers to the surface,
-/// which must outlive it.
+/// corners nowhere; curve vertices along their curve, within a window from 40% of the way back
+/// to their predecessor on it to 40% of the way to their successor (so neighbours never cross);
+/// face vertices on their group; interior vertices freely; vertices away from the features not
+/// at all (so the tets there keep the stuffing's proven range). Curve vertices count as pinned
+/// (pinned()) all the same: flips keep the curve's edges, and the whole-mesh smoothing of
+/// --smooth keeps them fixed. Refers to the surface, which must outlive it.
 class TREEMESH_API FeatureConstraints {
  public:
   FeatureConstraints() = default;
@@ -105,6 +113,8 @@ class TREEMESH_API FeatureConstraints {
   /// Vertices that must not move wherever the optimisation runs: corners, curve vertices and
   /// boundary vertices that matched nothing (straddling two groups), ascending.
   const std::vector<std::uint32_t>& pinned() const { return pinned_; }
+  /// The curve vertices that may slide along their curves (movable, and pinned), ascending.
+  const std::vector<std::uint32_t>& sliding() const { return sliding_; }
   /// For TetSmoothParams::boundary_projection.
   Vec<3> project(std::uint32_t v, const Vec<3>& x, Vec<3>* normal) const;
 
@@ -118,7 +128,9 @@ class TREEMESH_API FeatureConstraints {
   std::shared_ptr<const GroupIndex> groups_;
   std::vector<Curve> curves_;
   std::vector<int> where_;  ///< per vertex: curve index (>= 0), -1 - group (face), or kNowhere
-  std::vector<std::uint32_t> fixed_, movable_, pinned_;
+  /// Curve vertices that may slide: the piece of their curve they stay on.
+  std::unordered_map<std::uint32_t, std::vector<Vec<3>>> windows_;
+  std::vector<std::uint32_t> fixed_, movable_, pinned_, sliding_;
 };
 
 /// Moves boundary vertices of m onto the features `f` of surface `s` (see above) and sets the

@@ -120,12 +120,19 @@ void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& inde
 void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
                      const TetSmoothParams& sp, int rounds,
                      const std::function<TetFlipParams()>& flip_params, Mesh3dStats& st,
-                     std::vector<std::uint32_t>* touched) {
+                     std::vector<std::uint32_t>* touched,
+                     const std::vector<std::uint32_t>* first_round_fixed = nullptr) {
   if (!flip_params) rounds = 1;
   std::vector<std::uint32_t> focus;  // vertices of the tets the last flips made
   for (int round = 0; round < rounds; ++round) {
     TetSmoothStats ss;
-    smooth_tets(m, &s, &index, sp, &ss);
+    if (round == 0 && first_round_fixed) {
+      TetSmoothParams first = sp;
+      first.fixed = *first_round_fixed;
+      smooth_tets(m, &s, &index, first, &ss);
+    } else {
+      smooth_tets(m, &s, &index, sp, &ss);
+    }
     if (round == 0) {
       st.smooth = ss;
     } else {
@@ -196,7 +203,13 @@ void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
       for (auto v : fc.pinned()) fp.pinned[v] = 1;
       return fp;
     };
-  smooth_and_flip(m, s, index, sp, 2, flips, st, &band);
+  // Curve vertices slide in the second round only: the first, with them fixed, reaches the
+  // extremes it did before they could (sliding first ended lower on pipe and rotor: 5.57 and
+  // 9.51 degrees against 6.21 and 12.22), the second then mends what they pin.
+  std::vector<std::uint32_t> first_fixed;
+  std::set_union(sp.fixed.begin(), sp.fixed.end(), fc.sliding().begin(), fc.sliding().end(),
+                 std::back_inserter(first_fixed));
+  smooth_and_flip(m, s, index, sp, 2, flips, st, &band, params.smooth ? nullptr : &first_fixed);
   if (params.smooth) {
     band.resize(m.vertices.size());
     for (std::uint32_t v = 0; v < band.size(); ++v) band[v] = v;
