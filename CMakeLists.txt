@@ -12,6 +12,7 @@ option(TREEMESH_BUILD_APPS "Build the treemesh command-line tool" ON)
 option(TREEMESH_BUILD_EXAMPLES "Build examples/cpp (run as tests)" ON)
 option(TREEMESH_BUILD_PYTHON "Build the Python module (pip install . sets this; needs nanobind)" OFF)
 option(TREEMESH_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; scripts/fuzz)" OFF)
+option(TREEMESH_MPI "Build the distributed 3D mesher treemesh-mpi (needs MPI and p4est: libopenmpi-dev, libp4est-dev)" OFF)
 option(TREEMESH_SANITIZE "Build our own targets with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test --sanitize)" OFF)
 
 include(GNUInstallDirs)
@@ -29,6 +30,16 @@ add_library(treemesh_tetgen INTERFACE)
 target_include_directories(treemesh_tetgen INTERFACE ${TETGEN_INCLUDE_DIR})
 target_link_libraries(treemesh_tetgen INTERFACE ${TETGEN_LIBRARY})
 target_compile_definitions(treemesh_tetgen INTERFACE TETLIBRARY)
+
+# The distributed mesher (TREEMESH_MPI): MPI and p4est/libsc (Debian's p4est 2.2 ships neither a
+# pkg-config nor a CMake file).
+if(TREEMESH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  find_path(P4EST_INCLUDE_DIR p8est.h PATH_SUFFIXES p4est REQUIRED)
+  find_library(P4EST_LIBRARY NAMES p4est REQUIRED)
+  find_library(SC_LIBRARY NAMES sc REQUIRED)
+  find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
+endif()
 
 # Warnings for our own targets only.
 add_library(treemesh_warnings INTERFACE)

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # One test executable; every tests/<module>/test_*.cpp is a suite.
 file(GLOB TREEMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+list(FILTER TREEMESH_TEST_SOURCES EXCLUDE REGEX "/distributed/")  # the MPI tests, below
 add_executable(treemesh_tests ${TREEMESH_TEST_SOURCES} support/paths.cpp)
 target_link_libraries(treemesh_tests PRIVATE treemesh::treemesh TBB::tbb GTest::gtest GTest::gtest_main
                       treemesh_warnings)
@@ -138,4 +139,23 @@ if(TREEMESH_SANITIZE)
   if(Python3_Interpreter_FOUND)
     set_tests_properties(python_package PROPERTIES DISABLED TRUE)
   endif()
+endif()
+
+# The distributed mesher's tests (TREEMESH_MPI; label mpi): one executable with an MPI main,
+# run by mpirun on 1, 2 and 3 ranks (3 on 2 cores: --oversubscribe). Each case compares with
+# the serial library linked into the same executable.
+if(TREEMESH_MPI)
+  file(GLOB TREEMESH_MPI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/distributed/*.cpp)
+  add_executable(treemesh_mpi_tests ${TREEMESH_MPI_TEST_SOURCES} support/paths.cpp)
+  target_link_libraries(treemesh_mpi_tests PRIVATE treemesh_distributed GTest::gtest
+                        treemesh_warnings)
+  target_include_directories(treemesh_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(treemesh_mpi_tests treemesh_cli)
+  foreach(np 1 2 3)
+    add_test(NAME mpi_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} -n ${np} --oversubscribe $<TARGET_FILE:treemesh_mpi_tests>)
+    # Open MPI refuses root without these (CI containers run as root).
+    set_tests_properties(mpi_np${np} PROPERTIES LABELS mpi TIMEOUT 600 ENVIRONMENT
+      "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
 endif()

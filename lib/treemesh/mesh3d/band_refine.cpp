@@ -11,6 +11,44 @@
 
 namespace treemesh::mesh {
 
+double finest_side_for(double h) {
+  return std::ldexp(1.0, static_cast<int>(std::floor(std::log2(h))));
+}
+
+BandRoot band_root(const Box<3>& bbox, double h_req) {
+  BandRoot r;
+  double extent = 0;
+  for (int a = 0; a < 3; ++a) extent = std::max(extent, bbox.hi[a] - bbox.lo[a]);
+  r.finest_side = finest_side_for(h_req);
+  const double hf = r.finest_side;
+  r.side = hf;
+  while (r.side < extent + 6 * hf) r.side *= 2, ++r.depth;
+  for (int a = 0; a < 3; ++a) {
+    const double c = 0.5 * (bbox.lo[a] + bbox.hi[a]);
+    r.origin[a] = std::floor((c - 0.5 * r.side) / hf) * hf;  // on the finest grid
+  }
+  return r;
+}
+
+BandSplit band_split(const SurfaceIndex& index, const BandRefineParams& p, const Box<3>& b,
+                     std::size_t points_in_cell) {
+  const double hf = std::ldexp(p.side, -p.depth);
+  const double h = b.hi[0] - b.lo[0];
+  if (p.max_size > 0 && h > p.max_size) return BandSplit::max_size;
+  Box<3> g = b;
+  for (int a = 0; a < 3; ++a) g.lo[a] -= 2 * hf, g.hi[a] += 2 * hf;
+  if (index.meets(g)) return BandSplit::band;
+  if (points_in_cell >= 2) return BandSplit::points;
+  if (p.size_function) {
+    Vec<3> c;
+    for (int a = 0; a < 3; ++a) c[a] = 0.5 * (b.lo[a] + b.hi[a]);
+    const double want = p.size_function(c);
+    if (std::isfinite(want) && want > 0 && h > want && index.side(c) > 0)
+      return BandSplit::size_function;
+  }
+  return BandSplit::none;
+}
+
 tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
                          std::size_t* point_splits) {
   const double hf = std::ldexp(p.side, -p.depth);
@@ -44,27 +82,10 @@ tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
                          "or max_memory");
     }
     if (t.node(e.node).level >= p.depth) continue;
+    const BandSplit why = band_split(index, p, t.cell(e.node), e.end - e.begin);
+    if (why == BandSplit::points) ++splits;
+    if (why == BandSplit::none) continue;
     const Box<3> b = t.cell(e.node);
-    const double h = b.hi[0] - b.lo[0];
-    bool split = p.max_size > 0 && h > p.max_size;
-    bool near = false;
-    if (!split) {
-      Box<3> g = b;
-      for (int a = 0; a < 3; ++a) g.lo[a] -= 2 * hf, g.hi[a] += 2 * hf;
-      near = index.meets(g);
-      split = near;
-    }
-    if (!split && e.end - e.begin >= 2) {
-      split = true;
-      ++splits;
-    }
-    if (!split && p.size_function) {
-      Vec<3> c;
-      for (int a = 0; a < 3; ++a) c[a] = 0.5 * (b.lo[a] + b.hi[a]);
-      const double want = p.size_function(c);
-      split = std::isfinite(want) && want > 0 && h > want && (near || index.side(c) > 0);
-    }
-    if (!split) continue;
     const auto first = t.split(e.node);
     // Partition the points by slot (bit a set: the high side of axis a; the tie p[a] == mid
     // goes low, as in orthtree.h): by z into halves, by y into quarters, by x into eighths.

@@ -39,6 +39,28 @@ struct BandRefineParams {
   std::size_t max_leaves = static_cast<std::size_t>(-1);
 };
 
+/// The finest side used for a bound h > 0: the largest power of two not above h.
+TREEMESH_API double finest_side_for(double h);
+
+/// The root cube of the band octree: finest side hf = the largest power of two <= h_req, side =
+/// hf * 2^depth the smallest that covers the bounding box's largest extent with a margin of 3
+/// finest cells on every side, origin on the finest grid, the box centred. Shared by the serial
+/// mesher (mesh3d.cpp) and the distributed one (distributed/band_forest.h), so that both refine
+/// the same cube. Precondition: h_req > 0 finite, bbox non-empty.
+struct BandRoot {
+  Vec<3> origin{};
+  double side = 1;
+  int depth = 0;
+  double finest_side = 1;
+};
+TREEMESH_API BandRoot band_root(const Box<3>& bbox, double h_req);
+
+/// Why the band rule splits a cell (above the finest level) with box b holding points_in_cell of
+/// the refine_points: the rules of the file comment, tested in that order.
+enum class BandSplit { none, max_size, band, points, size_function };
+TREEMESH_API BandSplit band_split(const SurfaceIndex& index, const BandRefineParams& p,
+                                  const Box<3>& b, std::size_t points_in_cell);
+
 /// The refined octree (not balanced). point_splits: cells split for the refine_points only.
 /// @throws LimitError when the leaves pass max_leaves.
 TREEMESH_API tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,

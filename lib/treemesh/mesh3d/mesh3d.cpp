@@ -31,23 +31,17 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 /// One run at finest side bound h_req.
 TetMesh mesh_once(const SurfaceIndex& index, std::size_t input_triangles, const Box<3>& bb,
-                  double extent, double h_req, const Mesh3dParams& params, Mesh3dStats& st) {
+                  double h_req, const Mesh3dParams& params, Mesh3dStats& st) {
   const auto t0 = std::chrono::steady_clock::now();
-  // Finest side: the largest power of two <= h_req (the tree's split planes must be exact); the
-  // root: hf * 2^depth covering the box with a margin of 3 finest cells on every side.
-  const double hf = finest_side_for(h_req);
-  int depth = 0;
-  double side = hf;
-  while (side < extent + 6 * hf) side *= 2, ++depth;
+  // The root: hf * 2^depth covering the box with a margin of 3 finest cells (band_refine.h).
+  const BandRoot root = band_root(bb, h_req);
+  const double hf = root.finest_side, side = root.side;
+  const int depth = root.depth;
+  const Vec<3> origin = root.origin;
   if (depth > params.max_depth)
     throw ParameterError("min_size " + std::to_string(h_req) + " needs an octree of depth " +
                          std::to_string(depth) + " for this surface (limit " +
                          std::to_string(params.max_depth) + ")");
-  Vec<3> origin;
-  for (int a = 0; a < 3; ++a) {
-    const double c = 0.5 * (bb.lo[a] + bb.hi[a]);
-    origin[a] = std::floor((c - 0.5 * side) / hf) * hf;  // on the finest grid
-  }
   // The octree lives only until its lattice is built (about 10 bytes per output tet less at
   // the peak, which is at the end of stuffing).
   lattice::BccLattice lat;
@@ -209,10 +203,6 @@ void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
 
 }  // namespace
 
-double finest_side_for(double h) {
-  return std::ldexp(1.0, static_cast<int>(std::floor(std::log2(h))));
-}
-
 namespace {
 TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
                           Mesh3dStats* stats_out) {
@@ -245,13 +235,13 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
   for (int attempt = 0;; ++attempt) {
     m = TetMesh{};  // the previous attempt's mesh is not kept alive during the next
     try {
-      m = mesh_once(index, s.triangles.size(), bb, extent, h_req, params, st);
+      m = mesh_once(index, s.triangles.size(), bb, h_req, params, st);
     } catch (const LimitError&) {
       if (attempt == 0) throw;
       // The halved size would exceed a limit: mesh at the last size again and repair it.
       h_req *= 2;
       --st.refinements;
-      m = mesh_once(index, s.triangles.size(), bb, extent, h_req, params, st);
+      m = mesh_once(index, s.triangles.size(), bb, h_req, params, st);
       st.non_manifold_edges = non_manifold_boundary_edges(m).size();
       break;
     }

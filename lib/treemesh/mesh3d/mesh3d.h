@@ -23,6 +23,7 @@
 #include "treemesh/core/progress.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
+#include "treemesh/mesh3d/band_refine.h"
 #include "treemesh/mesh3d/feature_match.h"
 #include "treemesh/mesh3d/manifold_repair.h"
 #include "treemesh/mesh3d/mesh_limits.h"
@@ -111,8 +112,7 @@ struct Mesh3dStats {
 /// The default finest side is the larger bounding-box extent over this.
 inline constexpr double kDefaultCellsAcross = 32;
 
-/// The finest side used for a bound h > 0: the largest power of two not above h.
-TREEMESH_API double finest_side_for(double h);
+/// finest_side_for(h) (band_refine.h): the finest side used for a bound h.
 
 /// Meshes the inside of a closed surface (even-odd rule for nested components). Tets positively
 /// oriented, region id = face-connected component by decreasing volume (tet_regions.h); boundary

@@ -1,0 +1,86 @@
+// treemesh-mpi mesh (mpi_mesh.h): surface -> band forest on p4est -> [per-rank mesh] -> stats.
+#include "mpi_mesh.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "../treemesh/cli_support.h"
+#include "treemesh/core/error.h"
+#include "treemesh/distributed/band_forest.h"
+#include "treemesh/io/surface_reader.h"
+#include "treemesh/mesh3d/mesh3d.h"
+#include "treemesh/surface/surface_check.h"
+#include "treemesh/surface/surface_index.h"
+
+namespace treemesh::cli {
+
+void add_mpi_mesh_options(CLI::App& cmd, MpiMeshOptions& o) {
+  cmd.add_option("SURFACE", o.input, "closed triangle surface (.off .obj .stl .ply ...)")
+      ->required();
+  cmd.add_option("-o,--output", o.output, "output OUT.pvtu (pieces OUT_NNNN.vtu beside it)")
+      ->required();
+  cmd.add_option("--min-size", o.min_size,
+                 "bound on the finest cell side (default: largest extent / 32)")
+      ->check(number_in(0, INFINITY));
+  cmd.add_option("--max-size", o.max_size, "largest cell side (default: none)")
+      ->check(number_in(0, INFINITY));
+  cmd.add_flag("--stats", o.stats, "print a JSON object of counts, times and memory per rank");
+}
+
+namespace {
+/// Every rank's value on rank 0, as a JSON array.
+std::string per_rank(double v) {
+  int size = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  std::vector<double> all(static_cast<std::size_t>(size));
+  MPI_Gather(&v, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  std::string s = "[";
+  char buf[32];
+  for (std::size_t r = 0; r < all.size(); ++r) {
+    std::snprintf(buf, sizeof buf, "%.6g", all[r]);
+    s += (r ? ", " : "") + std::string(buf);
+  }
+  return s + "]";
+}
+}  // namespace
+
+int run_mpi_mesh(const MpiMeshOptions& o) {
+  const Stopwatch total;
+  PeakMemory peak;
+  check_output_directory(o.output);
+  const mesh::TriangleSurface s = io::read_surface(o.input);
+  mesh::check_closed_surface(s);
+  const mesh::SurfaceIndex index(s);
+  const Box<3> bb = index.bbox();
+  double extent = 0;
+  for (int a = 0; a < 3; ++a) extent = std::max(extent, bb.hi[a] - bb.lo[a]);
+  if (!(extent > 0)) throw InputError("the surface is flat or a point: nothing to mesh");
+  const double h_req = o.min_size > 0 ? o.min_size : extent / mesh::kDefaultCellsAcross;
+  const mesh::BandRoot root = mesh::band_root(bb, h_req);
+  mesh::BandRefineParams rp;
+  rp.origin = root.origin;
+  rp.side = root.side;
+  rp.depth = root.depth;
+  rp.max_size = o.max_size;
+
+  const Stopwatch forest_clock;
+  const distributed::BandForest forest(MPI_COMM_WORLD, index, rp);
+  const double forest_s = forest_clock.seconds();
+
+  if (o.stats) {
+    const std::string leaves = per_rank(static_cast<double>(forest.local_leaves()));
+    const std::string fs = per_rank(forest_s), ts = per_rank(total.seconds());
+    const std::string mem = per_rank(peak.bytes());
+    std::cout << "{\"global_leaves\": " << forest.global_leaves() << ", \"depth\": " << rp.depth
+              << ", \"finest_side\": " << root.finest_side << ", \"leaves\": " << leaves
+              << ", \"forest_s\": " << fs << ", \"total_s\": " << ts << ", \"peak_bytes\": " << mem
+              << "}\n";
+  }
+  return kOk;
+}
+
+}  // namespace treemesh::cli
