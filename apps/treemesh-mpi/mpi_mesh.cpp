@@ -1,4 +1,5 @@
-// treemesh-mpi mesh (mpi_mesh.h): surface -> band forest on p4est -> [per-rank mesh] -> stats.
+// treemesh-mpi mesh (mpi_mesh.h): surface -> band forest on p4est -> per-rank lattice and
+// stuffing -> pieces + .pvtu -> [--stats].
 #include "mpi_mesh.h"
 
 #include <mpi.h>
@@ -11,6 +12,8 @@
 #include "../treemesh/cli_support.h"
 #include "treemesh/core/error.h"
 #include "treemesh/distributed/band_forest.h"
+#include "treemesh/distributed/pvtu_writer.h"
+#include "treemesh/distributed/rank_mesh.h"
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/mesh3d/mesh3d.h"
 #include "treemesh/surface/surface_check.h"
@@ -46,6 +49,11 @@ std::string per_rank(double v) {
   }
   return s + "]";
 }
+int forest_size() {
+  int size = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
+}
 }  // namespace
 
 int run_mpi_mesh(const MpiMeshOptions& o) {
@@ -70,15 +78,33 @@ int run_mpi_mesh(const MpiMeshOptions& o) {
   const Stopwatch forest_clock;
   const distributed::BandForest forest(MPI_COMM_WORLD, index, rp);
   const double forest_s = forest_clock.seconds();
+  const distributed::RankMesh rm = distributed::mesh_rank(forest, index);
+  if (rm.global_cells == 0)
+    throw InputError("the surface encloses no lattice tet at cell size " +
+                     std::to_string(root.finest_side) + ": lower min_size");
+  const Stopwatch write_clock;
+  distributed::write_pvtu(MPI_COMM_WORLD, o.output, rm);
+  const double write_s = write_clock.seconds();
 
   if (o.stats) {
+    // Collective: every rank computes every field.
     const std::string leaves = per_rank(static_cast<double>(forest.local_leaves()));
-    const std::string fs = per_rank(forest_s), ts = per_rank(total.seconds());
+    const std::string tets = per_rank(static_cast<double>(rm.mesh.cells.size()));
+    const std::string lattice = per_rank(static_cast<double>(rm.lattice_tets));
+    const std::string fs = per_rank(forest_s), ls = per_rank(rm.lattice_s);
+    const std::string ss = per_rank(rm.stuffing_s), ns = per_rank(rm.numbering_s);
+    const std::string ws = per_rank(write_s), ts = per_rank(total.seconds());
     const std::string mem = per_rank(peak.bytes());
-    std::cout << "{\"global_leaves\": " << forest.global_leaves() << ", \"depth\": " << rp.depth
-              << ", \"finest_side\": " << root.finest_side << ", \"leaves\": " << leaves
-              << ", \"forest_s\": " << fs << ", \"total_s\": " << ts << ", \"peak_bytes\": " << mem
-              << "}\n";
+    std::cout << "{\"ranks\": " << forest_size()
+              << ", \"global_leaves\": " << forest.global_leaves()
+              << ", \"global_tets\": " << rm.global_cells
+              << ", \"global_vertices\": " << rm.global_vertices << ", \"depth\": " << rp.depth
+              << ", \"finest_side\": " << root.finest_side
+              << ", \"halo_layers\": " << rm.halo_layers << ", \"leaves\": " << leaves
+              << ", \"tets\": " << tets << ", \"lattice_tets_with_halo\": " << lattice
+              << ", \"forest_s\": " << fs << ", \"lattice_s\": " << ls << ", \"stuffing_s\": " << ss
+              << ", \"numbering_s\": " << ns << ", \"write_s\": " << ws << ", \"total_s\": " << ts
+              << ", \"peak_bytes\": " << mem << "}\n";
   }
   return kOk;
 }

@@ -14,11 +14,13 @@ import sys
 from pathlib import Path
 
 RANK = {"core": 0, "geometry": 1, "tree": 2, "surface": 3, "pslg": 3, "lattice": 4,
-        "stuffing": 5, "check": 6, "mesh2d": 7, "mesh3d": 7, "peers": 8,
-        "distributed": 8}
+        "stuffing": 5, "check": 6, "mesh2d": 7, "mesh3d": 7, "peers": 8}
 # Modules outside the chain: the modules each may include.
 OWN = {"fem": {"core", "geometry"},
-       "io": {"core", "geometry", "tree", "check", "fem"}}
+       "io": {"core", "geometry", "tree", "check", "fem"},
+       # the MPI mesher (its own library, TREEMESH_MPI): the 3D chain and the file writers
+       "distributed": {"core", "geometry", "tree", "surface", "lattice", "stuffing", "check",
+                       "mesh3d", "io"}}
 
 
 def allowed(folder, module):

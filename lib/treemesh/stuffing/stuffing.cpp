@@ -38,8 +38,14 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 class Stuffer {
  public:
   Stuffer(const lattice::BccLattice& lat, const Vec<3>& origin, double unit, const Field& field,
-          const StuffingParams& params, StuffingStats& st)
-      : lat_(lat), field_(field), params_(params), st_(st), origin_(origin), unit_(unit) {
+          const StuffingParams& params, StuffingStats& st, std::vector<std::uint32_t>* source)
+      : lat_(lat),
+        field_(field),
+        params_(params),
+        st_(st),
+        source_(source),
+        origin_(origin),
+        unit_(unit) {
     // Lattice coordinates are recomputed where needed (exact: origin and unit are powers of two
     // apart from the vertices); here they are checked once, and the lattice's extent found.
     for (int a = 0; a < 3; ++a) lo_[a] = INT64_MAX, hi_[a] = INT64_MIN;
@@ -282,6 +288,7 @@ class Stuffer {
   /// One chunk of lattice tets' stencils: the output tets as items, oriented, and the counts.
   struct StencilChunk {
     std::vector<std::array<Item, 4>> tets;
+    std::vector<std::uint32_t> source;  ///< per tet its lattice tet (when source_ is asked for)
     std::size_t kept_whole = 0, stencil_tets = 0, quadruple_zero = 0, inverted = 0;
   };
   void emit(StencilChunk& out, Item a, Item b, Item c, Item d) const {
@@ -388,7 +395,10 @@ class Stuffer {
         lat_.tets.size(), 8192,
         [&](std::size_t begin, std::size_t end) {
           StencilChunk c;
-          for (std::size_t t = begin; t < end; ++t) stencil(t, c);
+          for (std::size_t t = begin; t < end; ++t) {
+            stencil(t, c);
+            if (source_) c.source.resize(c.tets.size(), static_cast<std::uint32_t>(t));
+          }
           return c;
         },
         [&](StencilChunk&& c, std::size_t begin, std::size_t end) {
@@ -398,6 +408,7 @@ class Stuffer {
                 {out_vertex(q[0]), out_vertex(q[1]), out_vertex(q[2]), out_vertex(q[3])});
             m_.cell_region.push_back(0);
           }
+          if (source_) source_->insert(source_->end(), c.source.begin(), c.source.end());
           st_.kept_whole += c.kept_whole;
           st_.stencil_tets += c.stencil_tets;
           st_.quadruple_zero_discarded += c.quadruple_zero;
@@ -419,6 +430,7 @@ class Stuffer {
   const Field& field_;
   const StuffingParams& params_;
   StuffingStats& st_;
+  std::vector<std::uint32_t>* source_;  ///< optional: per output cell, its lattice tet
   Vec<3> origin_;
   double unit_;
   I3 lo_{}, hi_{};  ///< the lattice's extent in lattice coordinates
@@ -436,13 +448,15 @@ class Stuffer {
 }  // namespace
 
 mesh::TetMesh stuff(const lattice::BccLattice& lattice, const Vec<3>& origin, double unit,
-                    const Field& field, const StuffingParams& params, StuffingStats* stats) {
+                    const Field& field, const StuffingParams& params, StuffingStats* stats,
+                    std::vector<std::uint32_t>* cell_lattice_tet) {
   if (!field.value) throw ParameterError("stuffing: no inside/outside function given");
   if (!(unit > 0)) throw ParameterError("stuffing: the lattice unit must be positive");
   StuffingStats local;
   StuffingStats& st = stats ? *stats : local;
   st = {};
-  return Stuffer(lattice, origin, unit, field, params, st).run();
+  if (cell_lattice_tet) cell_lattice_tet->clear();
+  return Stuffer(lattice, origin, unit, field, params, st, cell_lattice_tet).run();
 }
 
 }  // namespace treemesh::stuffing

@@ -16,8 +16,10 @@
 /// degrees; quadruple-zero tets (all four vertices on the surface) are discarded.
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "treemesh/core/export.h"
 #include "treemesh/core/progress.h"
@@ -67,10 +69,13 @@ struct StuffingStats {
 
 /// Stuffs the lattice of an octree. `unit` = half the finest leaf side, `origin` = the root's
 /// lower corner. Returns the inside mesh (region 0) with its boundary faces (marker 0).
+/// cell_lattice_tet (optional): per output cell, the lattice tet whose stencil made it (the
+/// distributed mesher keeps the cells of its own leaves' lattice tets).
 /// @throws InputError for a non-finite field value (naming the point) or a surface that crosses
 /// a graded tet; Error if an internal post-condition fails (a bug).
 TREEMESH_API mesh::TetMesh stuff(const lattice::BccLattice& lattice, const Vec<3>& origin,
                                  double unit, const Field& field, const StuffingParams& params = {},
-                                 StuffingStats* stats = nullptr);
+                                 StuffingStats* stats = nullptr,
+                                 std::vector<std::uint32_t>* cell_lattice_tet = nullptr);
 
 }  // namespace treemesh::stuffing

@@ -1,0 +1,39 @@
+#pragma once
+/// @file local_lattice.h
+/// A rank's piece of the graded BCC lattice, built by the serial lattice code
+/// (lattice/bcc_lattice.h) on a serial octree of its own leaves, its halo (halo.h) and coarse
+/// fill cells elsewhere (docs/distributed.md, "Per rank"):
+///
+///   - the octree: the root cube split down to every own and halo leaf, then face+edge balanced
+///     (tree/balance.h). Balance never splits a true leaf: the global tree is a balanced
+///     refinement of this one, and balance gives the coarsest;
+///   - a leaf's tets depend only on the leaves touching it, so the tets of every own leaf and of
+///     every halo leaf below the outermost layer (the *exact* leaves) are the serial tets, in the
+///     serial order within the leaf;
+///   - only the exact tets are kept, by (global leaf index, place in the leaf), which is the serial
+///     order; vertices renumbered by first use in that order. So for every
+///     vertex all of whose tets are exact (a *complete* vertex), comparing ids compares serial ids,
+///     which is what stuffing's warping order needs.
+
+#include <cstdint>
+#include <vector>
+
+#include "treemesh/distributed/band_forest.h"
+#include "treemesh/distributed/halo.h"
+#include "treemesh/lattice/bcc_lattice.h"
+
+namespace treemesh::distributed {
+
+struct LocalLattice {
+  lattice::BccLattice lattice;         ///< the exact tets in serial order (no tet_cell)
+  std::vector<std::int64_t> tet_leaf;  ///< per tet: global index of its leaf
+  std::vector<int> tet_rank;           ///< per tet: owner rank of its leaf
+  std::vector<int> tet_layer;          ///< per tet: 0 own leaf, 1 .. layers - 1 halo layer
+  std::vector<char> vertex_complete;   ///< per vertex: every tet around it is exact (kept)
+};
+
+/// Precondition: halo from build_halo(f, layers) with layers >= 1.
+LocalLattice build_local_lattice(const BandForest& f, const std::vector<HaloLeaf>& halo,
+                                 int layers);
+
+}  // namespace treemesh::distributed
