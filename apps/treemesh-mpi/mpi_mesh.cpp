@@ -11,7 +11,9 @@
 
 #include "../treemesh/cli_support.h"
 #include "treemesh/core/error.h"
+#include "treemesh/core/threads.h"
 #include "treemesh/distributed/band_forest.h"
+#include "treemesh/distributed/collective.h"
 #include "treemesh/distributed/pvtu_writer.h"
 #include "treemesh/distributed/rank_mesh.h"
 #include "treemesh/io/surface_reader.h"
@@ -31,6 +33,9 @@ void add_mpi_mesh_options(CLI::App& cmd, MpiMeshOptions& o) {
       ->check(number_in(0, INFINITY));
   cmd.add_option("--max-size", o.max_size, "largest cell side (default: none)")
       ->check(number_in(0, INFINITY));
+  cmd.add_option("--threads", o.threads,
+                 "threads per rank for the lattice and stuffing (default 1; 0: all cores)")
+      ->check(CLI::Range(0, 1 << 16));
   cmd.add_flag("--stats", o.stats, "print a JSON object of counts, times and memory per rank");
 }
 
@@ -54,14 +59,16 @@ int forest_size() {
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   return size;
 }
-}  // namespace
 
-int run_mpi_mesh(const MpiMeshOptions& o) {
+int run_mpi_mesh_here(const MpiMeshOptions& o) {
   const Stopwatch total;
   PeakMemory peak;
   check_output_directory(o.output);
-  const mesh::TriangleSurface s = io::read_surface(o.input);
-  mesh::check_closed_surface(s);
+  mesh::TriangleSurface s;
+  distributed::collectively(MPI_COMM_WORLD, [&] {
+    s = io::read_surface(o.input);
+    mesh::check_closed_surface(s);
+  });
   const mesh::SurfaceIndex index(s);
   const Box<3> bb = index.bbox();
   double extent = 0;
@@ -92,6 +99,8 @@ int run_mpi_mesh(const MpiMeshOptions& o) {
     const std::string tets = per_rank(static_cast<double>(rm.mesh.cells.size()));
     const std::string lattice = per_rank(static_cast<double>(rm.lattice_tets));
     const std::string fs = per_rank(forest_s), ls = per_rank(rm.lattice_s);
+    const std::string hs = per_rank(rm.halo_s), ps = per_rank(rm.piece_s);
+    const std::string cs = per_rank(rm.certify_s);
     const std::string ss = per_rank(rm.stuffing_s), ns = per_rank(rm.numbering_s);
     const std::string ws = per_rank(write_s), ts = per_rank(total.seconds());
     const std::string mem = per_rank(peak.bytes());
@@ -102,11 +111,20 @@ int run_mpi_mesh(const MpiMeshOptions& o) {
               << ", \"finest_side\": " << root.finest_side
               << ", \"halo_layers\": " << rm.halo_layers << ", \"leaves\": " << leaves
               << ", \"tets\": " << tets << ", \"lattice_tets_with_halo\": " << lattice
-              << ", \"forest_s\": " << fs << ", \"lattice_s\": " << ls << ", \"stuffing_s\": " << ss
-              << ", \"numbering_s\": " << ns << ", \"write_s\": " << ws << ", \"total_s\": " << ts
-              << ", \"peak_bytes\": " << mem << "}\n";
+              << ", \"forest_s\": " << fs << ", \"lattice_s\": " << ls << ", \"halo_s\": " << hs
+              << ", \"piece_s\": " << ps << ", \"certify_s\": " << cs << ", \"tries\": " << rm.tries
+              << ", \"stuffing_s\": " << ss << ", \"numbering_s\": " << ns
+              << ", \"write_s\": " << ws << ", \"total_s\": " << ts << ", \"peak_bytes\": " << mem
+              << "}\n";
   }
   return kOk;
+}
+}  // namespace
+
+int run_mpi_mesh(const MpiMeshOptions& o) {
+  int code = kOk;
+  with_threads(o.threads, [&] { code = run_mpi_mesh_here(o); });
+  return code;
 }
 
 }  // namespace treemesh::cli

@@ -9,6 +9,7 @@ namespace treemesh::cli {
 struct MpiMeshOptions {
   std::string input, output;
   double min_size = 0, max_size = 0;
+  int threads = 1;  ///< per rank (the ranks share the machine's cores)
   bool stats = false;
 };
 

@@ -9,6 +9,8 @@
 
 #include "distributed/mpi_support.h"
 #include "treemesh/check/conformity.h"
+#include "treemesh/core/error.h"
+#include "treemesh/distributed/pvtu_writer.h"
 #include "treemesh/distributed/rank_mesh.h"
 
 namespace treemesh::testing {
@@ -115,6 +117,44 @@ TEST_P(RankMeshTest, the_union_of_the_ranks_tets_is_the_serial_mesh_and_conforms
 }
 
 INSTANTIATE_TEST_SUITE_P(Inputs, RankMeshTest, ::testing::Values("torus", "cylinder"));
+
+}  // namespace
+}  // namespace treemesh::testing
+
+namespace treemesh::testing {
+namespace {
+
+// One leaf (a depth-0 root) on every rank count: ranks 1.. hold no leaf. Its lattice has no BCC
+// tet, so rank 0's stuffing refuses the surface; every rank must throw that same error (a rank
+// left waiting in a collective call would hang the run).
+TEST(RankMesh, ranks_without_leaves_and_an_error_on_one_rank_fail_together) {
+  const auto s = mpi_input("cylinder");
+  const mesh::SurfaceIndex index(s);
+  auto p = band_params(index);
+  p.origin = {-4, -4, -3};
+  p.side = 8;
+  p.depth = 0;
+  const distributed::BandForest f(MPI_COMM_WORLD, index, p);
+  EXPECT_EQ(f.global_leaves(), 1);
+  EXPECT_EQ(f.local_leaves(), mpi_rank() == 0 ? 1 : 0);
+  try {
+    distributed::mesh_rank(f, index);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("crosses a graded lattice tet"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(RankMesh, a_piece_that_cannot_be_written_fails_every_rank_with_an_io_error) {
+  distributed::RankMesh rm;
+  try {
+    distributed::write_pvtu(MPI_COMM_WORLD, "/nonexistent-dir/out.pvtu", rm);
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("nonexistent-dir"), std::string::npos) << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace treemesh::testing

@@ -17,6 +17,7 @@ namespace {
 struct TrueLeaf {
   std::int64_t global_index;
   int rank, layer;
+  bool exact = true;  ///< every leaf touching it is a true leaf
 };
 
 /// Splits the root down to leaf k and returns its node.
@@ -59,10 +60,34 @@ lattice::BccLattice reordered(const lattice::BccLattice& in,
   return out;
 }
 
+/// Marks, for every fill leaf (a leaf of t not in truth), the true leaves whose closed cells
+/// touch it: those are not exact (a leaf's tets depend on every leaf touching it).
+void mark_touching_fill(const tree::Octree& t, std::unordered_map<tree::NodeId, TrueLeaf>& truth) {
+  std::vector<tree::NodeId> stack;
+  t.for_each_leaf([&](tree::NodeId fill) {
+    if (truth.count(fill)) return;
+    const Box<3> b = t.cell(fill);
+    stack.assign(1, t.root());
+    while (!stack.empty()) {
+      const tree::NodeId n = stack.back();
+      stack.pop_back();
+      const Box<3> c = t.cell(n);
+      bool meets = true;
+      for (int a = 0; a < 3; ++a) meets = meets && c.lo[a] <= b.hi[a] && b.lo[a] <= c.hi[a];
+      if (!meets) continue;
+      if (!t.is_leaf(n)) {
+        for (int k = 0; k < 8; ++k) stack.push_back(t.child(n, k));
+      } else if (const auto it = truth.find(n); it != truth.end()) {
+        it->second.exact = false;
+      }
+    }
+  });
+}
+
 }  // namespace
 
 LocalLattice build_local_lattice(const BandForest& f, const std::vector<HaloLeaf>& halo,
-                                 int layers) {
+                                 int full_layers) {
   const auto& p = f.params();
   auto t = tree::Octree::build(std::vector<Vec<3>>{}, p.origin, p.side,
                                {.capacity = 1, .max_depth = p.depth});
@@ -72,21 +97,27 @@ LocalLattice build_local_lattice(const BandForest& f, const std::vector<HaloLeaf
   const auto own = f.leaves();
   for (std::size_t i = 0; i < own.size(); ++i)
     truth[insert_leaf(t, own[i])] = {f.first_leaf() + static_cast<std::int64_t>(i), rank, 0};
-  for (const auto& h : halo) truth[insert_leaf(t, h.key)] = {h.global_index, h.owner, h.layer};
+  // Beyond full_layers only the finest leaves (the band, where warping chains run).
+  for (const auto& h : halo)
+    if (h.layer <= full_layers || h.key.level == p.depth)
+      truth[insert_leaf(t, h.key)] = {h.global_index, h.owner, h.layer};
   tree::balance(t, {.kind = tree::BalanceKind::face_edge});
+  mark_touching_fill(t, truth);
   const lattice::BccLattice raw = lattice::graded_bcc_lattice(t, {.tet_cells = true});
 
   const std::size_t n = raw.tets.size();
   std::vector<std::int64_t> leaf(n, -1);
   std::vector<int> owner(n, -1), layer(n, -1);
+  std::vector<char> is_exact(n, 0);
   for (std::size_t k = 0; k < n; ++k) {
     const auto it = truth.find(raw.tet_cell[k]);
     if (it == truth.end()) continue;
     leaf[k] = it->second.global_index;
     owner[k] = it->second.rank;
     layer[k] = it->second.layer;
+    is_exact[k] = it->second.exact;
   }
-  auto exact = [&](std::size_t k) { return layer[k] >= 0 && layer[k] < layers; };
+  auto exact = [&](std::size_t k) { return is_exact[k] != 0; };
   // Only the exact tets, in serial order (stable: a leaf's tets keep their emission order). The
   // others would only mislead: coarse fill tets may even be crossed by the surface.
   std::vector<std::uint32_t> order;

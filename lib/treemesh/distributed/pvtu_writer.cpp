@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "treemesh/core/error.h"
+#include "treemesh/distributed/collective.h"
 #include "treemesh/io/atomic_file.h"
 
 namespace treemesh::distributed {
@@ -71,20 +72,6 @@ void write_index(const std::string& path, int size) {
   f.close();
   if (!f) throw IoError("cannot write " + path);
   tx.commit();
-}
-
-/// Runs `write`; every rank learns whether any failed, and throws if so.
-template <class F>
-void collectively(MPI_Comm comm, F&& write) {
-  std::string error;
-  try {
-    write();
-  } catch (const IoError& e) {
-    error = e.what();
-  }
-  int bad = error.empty() ? 0 : 1, any = 0;
-  MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, comm);
-  if (any) throw IoError(error.empty() ? "another rank could not write its piece" : error);
 }
 
 }  // namespace

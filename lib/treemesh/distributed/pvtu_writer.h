@@ -15,8 +15,8 @@ namespace treemesh::distributed {
 /// The piece name of rank r for OUT.pvtu: OUT_rrrr.vtu (at least 4 digits).
 std::string piece_path(const std::string& pvtu_path, int rank);
 
-/// @throws IoError on every rank when any rank could not write (naming its own file, or saying
-/// that another rank failed).
+/// @throws IoError on every rank when any rank could not write (the lowest failing rank's,
+/// collective.h).
 void write_pvtu(MPI_Comm comm, const std::string& pvtu_path, const RankMesh& rm);
 
 }  // namespace treemesh::distributed

@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "treemesh/core/error.h"
+#include "treemesh/distributed/collective.h"
 #include "treemesh/distributed/halo.h"
 #include "treemesh/distributed/local_lattice.h"
 #include "treemesh/distributed/warp_certificate.h"
@@ -124,10 +125,20 @@ RankMesh mesh_rank(const BandForest& f, const mesh::SurfaceIndex& index,
   const auto t0 = std::chrono::steady_clock::now();
   LocalLattice ll;
   for (int layers = params.first_layers;; ++layers) {
-    ll = build_local_lattice(f, build_halo(f, layers), layers);
+    auto tk = std::chrono::steady_clock::now();
+    const auto halo = build_halo(f, layers);
+    rm.halo_s += seconds_since(tk);
+    tk = std::chrono::steady_clock::now();
+    // The last tries take the whole halo (if the band-only deep layers were the reason).
+    const int full = layers + 2 >= params.max_layers ? layers : params.full_layers;
+    collectively(f.comm(), [&] { ll = build_local_lattice(f, halo, full); });
+    rm.piece_s += seconds_since(tk);
+    tk = std::chrono::steady_clock::now();
     const auto& preset = params.stuffing.preset;
     const double alpha_max = std::max(preset.alpha_long, preset.alpha_short);
     const int ok = own_tets_solid(ll, certified_vertices(ll, index, alpha_max)) ? 1 : 0;
+    rm.certify_s += seconds_since(tk);
+    ++rm.tries;
     int all = 0;
     MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, f.comm());
     if (all) {
@@ -151,8 +162,10 @@ RankMesh mesh_rank(const BandForest& f, const mesh::SurfaceIndex& index,
   field.value = [&](const Vec<3>& x) { return double(index.side(x)); };
   field.cut = [&](const Vec<3>& in, const Vec<3>& out) { return index.first_crossing(in, out); };
   std::vector<std::uint32_t> source;
-  const mesh::TetMesh all =
-      stuffing::stuff(ll.lattice, p.origin, unit, field, params.stuffing, nullptr, &source);
+  mesh::TetMesh all;
+  collectively(f.comm(), [&] {
+    all = stuffing::stuff(ll.lattice, p.origin, unit, field, params.stuffing, nullptr, &source);
+  });
   ll.lattice = {};
   rm.stuffing_s = seconds_since(t1);
 

@@ -4,10 +4,10 @@
 /// leaves, made by the serial stuffing (stuffing.h) on its lattice piece (local_lattice.h), with
 /// one global id per vertex.
 ///
-///   halo of L layers -> lattice piece -> certificate (warp_certificate.h): every vertex of an
-///   own tet must be *solid* (each lattice tet around it exact with certified vertices), else
-///   all ranks retry with L + 1 -> stuffing -> the cells of own lattice tets -> vertex owners
-///   and global ids.
+///   halo of L layers (whole up to full_layers, beyond only the band) -> lattice piece ->
+///   certificate (warp_certificate.h): every vertex of an own tet must be *solid* (each lattice tet
+///   around it exact with certified vertices), else all ranks retry with L + 1 -> stuffing -> the
+///   cells of own lattice tets -> vertex owners and global ids.
 ///
 /// Vertex owner: the lowest rank among the leaves whose stuffed cells contain the vertex (each
 /// rank that has the vertex sees all those cells exactly, since the vertex is solid there, so all
@@ -31,6 +31,9 @@ struct RankMeshParams {
   stuffing::StuffingParams stuffing;
   int first_layers = 5;  ///< halo layers of the first try (what the torus needs on 2 and 3 ranks)
   int max_layers = 10;   ///< the last try; beyond, an Error
+  /// Halo layers taken whole; beyond, only the finest leaves (local_lattice.h), but in the last
+  /// two tries.
+  int full_layers = 3;
 };
 
 struct RankMesh {
@@ -41,7 +44,10 @@ struct RankMesh {
   std::int64_t global_cells = 0;
   int halo_layers = 0;  ///< the halo depth that certified every own tet
   std::size_t lattice_vertices = 0, lattice_tets = 0;  ///< of the local piece (halo included)
+  /// lattice_s: all tries (halo_s + piece_s + certify_s, each summed over the tries).
   double lattice_s = 0, stuffing_s = 0, numbering_s = 0;
+  double halo_s = 0, piece_s = 0, certify_s = 0;
+  int tries = 0;
 };
 
 /// @throws Error when no halo depth up to max_layers certifies the own tets (on every rank).
