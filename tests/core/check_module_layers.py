@@ -6,7 +6,8 @@ below it in the order
     core < geometry < tree < surface, pslg < lattice < stuffing < check < mesh2d, mesh3d < peers
 
 with `fem` on core and geometry alone, and `io` (both ends of the pipeline: readers and writers)
-on core, geometry, tree (leaves), check (quality arrays) and fem (fields). Prints each violation (file, line, include) and exits 1; a folder the table does not
+on core, geometry, tree (leaves), check (quality arrays) and fem (fields), and `distributed`
+(the MPI mesher) on the 3D chain and io. Prints each violation (file, line, include) and exits 1; a folder the table does not
 know is a violation too, so a new module has to be placed in it.
 usage: check_module_layers.py SOURCE_DIR"""
 import re
