@@ -150,7 +150,6 @@ if(TREEMESH_MPI)
   target_link_libraries(treemesh_mpi_tests PRIVATE treemesh_distributed GTest::gtest
                         treemesh_warnings)
   target_include_directories(treemesh_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  add_dependencies(treemesh_mpi_tests treemesh_cli)
   foreach(np 1 2 3)
     add_test(NAME mpi_np${np}
              COMMAND ${MPIEXEC_EXECUTABLE} -n ${np} --oversubscribe $<TARGET_FILE:treemesh_mpi_tests>)
