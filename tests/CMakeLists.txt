@@ -157,4 +157,12 @@ if(TREEMESH_MPI)
     set_tests_properties(mpi_np${np} PROPERTIES LABELS mpi TIMEOUT 600 ENVIRONMENT
       "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endforeach()
+  # treemesh-mpi end to end: pieces, .pvtu, ids, exit codes (meshio reads the pieces back).
+  if(TARGET treemesh_mpi AND Python3_Interpreter_FOUND)
+    add_test(NAME mpi_cli
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/distributed/check_mpi_cli.py
+                     ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:treemesh_mpi> ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/mpi_cli)
+    set_tests_properties(mpi_cli PROPERTIES LABELS mpi TIMEOUT 300 SKIP_RETURN_CODE 77)
+  endif()
 endif()
