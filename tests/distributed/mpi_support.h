@@ -19,9 +19,26 @@
 
 namespace treemesh::testing {
 
-/// The test inputs: the torus of meshes/ and a faceted cylinder built in code.
+/// A closed shell: the faceted cylinder (radius 1, height 2) with a smaller one inside, turned
+/// inward (radius 0.85, z in [0.15, 1.85]): walls about two finest cells thick at the default
+/// size, so the meshed region touches every rank border.
+inline mesh::TriangleSurface cylinder_shell(int n) {
+  mesh::TriangleSurface s = faceted_cylinder(n);
+  const mesh::TriangleSurface inner = faceted_cylinder(n);
+  const auto offset = static_cast<std::uint32_t>(s.vertices.size());
+  for (const auto& p : inner.vertices)
+    s.vertices.push_back({0.85 * p[0], 0.85 * p[1], 0.15 + 0.85 * p[2]});
+  for (const auto& t : inner.triangles)
+    s.triangles.push_back({t[0] + offset, t[2] + offset, t[1] + offset});
+  s.triangle_tag.assign(s.triangles.size(), 0);
+  return s;
+}
+
+/// The test inputs: the torus of meshes/, a faceted cylinder and a thin cylinder shell built in
+/// code.
 inline mesh::TriangleSurface mpi_input(const std::string& name) {
   if (name == "torus") return io::read_surface(std::string(source_dir()) + "/meshes/torus.off");
+  if (name == "shell") return cylinder_shell(12);
   return faceted_cylinder(12);
 }
 

@@ -66,7 +66,7 @@ TEST_P(BandForestTest, weighted_partition_gives_every_rank_its_share_within_one_
   EXPECT_GT(distributed::leaf_weight(false, true), distributed::leaf_weight(false, false));
 }
 
-INSTANTIATE_TEST_SUITE_P(Inputs, BandForestTest, ::testing::Values("torus", "cylinder"));
+INSTANTIATE_TEST_SUITE_P(Inputs, BandForestTest, ::testing::Values("torus", "cylinder", "shell"));
 
 TEST(BandForest, a_depth_beyond_one_p4est_tree_is_refused_with_the_limit) {
   const auto s = mpi_input("cylinder");

@@ -116,7 +116,7 @@ TEST_P(RankMeshTest, the_union_of_the_ranks_tets_is_the_serial_mesh_and_conforms
   EXPECT_TRUE(v.ok) << v.message;
 }
 
-INSTANTIATE_TEST_SUITE_P(Inputs, RankMeshTest, ::testing::Values("torus", "cylinder"));
+INSTANTIATE_TEST_SUITE_P(Inputs, RankMeshTest, ::testing::Values("torus", "cylinder", "shell"));
 
 }  // namespace
 }  // namespace treemesh::testing
