@@ -6,7 +6,8 @@ below it in the order
     core < geometry < tree < surface, pslg < lattice < stuffing < check < mesh2d, mesh3d < peers
 
 with `fem` on core and geometry alone, and `io` (both ends of the pipeline: readers and writers)
-on core, geometry, tree (leaves), check (quality arrays) and fem (fields). Prints each violation (file, line, include) and exits 1; a folder the table does not
+on core, geometry, tree (leaves), check (quality arrays) and fem (fields), and `distributed`
+(the MPI mesher) on the 3D chain and io. Prints each violation (file, line, include) and exits 1; a folder the table does not
 know is a violation too, so a new module has to be placed in it.
 usage: check_module_layers.py SOURCE_DIR"""
 import re
@@ -17,7 +18,10 @@ RANK = {"core": 0, "geometry": 1, "tree": 2, "surface": 3, "pslg": 3, "lattice":
         "stuffing": 5, "check": 6, "mesh2d": 7, "mesh3d": 7, "peers": 8}
 # Modules outside the chain: the modules each may include.
 OWN = {"fem": {"core", "geometry"},
-       "io": {"core", "geometry", "tree", "check", "fem"}}
+       "io": {"core", "geometry", "tree", "check", "fem"},
+       # the MPI mesher (its own library, TREEMESH_MPI): the 3D chain and the file writers
+       "distributed": {"core", "geometry", "tree", "surface", "lattice", "stuffing", "check",
+                       "mesh3d", "io"}}
 
 
 def allowed(folder, module):

@@ -1,0 +1,130 @@
+// treemesh-mpi mesh (mpi_mesh.h): surface -> band forest on p4est -> per-rank lattice and
+// stuffing -> pieces + .pvtu -> [--stats].
+#include "mpi_mesh.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "../treemesh/cli_support.h"
+#include "treemesh/core/error.h"
+#include "treemesh/core/threads.h"
+#include "treemesh/distributed/band_forest.h"
+#include "treemesh/distributed/collective.h"
+#include "treemesh/distributed/pvtu_writer.h"
+#include "treemesh/distributed/rank_mesh.h"
+#include "treemesh/io/surface_reader.h"
+#include "treemesh/mesh3d/mesh3d.h"
+#include "treemesh/surface/surface_check.h"
+#include "treemesh/surface/surface_index.h"
+
+namespace treemesh::cli {
+
+void add_mpi_mesh_options(CLI::App& cmd, MpiMeshOptions& o) {
+  cmd.add_option("SURFACE", o.input, "closed triangle surface (.off .obj .stl .ply ...)")
+      ->required();
+  cmd.add_option("-o,--output", o.output, "output OUT.pvtu (pieces OUT_NNNN.vtu beside it)")
+      ->required();
+  cmd.add_option("--min-size", o.min_size,
+                 "bound on the finest cell side (default: largest extent / 32)")
+      ->check(number_in(0, INFINITY));
+  cmd.add_option("--max-size", o.max_size, "largest cell side (default: none)")
+      ->check(number_in(0, INFINITY));
+  cmd.add_option("--threads", o.threads,
+                 "threads per rank for the lattice and stuffing (default 1; 0: all cores)")
+      ->check(CLI::Range(0, 1 << 16));
+  cmd.add_flag("--stats", o.stats, "print a JSON object of counts, times and memory per rank");
+}
+
+namespace {
+/// Every rank's value on rank 0, as a JSON array.
+std::string per_rank(double v) {
+  int size = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  std::vector<double> all(static_cast<std::size_t>(size));
+  MPI_Gather(&v, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  std::string s = "[";
+  char buf[32];
+  for (std::size_t r = 0; r < all.size(); ++r) {
+    std::snprintf(buf, sizeof buf, "%.6g", all[r]);
+    s += (r ? ", " : "") + std::string(buf);
+  }
+  return s + "]";
+}
+int forest_size() {
+  int size = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
+}
+
+int run_mpi_mesh_here(const MpiMeshOptions& o) {
+  const Stopwatch total;
+  PeakMemory peak;
+  check_output_directory(o.output);
+  mesh::TriangleSurface s;
+  distributed::collectively(MPI_COMM_WORLD, [&] {
+    s = io::read_surface(o.input);
+    mesh::check_closed_surface(s);
+  });
+  const mesh::SurfaceIndex index(s);
+  const Box<3> bb = index.bbox();
+  double extent = 0;
+  for (int a = 0; a < 3; ++a) extent = std::max(extent, bb.hi[a] - bb.lo[a]);
+  if (!(extent > 0)) throw InputError("the surface is flat or a point: nothing to mesh");
+  const double h_req = o.min_size > 0 ? o.min_size : extent / mesh::kDefaultCellsAcross;
+  const mesh::BandRoot root = mesh::band_root(bb, h_req);
+  mesh::BandRefineParams rp;
+  rp.origin = root.origin;
+  rp.side = root.side;
+  rp.depth = root.depth;
+  rp.max_size = o.max_size;
+
+  const Stopwatch forest_clock;
+  const distributed::BandForest forest(MPI_COMM_WORLD, index, rp);
+  const double forest_s = forest_clock.seconds();
+  const distributed::RankMesh rm = distributed::mesh_rank(forest, index);
+  if (rm.global_cells == 0)
+    throw InputError("the surface encloses no lattice tet at cell size " +
+                     std::to_string(root.finest_side) + ": lower min_size");
+  const Stopwatch write_clock;
+  distributed::write_pvtu(MPI_COMM_WORLD, o.output, rm);
+  const double write_s = write_clock.seconds();
+
+  if (o.stats) {
+    // Collective: every rank computes every field.
+    const std::string leaves = per_rank(static_cast<double>(forest.local_leaves()));
+    const std::string tets = per_rank(static_cast<double>(rm.mesh.cells.size()));
+    const std::string lattice = per_rank(static_cast<double>(rm.lattice_tets));
+    const std::string fs = per_rank(forest_s), ls = per_rank(rm.lattice_s);
+    const std::string hs = per_rank(rm.halo_s), ps = per_rank(rm.piece_s);
+    const std::string cs = per_rank(rm.certify_s);
+    const std::string ss = per_rank(rm.stuffing_s), ns = per_rank(rm.numbering_s);
+    const std::string ws = per_rank(write_s), ts = per_rank(total.seconds());
+    const std::string mem = per_rank(peak.bytes());
+    std::cout << "{\"ranks\": " << forest_size()
+              << ", \"global_leaves\": " << forest.global_leaves()
+              << ", \"global_tets\": " << rm.global_cells
+              << ", \"global_vertices\": " << rm.global_vertices << ", \"depth\": " << rp.depth
+              << ", \"finest_side\": " << root.finest_side
+              << ", \"halo_layers\": " << rm.halo_layers << ", \"leaves\": " << leaves
+              << ", \"tets\": " << tets << ", \"lattice_tets_with_halo\": " << lattice
+              << ", \"forest_s\": " << fs << ", \"lattice_s\": " << ls << ", \"halo_s\": " << hs
+              << ", \"piece_s\": " << ps << ", \"certify_s\": " << cs << ", \"tries\": " << rm.tries
+              << ", \"stuffing_s\": " << ss << ", \"numbering_s\": " << ns
+              << ", \"write_s\": " << ws << ", \"total_s\": " << ts << ", \"peak_bytes\": " << mem
+              << "}\n";
+  }
+  return kOk;
+}
+}  // namespace
+
+int run_mpi_mesh(const MpiMeshOptions& o) {
+  int code = kOk;
+  with_threads(o.threads, [&] { code = run_mpi_mesh_here(o); });
+  return code;
+}
+
+}  // namespace treemesh::cli
