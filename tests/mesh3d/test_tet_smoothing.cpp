@@ -218,11 +218,8 @@ TEST(TetSmoothing, graded_sphere) {
   EXPECT_GT(r.after.min_angle, r.before.min_angle);
 }
 
-TEST(TetSmoothing, pushed_interior_vertices_come_back) {
-  // Interior vertices moved at random (tets kept positive and above 5 degrees): the smoother
-  // must win back much of the quality.
-  const auto s = radial_surface(64, 48, [](double, double) { return 1.0; });
-  TetMesh m = mesh_of(s, 0.2);
+/// One interior vertex in three of m moved at random (tets kept positive and above 5 degrees).
+TetMesh pushed(TetMesh m) {
   std::vector<char> on_boundary(m.vertices.size(), 0);
   for (const auto& f : m.boundary)
     for (auto v : f) on_boundary[v] = 1;
@@ -241,6 +238,13 @@ TEST(TetSmoothing, pushed_interior_vertices_come_back) {
         break;
       }
   }
+  return m;
+}
+
+TEST(TetSmoothing, pushed_interior_vertices_come_back) {
+  // Interior vertices moved at random: the smoother must win back much of the quality.
+  const auto s = radial_surface(64, 48, [](double, double) { return 1.0; });
+  const TetMesh m = pushed(mesh_of(s, 0.2));
   const auto r = smooth_and_check(m, s, "pushed");
   EXPECT_GT(r.after.min_angle, r.before.min_angle + 10.0);  // measured: 5.1 -> 32.8
   EXPECT_GT(r.after.mean_min_angle, r.before.mean_min_angle);
@@ -281,6 +285,32 @@ TEST(TetSmoothing, without_a_surface_the_boundary_stays) {
   EXPECT_TRUE(is_conforming(out).ok);
 }
 
+TEST(TetSmoothing, the_max_phase_floor_keeps_every_tet_at_min_of_it_and_where_it_was) {
+  // The max phase alone (the min phase visits no vertex with target_angle 1e-3): with
+  // max_phase_floor F no tet's smallest angle ends below min(F, its start); without, the
+  // phase trades some below F down to the mesh's minimum.
+  const auto s = radial_surface(64, 48, [](double, double) { return 1.0; });
+  const TetMesh m = pushed(mesh_of(s, 0.2));
+  const auto below = [&](double floor) {
+    TetSmoothParams p;
+    p.target_angle = 1e-3;
+    p.max_target_angle = 100;
+    p.max_phase_floor = floor;
+    TetMesh out = m;
+    TetSmoothStats st;
+    smooth_tets(out, &s, nullptr, p, &st);
+    EXPECT_GT(st.max_moves, 0u);
+    std::size_t n = 0;
+    // To 1e-6 degrees: the smoother's dihedral cosines and cell_quality's angles differ by
+    // up to 1.6e-7 degrees here.
+    for (std::size_t t = 0; t < m.cells.size(); ++t)
+      n += cell_quality(out, t).min_angle < std::min(25.0, cell_quality(m, t).min_angle) - 1e-6;
+    return n;
+  };
+  EXPECT_EQ(below(25), 0u);
+  EXPECT_GT(below(0), 0u);
+}
+
 TEST(TetSmoothing, refuses_bad_input_and_parameters) {
   TetMesh m;
   m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -295,6 +325,9 @@ TEST(TetSmoothing, refuses_bad_input_and_parameters) {
   EXPECT_THROW(smooth_tets(m, nullptr, nullptr, p), ParameterError);
   p = {};
   p.passes = -1;
+  EXPECT_THROW(smooth_tets(m, nullptr, nullptr, p), ParameterError);
+  p = {};
+  p.max_phase_floor = 60;
   EXPECT_THROW(smooth_tets(m, nullptr, nullptr, p), ParameterError);
   p = {};
   p.max_target_angle = 180;

@@ -110,7 +110,8 @@ void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& inde
 /// vertices smoothing cannot move and give the next round new room; the later rounds flip only
 /// around the tets the previous flips made (the rest is as good as they left it). Statistics
 /// accumulate in st.smooth and st.flips; the vertices of tets the flips made are merged into
-/// *touched.
+/// *touched. With first_round_fixed, the first round keeps those vertices fixed and has no
+/// max-phase floor (TetSmoothParams::max_phase_floor = 0).
 void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
                      const TetSmoothParams& sp, int rounds,
                      const std::function<TetFlipParams()>& flip_params, Mesh3dStats& st,
@@ -123,6 +124,7 @@ void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& i
     if (round == 0 && first_round_fixed) {
       TetSmoothParams first = sp;
       first.fixed = *first_round_fixed;
+      first.max_phase_floor = 0;
       smooth_tets(m, &s, &index, first, &ss);
     } else {
       smooth_tets(m, &s, &index, sp, &ss);
@@ -180,6 +182,8 @@ void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
     // fandisk: band minimum 16.3 against 12.6 with the default 35 and 8 passes, in half the time).
     sp.target_angle = std::min(sp.target_angle, 25.0);
     sp.passes = std::min(sp.passes, 6);
+    // The second round's max phase must not trade the band's smallest angles below 18.
+    sp.max_phase_floor = std::max(sp.max_phase_floor, params.matching.band_min_target);
   }
   sp.fixed = params.smooth ? fc.pinned() : fc.fixed();
   sp.boundary_projection = [&fc](std::uint32_t v, const Vec<3>& x, Vec<3>* n) {
@@ -199,7 +203,11 @@ void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
     };
   // Curve vertices slide in the second round only: the first, with them fixed, reaches the
   // extremes it did before they could (sliding first ended lower on pipe and rotor: 5.57 and
-  // 9.51 degrees against 6.21 and 12.22), the second then mends what they pin.
+  // 9.51 degrees against 6.21 and 12.22), the second then mends what they pin. The first
+  // round's max phase may trade smallest angles down to the band's minimum (the second round
+  // raises them again); the second's keeps every tet at min(18, where it is): on the corpus
+  // CAD models that left 54 band tets outside 18-150 against 289 with neither and 36 with both
+  // rounds floored, which cost fandisk its [18.97, 146.80] (docs/mesh3d.md).
   std::vector<std::uint32_t> first_fixed;
   std::set_union(sp.fixed.begin(), sp.fixed.end(), fc.sliding().begin(), fc.sliding().end(),
                  std::back_inserter(first_fixed));

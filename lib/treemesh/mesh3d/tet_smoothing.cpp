@@ -209,10 +209,17 @@ class Smoother {
 
 bool Smoother::evaluate(std::uint32_t v, const P& x, double& lo, double& hi, bool bounded) const {
   double cmax = -2, cmin = 2;  // cosines of the smallest and the largest angle
+  const bool tet_floor = bounded && max_phase_ && params_.max_phase_floor > 0;
   for (std::size_t i = star_.begin(v); i < star_.end(v); ++i) {
     std::array<double, 6> c;
     if (!dihedral_cosines(corners(star_.items[i], v, x), c)) return false;
-    for (double ck : c) cmax = std::max(cmax, ck), cmin = std::min(cmin, ck);
+    double tmax = -2;
+    for (double ck : c) tmax = std::max(tmax, ck), cmin = std::min(cmin, ck);
+    cmax = std::max(cmax, tmax);
+    // Max phase with a floor F: no tet's smallest angle falls below min(F, where it is now).
+    if (tet_floor &&
+        tmax > std::cos(std::min(params_.max_phase_floor, tlo_[star_.items[i]] - 1e-7) / kRad))
+      return false;
   }
   if (bounded && (max_phase_ ? cmax > cos_floor_ : cmin < cos_cap_)) return false;
   lo = angle_of(cmax);
@@ -481,6 +488,8 @@ void smooth_tets(TetMesh& m, const TriangleSurface* surface, const SurfaceIndex*
     throw ParameterError("smooth_tets: passes and steps must be >= 0");
   if (!(params.target_angle > 0 && params.target_angle <= 180))
     throw ParameterError("smooth_tets: target_angle must be in (0, 180] degrees");
+  if (!(params.max_phase_floor >= 0 && params.max_phase_floor < 60))
+    throw ParameterError("smooth_tets: max_phase_floor must be in [0, 60) degrees");
   if (!(params.max_normal_turn >= 0 && params.max_normal_turn <= 180))
     throw ParameterError("smooth_tets: max_normal_turn must be in [0, 180] degrees");
   if (!(params.max_target_angle >= 0 && params.max_target_angle < 180))

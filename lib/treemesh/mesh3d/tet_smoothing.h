@@ -66,6 +66,11 @@ struct TetSmoothParams {
   /// Max phase: vertices whose largest incident dihedral angle is at most this are not visited.
   /// In [0, 180).
   double max_target_angle = 135;
+  /// Max phase: no tet's smallest angle falls below min(this, its smallest angle before the
+  /// move) either (degrees, in [0, 60); 0: off): with a target such as 18, lowering the largest
+  /// angles never makes a new tet below 18 nor a tet already below it worse, where otherwise
+  /// any tet may fall to the minimum the first phase reached (a few pinned poor tets' angle).
+  double max_phase_floor = 0;
   /// Largest turn (degrees) of a boundary triangle's normal from its normal at the start, in
   /// [0, 180]: keeps the boundary close to the surface between its vertices.
   double max_normal_turn = 20;
