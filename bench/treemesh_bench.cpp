@@ -43,10 +43,9 @@
 //
 // Adding a subcommand: write `int run_xxx(const Options&)` and add it to kSubcommands.
 
-#include <malloc.h>
-
 #include <CGAL/Octree.h>
 #include <CGAL/Simple_cartesian.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <array>
@@ -66,6 +65,8 @@
 #include <vector>
 
 #include "treemesh/tree/balance.h"
+#include "treemesh/tree/linear_octree.h"
+#include "treemesh/tree/linear_validate.h"
 #include "treemesh/tree/orthtree.h"
 
 int run_mesh2d_bench(bool quick, int repeats);  // bench_mesh2d.cpp
@@ -89,6 +90,7 @@ using CgalOctree = CGAL::Octree<CgalKernel, CgalPoints>;
 
 constexpr std::uint64_t kSeed = 20240607;
 constexpr int kMaxDepth = 32;              // both sides
+constexpr int kLinearMaxDepth = 21;        // `linear`, both sides: the 63-bit Morton keys' depth
 constexpr int kClusters = 100;             // clustered: number of Gaussian centres
 constexpr double kSigma = 1e-3;            // clustered: standard deviation per axis
 constexpr std::size_t kQuickN = 100'000;
@@ -341,6 +343,22 @@ void note(const std::string& what) {
 
 // ---- subcommands --------------------------------------------------------------------------
 
+/// Best of `repeats` CGAL constructions + refine(depth, capacity), each on a fresh copy of the
+/// points (untimed); the counts of the first.
+double time_cgal_refine(const std::vector<Point>& pts, int depth, std::uint32_t capacity,
+                        int repeats, Counts& counts) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < repeats; ++r) {
+    CgalPoints cp = to_cgal(pts);
+    Stopwatch sw;
+    CgalOctree t(cp, {}, kCgalEnlargeRatio);  // references (and reorders) cp
+    t.refine(depth, capacity);
+    best = std::min(best, sw.seconds());
+    if (r == 0) counts = counts_of(t);
+  }
+  return best;
+}
+
 /// `tree`: building the octree.
 int run_tree(const Options& opt) {
   const int repeats = opt.repeats();
@@ -358,16 +376,8 @@ int run_tree(const Options& opt) {
       if (r == 0) ours = counts_of(t);
     }
 
-    double peer_s = std::numeric_limits<double>::infinity();
     Counts peer;
-    for (int r = 0; r < repeats; ++r) {
-      CgalPoints cp = to_cgal(pts);
-      Stopwatch sw;
-      CgalOctree t(cp, {}, kCgalEnlargeRatio);  // references (and reorders) cp
-      t.refine(kMaxDepth, c.capacity);
-      peer_s = std::min(peer_s, sw.seconds());
-      if (r == 0) peer = counts_of(t);
-    }
+    const double peer_s = time_cgal_refine(pts, kMaxDepth, c.capacity, repeats, peer);
 
     case_header("tree", c, repeats)
         .num("ours_s", ours_s)
@@ -460,6 +470,69 @@ int run_balance(const Options& opt) {
   return 0;
 }
 
+/// `linear`: the linear octree's build (linear_octree.h), serial and on 2 threads.
+int run_linear(const Options& opt) {
+  using treemesh::tree::LinearOctree;
+  const int repeats = opt.repeats();
+  PointCache cache;
+  for (const Case& c : case_grid(opt)) {
+    const auto& pts = cache.get(c.dist, c.n);
+    note(c.name("linear"));
+    treemesh::tree::LinearOrthtreeParams lp;
+    lp.capacity = c.capacity;
+    lp.max_depth = kLinearMaxDepth;
+    auto time_ours = [&](int threads, Counts& counts) {
+      lp.threads = threads;
+      double best = std::numeric_limits<double>::infinity();
+      for (int r = 0; r < repeats; ++r) {
+        Stopwatch sw;
+        const LinearOctree t = LinearOctree::build(pts, lp);
+        best = std::min(best, sw.seconds());
+        counts = {0, t.leaf_count(), static_cast<std::size_t>(t.depth())};
+      }
+      return best;
+    };
+    Counts ours, ours2;
+    const double ours_s = time_ours(1, ours);
+    const double ours2_s = time_ours(2, ours2);
+
+    Counts peer;
+    const double peer_s = time_cgal_refine(pts, kLinearMaxDepth, c.capacity, repeats, peer);
+
+    // Untimed: the same leaves as the pointer tree of the same depth (the tests' oracle).
+    bool same_as_pointer = false;
+    {
+      lp.threads = 1;
+      const LinearOctree lin = LinearOctree::build(pts, lp);
+      treemesh::tree::OrthtreeParams op;
+      op.capacity = c.capacity;
+      op.max_depth = kLinearMaxDepth;
+      same_as_pointer = static_cast<bool>(same_leaves(lin, Octree::build(pts, op)));
+    }
+    const double n = static_cast<double>(c.n);
+    case_header("linear", c, repeats)
+        .integer("linear_max_depth", kLinearMaxDepth)
+        .num("ours_s", ours_s)
+        .num("ours_2threads_s", ours2_s)
+        .str("peer", "CGAL Orthtree refine")
+        .num("peer_s", peer_s)
+        .num("ratio", peer_s / ours_s)
+        .num("ratio_2threads", peer_s / ours2_s)
+        .num("ours_points_per_s", n / ours_s)
+        .num("ours_2threads_points_per_s", n / ours2_s)
+        .num("peer_points_per_s", n / peer_s)
+        .integer("ours_leaves", ours.leaves)
+        .integer("peer_leaves", peer.leaves)
+        .integer("ours_depth", ours.depth)
+        .integer("peer_depth", peer.depth)
+        .boolean("trees_match",
+                 ours.leaves == peer.leaves && ours.depth == peer.depth && ours2 == ours)
+        .boolean("same_as_pointer_tree", same_as_pointer)
+        .print();
+  }
+  return 0;
+}
+
 /// `mesh2d`: the 2D mesher against CGAL's Delaunay_mesher_2 (bench_mesh2d.cpp).
 int run_mesh2d(const Options& opt) { return run_mesh2d_bench(opt.quick, opt.repeats()); }
 /// `mesh3d`: the 3D mesher against TetGen (bench_mesh3d.cpp).
@@ -485,6 +558,8 @@ struct Subcommand {
 
 constexpr std::array kSubcommands{
     Subcommand{"tree", "build the octree (vs CGAL Orthtree refine)", run_tree},
+    Subcommand{"linear", "build the linear octree, 1 and 2 threads (vs CGAL Orthtree refine)",
+               run_linear},
     Subcommand{"balance", "2:1 face balance (vs CGAL Orthtree grade)", run_balance},
     Subcommand{"mesh2d", "2D mesher (vs CGAL Delaunay_mesher_2)", run_mesh2d},
     Subcommand{"mesh3d", "3D mesher on surfaces given as arguments (vs TetGen)", run_mesh3d},

@@ -1,0 +1,581 @@
+// The linear point quadtree/octree: construction by Morton keys and a radix sort that stops at
+// the leaves.
+//
+// The tree is the lecture's ("Quadtrees für Punktmengen"; de Berg et al. ch. 14) with the
+// pointer tree's root cube and tie rule (orthtree.h); what differs is how it is built and kept:
+//  - each point is quantised once, exactly, to its cell at the key level q = max_depth (a
+//    floating-point estimate corrected by one comparison with the exact split planes), and gets
+//    the Morton key of that cell;
+//  - one stable counting-sort pass on the top 12 key bits (4 levels in 3D, 6 in 2D) scatters the
+//    (key, id) pairs into the top cells, out of cache; each top cell that must split is then
+//    refined on its own, in cache: stable counting-sort passes of 3 levels (2D: 4) while a cell
+//    holds at least kMultiLevelMin pairs, one level below that, ending wherever a cell holds at
+//    most k points or is at max_depth. The bits below a leaf's level are never sorted (a full
+//    least-significant-digit sort of all 63 bits would make 6-8 passes over every pair, out of
+//    cache);
+//  - the leaves come out of that recursion in Morton order, empty ones included, and are stored
+//    as three arrays (anchor key, level, first point); no inner nodes, no per-point links, no
+//    copy of the points;
+//  - with threads the key pass, the top pass and the top cells run in parallel; each top cell
+//    writes its own leaves, concatenated in order, so the result does not depend on the count.
+#include "treemesh/tree/linear_octree.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define TREEMESH_LINEAR_BMI2 1
+#endif
+
+#include "treemesh/core/error.h"
+#include "treemesh/core/format.h"
+#include "treemesh/core/parallel.h"
+#include "treemesh/tree/orthtree.h"
+
+namespace treemesh::tree {
+
+namespace {
+
+// Bit j of v (v < 2^21) to bit 3 j.
+inline std::uint64_t spread3(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+// Bit j of v (v < 2^32) to bit 2 j.
+inline std::uint64_t spread2(std::uint64_t v) {
+  v &= 0xffffffffULL;
+  v = (v | v << 16) & 0x0000ffff0000ffffULL;
+  v = (v | v << 8) & 0x00ff00ff00ff00ffULL;
+  v = (v | v << 4) & 0x0f0f0f0f0f0f0f0fULL;
+  v = (v | v << 2) & 0x3333333333333333ULL;
+  v = (v | v << 1) & 0x5555555555555555ULL;
+  return v;
+}
+
+template <int Dim>
+inline std::uint64_t spread(std::uint64_t v) {
+  if constexpr (Dim == 3)
+    return spread3(v);
+  else
+    return spread2(v);
+}
+
+// The inverse of spread: bits 0, Dim, 2 Dim, ... of v, packed.
+template <int Dim>
+std::uint64_t compact(std::uint64_t v) {
+  if constexpr (Dim == 3) {
+    v &= 0x1249249249249249ULL;
+    v = (v | v >> 2) & 0x10c30c30c30c30c3ULL;
+    v = (v | v >> 4) & 0x100f00f00f00f00fULL;
+    v = (v | v >> 8) & 0x1f0000ff0000ffULL;
+    v = (v | v >> 16) & 0x1f00000000ffffULL;
+    v = (v | v >> 32) & 0x1fffffULL;
+  } else {
+    v &= 0x5555555555555555ULL;
+    v = (v | v >> 1) & 0x3333333333333333ULL;
+    v = (v | v >> 2) & 0x0f0f0f0f0f0f0f0fULL;
+    v = (v | v >> 4) & 0x00ff00ff00ff00ffULL;
+    v = (v | v >> 8) & 0x0000ffff0000ffffULL;
+    v = (v | v >> 16) & 0xffffffffULL;
+  }
+  return v;
+}
+
+// Index of the cell of side h (planes o + i h, i < cells) holding x under the tie rule (x on a
+// plane goes to the low cell), for x in the closed root interval. The estimate is off by at
+// most one (the subtraction rounds by less than one cell for cells >= 2^-53 of the root); one
+// exact comparison with each neighbouring plane repairs it. Branch-free: the planes are exact
+// doubles (max_representable_depth), so is their difference h.
+inline std::uint64_t cell_index(double x, double o, double h, double inv_h, double last) {
+  const double t = std::min(std::max((x - o) * inv_h, 0.0), last);
+  auto i = static_cast<std::int64_t>(t);  // t >= 0: truncation is floor
+  const double lower = o + static_cast<double>(i) * h;
+  i += static_cast<std::int64_t>(x > lower + h) - static_cast<std::int64_t>(x <= lower);
+  return static_cast<std::uint64_t>(
+      std::min(std::max(i, std::int64_t{0}), static_cast<std::int64_t>(last)));
+}
+
+// The Morton key of a point's cell at level q of the root cube (origin o, side a power of two)
+// under the tie rule.
+template <int Dim>
+struct Quantiser {
+  Vec<Dim> o;
+  double h, inv_h;  // cell side at level q and its inverse (exact: powers of two)
+  double last;      // 2^q - 1, the last cell index
+  Quantiser(const Vec<Dim>& origin, double side, int q)
+      : o(origin),
+        h(std::ldexp(side, -q)),
+        inv_h(1.0 / h),
+        last(static_cast<double>((std::uint64_t(1) << q) - 1)) {}
+  std::uint64_t key(const Vec<Dim>& p) const {
+    std::uint64_t k = 0;
+    for (int a = 0; a < Dim; ++a) k |= spread<Dim>(cell_index(p[a], o[a], h, inv_h, last)) << a;
+    return k;
+  }
+  /// keys[i] = key(points[i]) and the histogram of keys >> shift, for i in [b, e).
+  void keys(std::span<const Vec<Dim>> points, std::size_t b, std::size_t e, std::uint64_t* keys,
+            std::uint32_t* hist, int shift) const {
+#ifdef TREEMESH_LINEAR_BMI2
+    if (has_bmi2()) return keys_bmi2(points, b, e, keys, hist, shift);
+#endif
+    for (std::size_t i = b; i < e; ++i) {
+      keys[i] = key(points[i]);
+      ++hist[keys[i] >> shift];
+    }
+  }
+#ifdef TREEMESH_LINEAR_BMI2
+  // The same with the BMI2 bit deposit for the interleaving, where the processor has it (x86
+  // since 2013): the spreads are half of the key pass otherwise.
+  static bool has_bmi2() {
+    static const bool yes = __builtin_cpu_supports("bmi2");
+    return yes;
+  }
+  __attribute__((target("bmi2"))) void keys_bmi2(std::span<const Vec<Dim>> points, std::size_t b,
+                                                 std::size_t e, std::uint64_t* keys,
+                                                 std::uint32_t* hist, int shift) const {
+    constexpr std::uint64_t mask = Dim == 3 ? 0x1249249249249249ULL : 0x5555555555555555ULL;
+    for (std::size_t i = b; i < e; ++i) {
+      std::uint64_t k = 0;
+      for (int a = 0; a < Dim; ++a)
+        k |= _pdep_u64(cell_index(points[i][a], o[a], h, inv_h, last), mask << a);
+      keys[i] = k;
+      ++hist[k >> shift];
+    }
+  }
+#endif
+};
+
+template <class T>
+std::unique_ptr<T[]> uninitialised(std::size_t n) {
+  return std::unique_ptr<T[]>(new T[n]);  // default-initialised: no zero fill of scratch memory
+}
+
+}  // namespace
+
+// ---- construction ------------------------------------------------------------------------
+
+template <int Dim>
+struct LinearOrthtree<Dim>::Builder {
+  using Tree = LinearOrthtree<Dim>;
+  // 12 bytes, not 16: the passes are memory-bound (4-byte alignment is free for x86 loads).
+#pragma pack(push, 4)
+  struct Pair {
+    Key key;
+    PointId id;
+  };
+#pragma pack(pop)
+  static_assert(sizeof(Pair) == 12);
+  /// Leaves in Morton order, as the tree stores them (first_ without the closing entry); grows
+  /// without zero fill.
+  struct Sink {
+    UninitialisedVector<Key> key;
+    UninitialisedVector<std::uint8_t> level;
+    UninitialisedVector<std::uint32_t> first;
+    std::size_t size = 0;
+    void reserve(std::size_t n) {
+      if (n <= key.size()) return;
+      key.resize(n);
+      level.resize(n);
+      first.resize(n);
+    }
+    void put(Key anchor, int l, std::size_t pos) {
+      if (size == key.size()) reserve(std::max<std::size_t>(64, 2 * size));
+      key[size] = anchor;
+      level[size] = static_cast<std::uint8_t>(l);
+      first[size] = static_cast<std::uint32_t>(pos);
+      ++size;
+    }
+    void trim() {
+      key.resize(size);
+      level.resize(size);
+      first.resize(size);
+    }
+  };
+  /// A top cell (level <= kTopLevels) of the top pass: a leaf, or a cell to refine.
+  struct Item {
+    std::size_t pos, count;
+    Key anchor;
+    int level;
+    bool refine;
+  };
+  static constexpr int kTopLevels = Dim == 2 ? 5 : 3;      // 10 / 9 key bits: 1024 / 512 buckets
+  static constexpr int kLevelsPerPass = Dim == 2 ? 4 : 3;  // 256 / 512 buckets, in cache
+  static constexpr std::size_t kMultiLevelMin = 1024;      // smaller cells: 2 levels a pass,
+  static constexpr std::size_t kTwoLevelMin = 128;         // then 1, and insertion sort for
+  static constexpr std::size_t kSmall = 16;                // at most kSmall pairs
+  static constexpr std::size_t kGrain = std::size_t(1) << 16;  // points per parallel chunk
+
+  Tree& t;
+  std::span<const Point> points;
+  int q = 0;  // key level = max_depth
+  std::uint32_t k = 1;
+  PointId* order = nullptr;
+
+  int shift_below(int level) const { return Dim * (q - level); }
+
+  void leaf(Sink& s, const Pair* cur, std::size_t pos, std::size_t count, int level,
+            Key anchor) const {
+    s.put(anchor, level, pos);
+    for (std::size_t i = 0; i < count; ++i) order[pos + i] = cur[i].id;
+  }
+
+  // The subtree of the cell (level, anchor) whose pairs are cur[0, count) (global position pos);
+  // alt is scratch of the same length.
+  void node(Sink& s, Pair* cur, Pair* alt, std::size_t pos, std::size_t count, int level,
+            Key anchor) const {
+    if (count <= k || level >= q) {
+      leaf(s, cur, pos, count, level, anchor);
+      return;
+    }
+    if (count <= kSmall) {
+      insertion_sort(cur, count, [](const Pair& a, const Pair& b) { return a.key < b.key; });
+      sorted_node(s, cur, pos, count, level, anchor);
+      return;
+    }
+    const int levels = std::min(count >= kMultiLevelMin ? kLevelsPerPass
+                                : count >= kTwoLevelMin ? 2
+                                                        : 1,
+                                q - level);
+    const std::size_t nb = std::size_t(1) << (Dim * levels);
+    const int shift = shift_below(level + levels);
+    const Key mask = nb - 1;
+    std::array<std::uint32_t, (1u << (Dim * kLevelsPerPass)) + 1> off;
+    std::fill(off.begin(), off.begin() + nb + 1, 0u);
+    for (std::size_t i = 0; i < count; ++i) ++off[((cur[i].key >> shift) & mask) + 1];
+    for (std::size_t b = 0; b < nb; ++b) off[b + 1] += off[b];
+    {
+      std::array<std::uint32_t, (1u << (Dim * kLevelsPerPass))> at;
+      std::copy(off.begin(), off.begin() + nb, at.begin());
+      for (std::size_t i = 0; i < count; ++i) alt[at[(cur[i].key >> shift) & mask]++] = cur[i];
+    }
+    sub(s, alt, cur, pos, off.data(), 0, nb, levels, level, anchor);
+  }
+
+  // As node(), for pairs sorted by key (few of them): each child's pairs are a contiguous run.
+  void sorted_node(Sink& s, Pair* cur, std::size_t pos, std::size_t count, int level,
+                   Key anchor) const {
+    if (count <= k || level >= q) {
+      // Sorting by key reordered the ids; a leaf lists them increasing, as the passes leave them.
+      insertion_sort(cur, count, [](const Pair& a, const Pair& b) { return a.id < b.id; });
+      leaf(s, cur, pos, count, level, anchor);
+      return;
+    }
+    const int shift = shift_below(level + 1);
+    std::size_t i = 0;
+    for (Key c = 0; c < kChildren; ++c) {
+      std::size_t j = i;
+      while (j < count && ((cur[j].key >> shift) & (kChildren - 1)) == c) ++j;
+      if (j == i)
+        s.put(anchor + (c << shift), level + 1, pos + i);  // the common case: an empty leaf
+      else
+        sorted_node(s, cur + i, pos + i, j - i, level + 1, anchor + (c << shift));
+      i = j;
+    }
+  }
+
+  template <class Less>
+  static void insertion_sort(Pair* a, std::size_t n, Less less) {
+    for (std::size_t i = 1; i < n; ++i) {
+      const Pair x = a[i];
+      std::size_t j = i;
+      for (; j > 0 && less(x, a[j - 1]); --j) a[j] = a[j - 1];
+      a[j] = x;
+    }
+  }
+
+  // The part of a `levels_left`-level subtree of the cell (level, anchor) that covers buckets
+  // [b0, b1) of a pass whose bucket offsets are `off` (pairs in cur, scratch alt).
+  void sub(Sink& s, Pair* cur, Pair* alt, std::size_t pos, const std::uint32_t* off, std::size_t b0,
+           std::size_t b1, int levels_left, int level, Key anchor) const {
+    const std::size_t count = off[b1] - off[b0];
+    if (levels_left == 0) {
+      node(s, cur + off[b0], alt + off[b0], pos + off[b0], count, level, anchor);
+      return;
+    }
+    if (count <= k) {
+      leaf(s, cur + off[b0], pos + off[b0], count, level, anchor);
+      return;
+    }
+    const std::size_t stride = (b1 - b0) / kChildren;
+    const int shift = shift_below(level + 1);
+    for (int c = 0; c < kChildren; ++c)
+      sub(s, cur, alt, pos, off, b0 + c * stride, b0 + (c + 1) * stride, levels_left - 1, level + 1,
+          anchor + (Key(c) << shift));
+  }
+
+  // The top levels from the bucket counts: leaves and cells to refine, in Morton order.
+  void top(std::vector<Item>& items, const std::uint32_t* off, std::size_t b0, std::size_t b1,
+           int levels_left, int level, Key anchor) const {
+    const std::size_t count = off[b1] - off[b0];
+    if (count <= k || levels_left == 0) {
+      items.push_back({off[b0], count, anchor, level, count > k});
+      return;
+    }
+    const std::size_t stride = (b1 - b0) / kChildren;
+    for (int c = 0; c < kChildren; ++c)
+      top(items, off, b0 + c * stride, b0 + (c + 1) * stride, levels_left - 1, level + 1,
+          anchor + (Key(c) << shift_below(level + 1)));
+  }
+
+  // Items [b, e) into one sink, with one scratch buffer.
+  void run_items(Sink& s, Pair* pairs, std::span<const Item> items) const {
+    std::size_t points = 0, scratch_size = 0;
+    for (const Item& it : items) {
+      points += it.count;
+      if (it.refine) scratch_size = std::max(scratch_size, it.count);
+    }
+    // A guess at the leaves (3.4 n for uniform points with k = 1), so that most sinks never grow.
+    const std::size_t guess = items.size() + 4 * points / k;
+    s.reserve(guess);
+    auto scratch = uninitialised<Pair>(scratch_size);
+    for (const Item& it : items) {
+      if (it.refine)
+        node(s, pairs + it.pos, scratch.get(), it.pos, it.count, it.level, it.anchor);
+      else
+        leaf(s, pairs + it.pos, it.pos, it.count, it.level, it.anchor);
+    }
+  }
+
+  // Consecutive items of about `grain` points each (at least one item): the parallel tasks.
+  static std::vector<std::size_t> group_items(const std::vector<Item>& items, std::size_t grain) {
+    std::vector<std::size_t> bounds{0};
+    std::size_t points = 0;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      points += items[i].count;
+      if (points >= grain) {
+        bounds.push_back(i + 1);
+        points = 0;
+      }
+    }
+    if (bounds.back() != items.size()) bounds.push_back(items.size());
+    return bounds;
+  }
+
+  void build() {
+    const std::size_t n = points.size();
+    t.order_.resize(n);
+    order = t.order_.data();
+    if (n <= k || q == 0) {
+      for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<PointId>(i);
+      t.key_ = {0};
+      t.level_ = {0};
+      t.first_ = {0, static_cast<std::uint32_t>(n)};
+      return;
+    }
+    // Keys and the top-digit histogram per chunk; then the stable scatter by chunk offsets.
+    const int top_levels = std::min(kTopLevels, q);
+    const std::size_t nb = std::size_t(1) << (Dim * top_levels);
+    const int top_shift = shift_below(top_levels);
+    const std::size_t chunks = parallel::chunk_count(n, kGrain);
+    auto keys = uninitialised<Key>(n);
+    std::vector<std::uint32_t> hist(chunks * nb, 0);
+    const Quantiser<Dim> quantiser(t.origin_, t.side_, q);
+    parallel::for_chunks(n, kGrain, [&](std::size_t b, std::size_t e) {
+      quantiser.keys(points, b, e, keys.get(), hist.data() + (b / kGrain) * nb, top_shift);
+    });
+    std::vector<std::uint32_t> off(nb + 1, 0);
+    {
+      std::uint32_t sum = 0;
+      for (std::size_t d = 0; d < nb; ++d) {
+        off[d] = sum;
+        for (std::size_t c = 0; c < chunks; ++c) {
+          const std::uint32_t x = hist[c * nb + d];
+          hist[c * nb + d] = sum;
+          sum += x;
+        }
+      }
+      off[nb] = sum;
+    }
+    auto pairs = uninitialised<Pair>(n);
+    parallel::for_chunks(n, kGrain, [&](std::size_t b, std::size_t e) {
+      std::uint32_t* at = hist.data() + (b / kGrain) * nb;
+      for (std::size_t i = b; i < e; ++i)
+        pairs[at[keys[i] >> top_shift]++] = Pair{keys[i], static_cast<PointId>(i)};
+    });
+    keys.reset();
+    hist = {};
+
+    std::vector<Item> items;
+    top(items, off.data(), 0, nb, top_levels, 0, 0);
+    if (tbb::this_task_arena::max_concurrency() == 1) {
+      Sink s;
+      run_items(s, pairs.get(), items);
+      finish(std::move(s), n);
+      return;
+    }
+    // Groups of items of about 1/64 of the points (but at least kGrain), fixed by the input:
+    // load balance for clustered points, few sinks to concatenate.
+    const auto bounds = group_items(items, std::max(kGrain, n / 64));
+    std::vector<Sink> sinks(bounds.size() - 1);
+    parallel::for_chunks(sinks.size(), 1, [&](std::size_t g, std::size_t) {
+      run_items(sinks[g], pairs.get(),
+                std::span<const Item>(items).subspan(bounds[g], bounds[g + 1] - bounds[g]));
+    });
+    concatenate(sinks, n);
+  }
+
+  void finish(Sink&& s, std::size_t n) {
+    s.trim();
+    s.first.push_back(static_cast<std::uint32_t>(n));
+    t.key_ = std::move(s.key);
+    t.level_ = std::move(s.level);
+    t.first_ = std::move(s.first);
+  }
+
+  void concatenate(std::vector<Sink>& sinks, std::size_t n) {
+    std::vector<std::size_t> at(sinks.size() + 1, 0);
+    for (std::size_t i = 0; i < sinks.size(); ++i) at[i + 1] = at[i] + sinks[i].size;
+    const std::size_t leaves = at.back();
+    t.key_.resize(leaves);
+    t.level_.resize(leaves);
+    t.first_.resize(leaves + 1);
+    parallel::for_chunks(sinks.size(), 1, [&](std::size_t b, std::size_t) {
+      Sink& s = sinks[b];
+      std::copy_n(s.key.begin(), s.size, t.key_.begin() + at[b]);
+      std::copy_n(s.level.begin(), s.size, t.level_.begin() + at[b]);
+      std::copy_n(s.first.begin(), s.size, t.first_.begin() + at[b]);
+      s = Sink{};
+    });
+    t.first_[leaves] = static_cast<std::uint32_t>(n);
+  }
+};
+
+namespace {
+
+template <int Dim>
+Box<Dim> checked_bounding_box(std::span<const Vec<Dim>> points) {
+  if (points.empty()) throw InputError("empty point set: there is nothing to build a tree of");
+  if (points.size() >= 0xffffffffu) throw InputError("too many points (at most 2^32 - 2)");
+  constexpr std::size_t kGrain = std::size_t(1) << 16;
+  const std::size_t chunks = parallel::chunk_count(points.size(), kGrain);
+  std::vector<Box<Dim>> boxes(chunks, Box<Dim>{points[0], points[0]});
+  std::vector<std::size_t> bad(chunks, points.size());
+  parallel::for_chunks(points.size(), kGrain, [&](std::size_t b, std::size_t e) {
+    Box<Dim>& box = boxes[b / kGrain];
+    for (std::size_t i = b; i < e; ++i) {
+      bool finite = true;
+      for (int a = 0; a < Dim; ++a) {
+        const double x = points[i][a];
+        finite = finite && std::isfinite(x);
+        box.lo[a] = std::min(box.lo[a], x);
+        box.hi[a] = std::max(box.hi[a], x);
+      }
+      if (!finite && bad[b / kGrain] == points.size()) bad[b / kGrain] = i;
+    }
+  });
+  for (std::size_t i : bad)
+    if (i != points.size())
+      throw InputError("point " + std::to_string(i) + " (0-based) has a non-finite coordinate " +
+                       to_string<Dim>(points[i]));
+  Box<Dim> box = boxes[0];
+  for (const auto& b : boxes)
+    for (int a = 0; a < Dim; ++a) {
+      box.lo[a] = std::min(box.lo[a], b.lo[a]);
+      box.hi[a] = std::max(box.hi[a], b.hi[a]);
+    }
+  if (points.size() >= 2 && box.lo == box.hi)
+    throw InputError("all " + std::to_string(points.size()) + " points are identical at " +
+                     to_string<Dim>(box.lo) + ": their bounding box is a single point");
+  return box;
+}
+
+}  // namespace
+
+template <int Dim>
+LinearOrthtree<Dim> LinearOrthtree<Dim>::build(std::span<const Point> points,
+                                               const LinearOrthtreeParams& params) {
+  if (params.capacity == 0) throw ParameterError("capacity must be at least 1 (got 0)");
+  if (params.max_depth < -1)
+    throw ParameterError("max_depth must be >= 0, or -1 for the deepest possible (got " +
+                         std::to_string(params.max_depth) + ")");
+  if (params.max_depth > kMaxKeyLevels)
+    throw ParameterError("max_depth " + std::to_string(params.max_depth) +
+                         " exceeds the linear tree's key depth " + std::to_string(kMaxKeyLevels) +
+                         " (64-bit Morton keys; the pointer Orthtree goes deeper)");
+  return parallel::with_threads(params.threads, [&] {
+    LinearOrthtree t;
+    const auto [o, s] = Orthtree<Dim>::root_cube_for(checked_bounding_box<Dim>(points));
+    const int rep = std::min(kMaxKeyLevels, Orthtree<Dim>::max_representable_depth(o, s));
+    if (params.max_depth > rep)
+      throw ParameterError("max_depth " + std::to_string(params.max_depth) +
+                           " cannot be represented: for the root cube at " + to_string<Dim>(o) +
+                           " with side " + to_string<1>({s}) + ", split planes below depth " +
+                           std::to_string(rep) + " are not exact doubles (use max_depth " +
+                           std::to_string(rep) + " or less)");
+    t.origin_ = o;
+    t.side_ = s;
+    t.capacity_ = params.capacity;
+    t.max_depth_ = params.max_depth < 0 ? rep : params.max_depth;
+    Builder b{t, points, t.max_depth_, t.capacity_};
+    b.build();
+    return t;
+  });
+}
+
+// ---- geometry and queries ----------------------------------------------------------------
+
+template <int Dim>
+double LinearOrthtree<Dim>::side(int level) const {
+  return std::ldexp(side_, -level);
+}
+
+template <int Dim>
+typename LinearOrthtree<Dim>::Coord LinearOrthtree<Dim>::leaf_coord(std::size_t i) const {
+  const Key cell = key_[i] >> (Dim * (max_depth_ - level_[i]));
+  Coord c;
+  for (int a = 0; a < Dim; ++a) c[a] = compact<Dim>(cell >> a);
+  return c;
+}
+
+template <int Dim>
+Box<Dim> LinearOrthtree<Dim>::cell(std::size_t i) const {
+  const Coord c = leaf_coord(i);
+  const double h = side(level_[i]);
+  Box<Dim> b;
+  for (int a = 0; a < Dim; ++a) {
+    b.lo[a] = origin_[a] + static_cast<double>(c[a]) * h;
+    b.hi[a] = b.lo[a] + h;
+  }
+  return b;
+}
+
+template <int Dim>
+int LinearOrthtree<Dim>::depth() const {
+  return level_.empty() ? 0 : *std::max_element(level_.begin(), level_.end());
+}
+
+template <int Dim>
+std::optional<typename LinearOrthtree<Dim>::Key> LinearOrthtree<Dim>::key_of(const Point& p) const {
+  if (level_.empty()) return std::nullopt;
+  for (int a = 0; a < Dim; ++a)
+    if (!(p[a] >= origin_[a] && p[a] <= origin_[a] + side_)) return std::nullopt;  // NaN too
+  return Quantiser<Dim>(origin_, side_, max_depth_).key(p);
+}
+
+template <int Dim>
+std::size_t LinearOrthtree<Dim>::locate_key(Key key) const {
+  const auto it = std::upper_bound(key_.begin(), key_.end(), key);
+  return static_cast<std::size_t>(it - key_.begin()) - 1;
+}
+
+template <int Dim>
+std::size_t LinearOrthtree<Dim>::locate(const Point& p) const {
+  const auto key = key_of(p);
+  return key ? locate_key(*key) : kNoLeaf;
+}
+
+template class LinearOrthtree<2>;
+template class LinearOrthtree<3>;
+
+}  // namespace treemesh::tree
