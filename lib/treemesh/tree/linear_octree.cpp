@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -189,13 +190,19 @@ struct LinearOrthtree<Dim>::Builder {
       level.resize(n);
       first.resize(n);
     }
-    void put(Key anchor, int l, std::size_t pos) {
-      if (size == key.size()) reserve(std::max<std::size_t>(64, 2 * size));
-      key[size] = anchor;
-      level[size] = static_cast<std::uint8_t>(l);
-      first[size] = static_cast<std::uint32_t>(pos);
-      ++size;
+    [[gnu::always_inline]] void put(Key anchor, int l, std::size_t pos) {
+      const std::size_t i = size;
+      if (i == key.size()) [[unlikely]]
+        grow();
+      Key* const kp = key.data();  // loaded before the stores: a byte store aliases everything
+      std::uint8_t* const lp = level.data();
+      std::uint32_t* const fp = first.data();
+      kp[i] = anchor;
+      fp[i] = static_cast<std::uint32_t>(pos);
+      lp[i] = static_cast<std::uint8_t>(l);
+      size = i + 1;
     }
+    [[gnu::noinline]] void grow() { reserve(std::max<std::size_t>(64, 2 * size)); }
     void trim() {
       key.resize(size);
       level.resize(size);
@@ -262,26 +269,55 @@ struct LinearOrthtree<Dim>::Builder {
     sub(s, alt, cur, pos, off.data(), 0, nb, levels, level, anchor);
   }
 
-  // As node(), for pairs sorted by key (few of them): each child's pairs are a contiguous run.
+  // As node(), for pairs sorted by key (few of them). All pairs share the key digits of the
+  // first and the last above their first difference, so the cells down to the level m - 1 above
+  // it form a chain (each holds every pair and splits, its 2^Dim - 1 siblings are empty leaves:
+  // the lower ones come before the chain's subtree in Morton order, the higher ones after it);
+  // the cell of level m - 1 (or of max_depth, if all keys are equal) ends the chain, and its
+  // children are contiguous runs of the pairs.
   void sorted_node(Sink& s, Pair* cur, std::size_t pos, std::size_t count, int level,
                    Key anchor) const {
     if (count <= k || level >= q) {
-      // Sorting by key reordered the ids; a leaf lists them increasing, as the passes leave them.
-      insertion_sort(cur, count, [](const Pair& a, const Pair& b) { return a.id < b.id; });
-      leaf(s, cur, pos, count, level, anchor);
+      sorted_leaf(s, cur, pos, count, level, anchor);
       return;
     }
-    const int shift = shift_below(level + 1);
-    std::size_t i = 0;
-    for (Key c = 0; c < kChildren; ++c) {
-      std::size_t j = i;
-      while (j < count && ((cur[j].key >> shift) & (kChildren - 1)) == c) ++j;
-      if (j == i)
-        s.put(anchor + (c << shift), level + 1, pos + i);  // the common case: an empty leaf
-      else
-        sorted_node(s, cur + i, pos + i, j - i, level + 1, anchor + (c << shift));
-      i = j;
+    const Key diff = cur[0].key ^ cur[count - 1].key;
+    const int m = diff == 0 ? q + 1 : q - (63 - std::countl_zero(diff)) / Dim;
+    const int end = std::min(m - 1, q);  // the chain's last cell: level..end all hold every pair
+    const Key key = cur[0].key;
+    auto digit = [&](int j) { return (key >> shift_below(j)) & (kChildren - 1); };
+    for (int j = level + 1; j <= end; ++j)
+      for (Key c = 0; c < digit(j); ++c)
+        s.put((key >> shift_below(j - 1) << shift_below(j - 1)) + (c << shift_below(j)), j, pos);
+    const Key cell = end > level ? key >> shift_below(end) << shift_below(end) : anchor;
+    if (end == q) {
+      sorted_leaf(s, cur, pos, count, end, cell);
+    } else {
+      const int shift = shift_below(end + 1);
+      std::array<std::uint32_t, kChildren> size{};  // children sizes without a branch per pair
+      for (std::size_t i = 0; i < count; ++i) ++size[(cur[i].key >> shift) & (kChildren - 1)];
+      std::size_t i = 0;
+      for (Key c = 0; c < kChildren; ++c) {
+        if (size[c] <= k)
+          sorted_leaf(s, cur + i, pos + i, size[c], end + 1, cell + (c << shift));
+        else
+          sorted_node(s, cur + i, pos + i, size[c], end + 1, cell + (c << shift));
+        i += size[c];
+      }
     }
+    for (int j = end; j > level; --j)
+      for (Key c = digit(j) + 1; c < kChildren; ++c)
+        s.put((key >> shift_below(j - 1) << shift_below(j - 1)) + (c << shift_below(j)), j,
+              pos + count);
+  }
+
+  // A leaf of sorted_node: sorting by key reordered the ids; a leaf lists them increasing, as
+  // the counting-sort passes leave them.
+  void sorted_leaf(Sink& s, Pair* cur, std::size_t pos, std::size_t count, int level,
+                   Key anchor) const {
+    if (count > 1)
+      insertion_sort(cur, count, [](const Pair& a, const Pair& b) { return a.id < b.id; });
+    leaf(s, cur, pos, count, level, anchor);
   }
 
   template <class Less>
@@ -462,17 +498,19 @@ Box<Dim> checked_bounding_box(std::span<const Vec<Dim>> points) {
   std::vector<Box<Dim>> boxes(chunks, Box<Dim>{points[0], points[0]});
   std::vector<std::size_t> bad(chunks, points.size());
   parallel::for_chunks(points.size(), kGrain, [&](std::size_t b, std::size_t e) {
-    Box<Dim>& box = boxes[b / kGrain];
-    for (std::size_t i = b; i < e; ++i) {
-      bool finite = true;
+    Box<Dim> box = boxes[b / kGrain];  // a local: stores to the vector could alias the points
+    bool finite = true;                // x - x is 0 for finite x, NaN for NaN and Inf
+    for (std::size_t i = b; i < e; ++i)
       for (int a = 0; a < Dim; ++a) {
         const double x = points[i][a];
-        finite = finite && std::isfinite(x);
+        finite &= x - x == 0;
         box.lo[a] = std::min(box.lo[a], x);
         box.hi[a] = std::max(box.hi[a], x);
       }
-      if (!finite && bad[b / kGrain] == points.size()) bad[b / kGrain] = i;
-    }
+    boxes[b / kGrain] = box;
+    if (!finite)
+      for (std::size_t i = b; i < e && bad[b / kGrain] == points.size(); ++i)
+        if (!is_finite<Dim>(points[i])) bad[b / kGrain] = i;
   });
   for (std::size_t i : bad)
     if (i != points.size())
