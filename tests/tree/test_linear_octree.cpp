@@ -306,6 +306,9 @@ TYPED_TEST(LinearOrthtreeTest, errors_name_the_problem) {
   bad[3][0] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(T::build(bad, {}), InputError);
   expect_error_message<D>(bad, {}, "point 3 (0-based) has a non-finite coordinate");
+  auto inf = uniform_points<D>(11, 2);  // the last point: past the pairs of the vector loop
+  inf[10][D - 1] = std::numeric_limits<double>::infinity();
+  expect_error_message<D>(inf, {}, "point 10 (0-based) has a non-finite coordinate");
   std::vector<Vec<D>> same(4, p[0]);
   expect_error_message<D>(same, {}, "all 4 points are identical");
   LinearOrthtreeParams lp;

@@ -33,6 +33,10 @@
 #define TREEMESH_LINEAR_BMI2 1
 #endif
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
 #include "treemesh/core/parallel.h"
@@ -146,12 +150,53 @@ struct Quantiser {
                                                  std::size_t e, std::uint64_t* keys,
                                                  std::uint32_t* hist, int shift) const {
     constexpr std::uint64_t mask = Dim == 3 ? 0x1249249249249249ULL : 0x5555555555555555ULL;
-    for (std::size_t i = b; i < e; ++i) {
+    std::size_t i = b;
+    for (; i + 2 <= e; i += 2) {
+      std::array<std::array<std::uint32_t, 2>, Dim> c;  // [axis][point]
+      cells_of_two(points[i].data(), c);
+      for (int j = 0; j < 2; ++j) {
+        std::uint64_t k = 0;
+        for (int a = 0; a < Dim; ++a) k |= _pdep_u64(c[a][j], mask << a);
+        keys[i + j] = k;
+        ++hist[k >> shift];
+      }
+    }
+    for (; i < e; ++i) {
       std::uint64_t k = 0;
       for (int a = 0; a < Dim; ++a)
         k |= _pdep_u64(cell_index(points[i][a], o[a], h, inv_h, last), mask << a);
       keys[i] = k;
       ++hist[k >> shift];
+    }
+  }
+
+  // cell_index for the two consecutive points at p (2 Dim doubles), both lanes of an SSE2
+  // register at once: the same operations in the same order, so the same exact result.
+  void cells_of_two(const double* p, std::array<std::array<std::uint32_t, 2>, Dim>& c) const {
+    __m128d x[Dim];  // x[a] = (point 0, point 1) on axis a
+    if constexpr (Dim == 3) {
+      const __m128d u = _mm_loadu_pd(p), v = _mm_loadu_pd(p + 2), w = _mm_loadu_pd(p + 4);
+      x[0] = _mm_shuffle_pd(u, v, 2);
+      x[1] = _mm_shuffle_pd(u, w, 1);
+      x[2] = _mm_shuffle_pd(v, w, 2);
+    } else {
+      const __m128d u = _mm_loadu_pd(p), v = _mm_loadu_pd(p + 2);
+      x[0] = _mm_unpacklo_pd(u, v);
+      x[1] = _mm_unpackhi_pd(u, v);
+    }
+    const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), top = _mm_set1_pd(last);
+    const __m128d hh = _mm_set1_pd(h), ih = _mm_set1_pd(inv_h);
+    for (int a = 0; a < Dim; ++a) {
+      const __m128d oa = _mm_set1_pd(o[a]);
+      const __m128d t = _mm_min_pd(_mm_max_pd(_mm_mul_pd(_mm_sub_pd(x[a], oa), ih), zero), top);
+      __m128d f = _mm_cvtepi32_pd(_mm_cvttpd_epi32(t));  // t >= 0: truncation is floor
+      const __m128d lower = _mm_add_pd(oa, _mm_mul_pd(f, hh));
+      const __m128d up = _mm_and_pd(_mm_cmpgt_pd(x[a], _mm_add_pd(lower, hh)), one);
+      const __m128d down = _mm_and_pd(_mm_cmple_pd(x[a], lower), one);
+      f = _mm_min_pd(_mm_max_pd(_mm_sub_pd(_mm_add_pd(f, up), down), zero), top);
+      const __m128i i = _mm_cvttpd_epi32(f);
+      c[a][0] = static_cast<std::uint32_t>(_mm_cvtsi128_si32(i));
+      c[a][1] = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_srli_si128(i, 4)));
     }
   }
 #endif
@@ -489,6 +534,51 @@ struct LinearOrthtree<Dim>::Builder {
 
 namespace {
 
+// Extends box by the points; false if one of them is not finite (then the box is meaningless).
+template <int Dim>
+bool extend_box(std::span<const Vec<Dim>> points, Box<Dim>& out) {
+  Box<Dim> box = out;  // a local: stores to `out` could alias the points
+  bool finite = true;  // x - x is 0 for finite x, NaN for NaN and Inf
+  std::size_t i = 0;
+#ifdef __SSE2__
+  // Two points at a time: Dim registers of two doubles, lane j of register r on axis
+  // (2 r + j) % Dim.
+  const double* d = points.empty() ? nullptr : points[0].data();
+  __m128d lo[Dim], hi[Dim], ok = _mm_castsi128_pd(_mm_set1_epi32(-1));
+  for (int r = 0; r < Dim; ++r) {
+    lo[r] = _mm_set_pd(box.lo[(2 * r + 1) % Dim], box.lo[(2 * r) % Dim]);
+    hi[r] = _mm_set_pd(box.hi[(2 * r + 1) % Dim], box.hi[(2 * r) % Dim]);
+  }
+  for (; i + 2 <= points.size(); i += 2) {
+    for (int r = 0; r < Dim; ++r) {
+      const __m128d x = _mm_loadu_pd(d + Dim * i + 2 * r);
+      ok = _mm_and_pd(ok, _mm_cmpeq_pd(_mm_sub_pd(x, x), _mm_setzero_pd()));
+      lo[r] = _mm_min_pd(lo[r], x);
+      hi[r] = _mm_max_pd(hi[r], x);
+    }
+  }
+  finite = _mm_movemask_pd(ok) == 3;
+  for (int r = 0; r < Dim; ++r) {
+    alignas(16) double l[2], h[2];
+    _mm_store_pd(l, lo[r]);
+    _mm_store_pd(h, hi[r]);
+    for (int j = 0; j < 2; ++j) {
+      box.lo[(2 * r + j) % Dim] = std::min(box.lo[(2 * r + j) % Dim], l[j]);
+      box.hi[(2 * r + j) % Dim] = std::max(box.hi[(2 * r + j) % Dim], h[j]);
+    }
+  }
+#endif
+  for (; i < points.size(); ++i)
+    for (int a = 0; a < Dim; ++a) {
+      const double x = points[i][a];
+      finite &= x - x == 0;
+      box.lo[a] = std::min(box.lo[a], x);
+      box.hi[a] = std::max(box.hi[a], x);
+    }
+  out = box;
+  return finite;
+}
+
 template <int Dim>
 Box<Dim> checked_bounding_box(std::span<const Vec<Dim>> points) {
   if (points.empty()) throw InputError("empty point set: there is nothing to build a tree of");
@@ -498,16 +588,7 @@ Box<Dim> checked_bounding_box(std::span<const Vec<Dim>> points) {
   std::vector<Box<Dim>> boxes(chunks, Box<Dim>{points[0], points[0]});
   std::vector<std::size_t> bad(chunks, points.size());
   parallel::for_chunks(points.size(), kGrain, [&](std::size_t b, std::size_t e) {
-    Box<Dim> box = boxes[b / kGrain];  // a local: stores to the vector could alias the points
-    bool finite = true;                // x - x is 0 for finite x, NaN for NaN and Inf
-    for (std::size_t i = b; i < e; ++i)
-      for (int a = 0; a < Dim; ++a) {
-        const double x = points[i][a];
-        finite &= x - x == 0;
-        box.lo[a] = std::min(box.lo[a], x);
-        box.hi[a] = std::max(box.hi[a], x);
-      }
-    boxes[b / kGrain] = box;
+    const bool finite = extend_box<Dim>(points.subspan(b, e - b), boxes[b / kGrain]);
     if (!finite)
       for (std::size_t i = b; i < e && bad[b / kGrain] == points.size(); ++i)
         if (!is_finite<Dim>(points[i])) bad[b / kGrain] = i;
