@@ -6,13 +6,14 @@
 //  - each point is quantised once, exactly, to its cell at the key level q = max_depth (a
 //    floating-point estimate corrected by one comparison with the exact split planes), and gets
 //    the Morton key of that cell;
-//  - one stable counting-sort pass on the top 12 key bits (4 levels in 3D, 6 in 2D) scatters the
-//    (key, id) pairs into the top cells, out of cache; each top cell that must split is then
-//    refined on its own, in cache: stable counting-sort passes of 3 levels (2D: 4) while a cell
-//    holds at least kMultiLevelMin pairs, one level below that, ending wherever a cell holds at
-//    most k points or is at max_depth. The bits below a leaf's level are never sorted (a full
-//    least-significant-digit sort of all 63 bits would make 6-8 passes over every pair, out of
-//    cache);
+//  - one stable counting-sort pass on the top 9 key bits (3 levels in 3D; 10 bits, 5 levels in
+//    2D: few enough buckets for the TLB) scatters the (key, id) pairs into the top cells, out of
+//    cache; each top cell that must split is then refined on its own, in cache: stable
+//    counting-sort passes of as many levels (up to 4 in 3D, 6 in 2D) as leave about two pairs a
+//    bucket, and below kSmall pairs an insertion sort and a scan, ending wherever a cell holds
+//    at most k points or is at max_depth. The bits below a leaf's level are never sorted (a
+//    full least-significant-digit sort of all 63 bits would make 6-8 passes over every pair,
+//    out of cache);
 //  - the leaves come out of that recursion in Morton order, empty ones included, and are stored
 //    as three arrays (anchor key, level, first point); no inner nodes, no per-point links, no
 //    copy of the points;
@@ -262,10 +263,9 @@ struct LinearOrthtree<Dim>::Builder {
     bool refine;
   };
   static constexpr int kTopLevels = Dim == 2 ? 5 : 3;      // 10 / 9 key bits: 1024 / 512 buckets
-  static constexpr int kLevelsPerPass = Dim == 2 ? 4 : 3;  // 256 / 512 buckets, in cache
-  static constexpr std::size_t kMultiLevelMin = 1024;      // smaller cells: 2 levels a pass,
-  static constexpr std::size_t kTwoLevelMin = 128;         // then 1, and insertion sort for
-  static constexpr std::size_t kSmall = 16;                // at most kSmall pairs
+  static constexpr int kMaxLevelsPerPass = Dim == 2 ? 6 : 4;  // 4096 buckets, in cache
+  // Cells of at most kSmall pairs: insertion sort and a scan (sorted_node).
+  static constexpr std::size_t kSmall = 16;
   static constexpr std::size_t kGrain = std::size_t(1) << 16;  // points per parallel chunk
 
   Tree& t;
@@ -295,19 +295,37 @@ struct LinearOrthtree<Dim>::Builder {
       sorted_node(s, cur, pos, count, level, anchor);
       return;
     }
-    const int levels = std::min(count >= kMultiLevelMin ? kLevelsPerPass
-                                : count >= kTwoLevelMin ? 2
-                                                        : 1,
-                                q - level);
-    const std::size_t nb = std::size_t(1) << (Dim * levels);
+    // As many levels as leave about two pairs or more per bucket on average.
+    int levels = 1;
+    while (levels < std::min(kMaxLevelsPerPass, q - level) &&
+           (std::size_t(2) << (Dim * (levels + 1))) <= count)
+      ++levels;
+    switch (levels) {
+      case 1:
+        return pass<1>(s, cur, alt, pos, count, level, anchor);
+      case 2:
+        return pass<2>(s, cur, alt, pos, count, level, anchor);
+      case 3:
+        return pass<3>(s, cur, alt, pos, count, level, anchor);
+      default:
+        return pass<kMaxLevelsPerPass>(s, cur, alt, pos, count, level, anchor);
+    }
+  }
+
+  // One stable counting-sort pass of `levels` levels (2^(Dim levels) buckets) from cur to alt,
+  // then the subtree from the bucket counts. A template, so that only the widest pass has
+  // the widest arrays in its stack frame.
+  template <int levels>
+  void pass(Sink& s, Pair* cur, Pair* alt, std::size_t pos, std::size_t count, int level,
+            Key anchor) const {
+    constexpr std::size_t nb = std::size_t(1) << (Dim * levels);
     const int shift = shift_below(level + levels);
-    const Key mask = nb - 1;
-    std::array<std::uint32_t, (1u << (Dim * kLevelsPerPass)) + 1> off;
-    std::fill(off.begin(), off.begin() + nb + 1, 0u);
+    constexpr Key mask = nb - 1;
+    std::array<std::uint32_t, nb + 1> off{};
     for (std::size_t i = 0; i < count; ++i) ++off[((cur[i].key >> shift) & mask) + 1];
     for (std::size_t b = 0; b < nb; ++b) off[b + 1] += off[b];
     {
-      std::array<std::uint32_t, (1u << (Dim * kLevelsPerPass))> at;
+      std::array<std::uint32_t, nb> at;
       std::copy(off.begin(), off.begin() + nb, at.begin());
       for (std::size_t i = 0; i < count; ++i) alt[at[(cur[i].key >> shift) & mask]++] = cur[i];
     }
