@@ -229,26 +229,51 @@ struct LinearOrthtree<Dim>::Builder {
     UninitialisedVector<Key> key;
     UninitialisedVector<std::uint8_t> level;
     UninitialisedVector<std::uint32_t> first;
-    std::size_t size = 0;
+    std::size_t size = 0, capacity = 0;
+    Key* kp = nullptr;  // the arrays' data, cached for put()
+    std::uint8_t* lp = nullptr;
+    std::uint32_t* fp = nullptr;
     void reserve(std::size_t n) {
-      if (n <= key.size()) return;
+      if (n <= capacity) return;
       key.resize(n);
       level.resize(n);
       first.resize(n);
+      capacity = n;
+      kp = key.data();
+      lp = level.data();
+      fp = first.data();
     }
     [[gnu::always_inline]] void put(Key anchor, int l, std::size_t pos) {
       const std::size_t i = size;
-      if (i == key.size()) [[unlikely]]
-        grow();
-      Key* const kp = key.data();  // loaded before the stores: a byte store aliases everything
-      std::uint8_t* const lp = level.data();
-      std::uint32_t* const fp = first.data();
-      kp[i] = anchor;
-      fp[i] = static_cast<std::uint32_t>(pos);
-      lp[i] = static_cast<std::uint8_t>(l);
+      if (i == capacity) [[unlikely]]
+        grow(1);
+      Key* const k = kp;  // loaded before the stores: a byte store aliases everything
+      std::uint8_t* const lv = lp;
+      std::uint32_t* const f = fp;
+      k[i] = anchor;
+      f[i] = static_cast<std::uint32_t>(pos);
+      lv[i] = static_cast<std::uint8_t>(l);
       size = i + 1;
     }
-    [[gnu::noinline]] void grow() { reserve(std::max<std::size_t>(64, 2 * size)); }
+    /// The leaves base + c step for c in [c0, c1), all at level l with first point pos.
+    [[gnu::always_inline]] void put_run(Key base, Key step, Key c0, Key c1, int l,
+                                        std::size_t pos) {
+      if (c0 >= c1) return;
+      if (size + (c1 - c0) > capacity) [[unlikely]]
+        grow(c1 - c0);
+      Key* const k = kp + size;
+      std::uint8_t* const lv = lp + size;
+      std::uint32_t* const f = fp + size;
+      for (Key c = c0; c < c1; ++c) {
+        k[c - c0] = base + c * step;
+        f[c - c0] = static_cast<std::uint32_t>(pos);
+        lv[c - c0] = static_cast<std::uint8_t>(l);
+      }
+      size += c1 - c0;
+    }
+    [[gnu::noinline]] void grow(std::size_t more) {
+      reserve(std::max<std::size_t>({64, 2 * size, size + more}));
+    }
     void trim() {
       key.resize(size);
       level.resize(size);
@@ -349,9 +374,9 @@ struct LinearOrthtree<Dim>::Builder {
     const int end = std::min(m - 1, q);  // the chain's last cell: level..end all hold every pair
     const Key key = cur[0].key;
     auto digit = [&](int j) { return (key >> shift_below(j)) & (kChildren - 1); };
+    auto parent = [&](int j) { return key >> shift_below(j - 1) << shift_below(j - 1); };
     for (int j = level + 1; j <= end; ++j)
-      for (Key c = 0; c < digit(j); ++c)
-        s.put((key >> shift_below(j - 1) << shift_below(j - 1)) + (c << shift_below(j)), j, pos);
+      s.put_run(parent(j), Key(1) << shift_below(j), 0, digit(j), j, pos);
     const Key cell = end > level ? key >> shift_below(end) << shift_below(end) : anchor;
     if (end == q) {
       sorted_leaf(s, cur, pos, count, end, cell);
@@ -361,7 +386,9 @@ struct LinearOrthtree<Dim>::Builder {
       for (std::size_t i = 0; i < count; ++i) ++size[(cur[i].key >> shift) & (kChildren - 1)];
       std::size_t i = 0;
       for (Key c = 0; c < kChildren; ++c) {
-        if (size[c] <= k)
+        if (size[c] == 0)
+          s.put(cell + (c << shift), end + 1, pos + i);
+        else if (size[c] <= k)
           sorted_leaf(s, cur + i, pos + i, size[c], end + 1, cell + (c << shift));
         else
           sorted_node(s, cur + i, pos + i, size[c], end + 1, cell + (c << shift));
@@ -369,9 +396,7 @@ struct LinearOrthtree<Dim>::Builder {
       }
     }
     for (int j = end; j > level; --j)
-      for (Key c = digit(j) + 1; c < kChildren; ++c)
-        s.put((key >> shift_below(j - 1) << shift_below(j - 1)) + (c << shift_below(j)), j,
-              pos + count);
+      s.put_run(parent(j), Key(1) << shift_below(j), digit(j) + 1, kChildren, j, pos + count);
   }
 
   // A leaf of sorted_node: sorting by key reordered the ids; a leaf lists them increasing, as
