@@ -14,6 +14,11 @@
 //            peer: "CGAL Orthtree refine": the CGAL::Octree constructor (bounding box, root) plus
 //            refine(32, capacity). CGAL partitions the caller's point vector in place, so each
 //            repeat gets a fresh copy of the points, made before the clock starts.
+//   linear   ours: treemesh::tree::LinearOctree::build(points, {capacity, max_depth 21}) with
+//            threads 1 ("ours_s") and 2 ("ours_2threads_s"): input checks, bounding box, keys,
+//            sort, leaves. peer: CGAL Orthtree constructor + refine(21, capacity), as in `tree`
+//            but at depth 21 (the linear tree's 63-bit keys). "same_as_pointer_tree": the
+//            leaves equal Octree::build's at the same depth (tree::same_leaves, untimed).
 //   balance  ours: treemesh::tree::balance(tree, {BalanceKind::face}) (default algorithm: ripple)
 //            on a tree built (untimed) as in `tree`; "ours_octants_per_s" = leaves after
 //            balancing / ours_s; "ours_worklist_s" is the lecture's worklist algorithm on the

@@ -320,21 +320,30 @@ struct LinearOrthtree<Dim>::Builder {
       sorted_node(s, cur, pos, count, level, anchor);
       return;
     }
-    // As many levels as leave about two pairs or more per bucket on average.
-    int levels = 1;
-    while (levels < std::min(kMaxLevelsPerPass, q - level) &&
-           (std::size_t(2) << (Dim * (levels + 1))) <= count)
-      ++levels;
-    switch (levels) {
-      case 1:
-        return pass<1>(s, cur, alt, pos, count, level, anchor);
-      case 2:
-        return pass<2>(s, cur, alt, pos, count, level, anchor);
-      case 3:
-        return pass<3>(s, cur, alt, pos, count, level, anchor);
-      default:
-        return pass<kMaxLevelsPerPass>(s, cur, alt, pos, count, level, anchor);
-    }
+    // Levels all pairs share (clustered points) are a chain, without passes.
+    Key diff = 0;
+    for (std::size_t i = 0; i < count; ++i) diff |= cur[i].key ^ cur[0].key;
+    chain(s, cur[0].key, diff, pos, count, level, anchor, [&](int end, Key cell) {
+      if (end == q) {
+        leaf(s, cur, pos, count, end, cell);
+        return;
+      }
+      // As many levels as leave about two pairs or more per bucket on average.
+      int levels = 1;
+      while (levels < std::min(kMaxLevelsPerPass, q - end) &&
+             (std::size_t(2) << (Dim * (levels + 1))) <= count)
+        ++levels;
+      switch (levels) {
+        case 1:
+          return pass<1>(s, cur, alt, pos, count, end, cell);
+        case 2:
+          return pass<2>(s, cur, alt, pos, count, end, cell);
+        case 3:
+          return pass<3>(s, cur, alt, pos, count, end, cell);
+        default:
+          return pass<kMaxLevelsPerPass>(s, cur, alt, pos, count, end, cell);
+      }
+    });
   }
 
   // One stable counting-sort pass of `levels` levels (2^(Dim levels) buckets) from cur to alt,
@@ -369,32 +378,44 @@ struct LinearOrthtree<Dim>::Builder {
       sorted_leaf(s, cur, pos, count, level, anchor);
       return;
     }
-    const Key diff = cur[0].key ^ cur[count - 1].key;
+    chain(s, cur[0].key, cur[0].key ^ cur[count - 1].key, pos, count, level, anchor,
+          [&](int end, Key cell) {
+            if (end == q) {
+              sorted_leaf(s, cur, pos, count, end, cell);
+              return;
+            }
+            const int shift = shift_below(end + 1);
+            std::array<std::uint32_t, kChildren> size{};  // children sizes, no branch per pair
+            for (std::size_t i = 0; i < count; ++i) ++size[(cur[i].key >> shift) & (kChildren - 1)];
+            std::size_t i = 0;
+            for (Key c = 0; c < kChildren; ++c) {
+              if (size[c] == 0)
+                s.put(cell + (c << shift), end + 1, pos + i);
+              else if (size[c] <= k)
+                sorted_leaf(s, cur + i, pos + i, size[c], end + 1, cell + (c << shift));
+              else
+                sorted_node(s, cur + i, pos + i, size[c], end + 1, cell + (c << shift));
+              i += size[c];
+            }
+          });
+  }
+
+  // The chain of a cell (level, anchor) whose pairs all share the key digits above the highest
+  // bit of `diff` (the OR of key ^ key0 over them): the cells of levels level + 1 .. end, end
+  // the level above the first differing digit (or max_depth when all keys are equal), each hold
+  // every pair and split; their 2^Dim - 1 empty siblings come, in Morton order, the lower ones
+  // before the chain's subtree and the higher ones after it. body(end, cell) builds the subtree
+  // of the chain's last cell.
+  template <class Body>
+  void chain(Sink& s, Key key, Key diff, std::size_t pos, std::size_t count, int level, Key anchor,
+             Body&& body) const {
     const int m = diff == 0 ? q + 1 : q - (63 - std::countl_zero(diff)) / Dim;
-    const int end = std::min(m - 1, q);  // the chain's last cell: level..end all hold every pair
-    const Key key = cur[0].key;
+    const int end = std::min(m - 1, q);
     auto digit = [&](int j) { return (key >> shift_below(j)) & (kChildren - 1); };
     auto parent = [&](int j) { return key >> shift_below(j - 1) << shift_below(j - 1); };
     for (int j = level + 1; j <= end; ++j)
       s.put_run(parent(j), Key(1) << shift_below(j), 0, digit(j), j, pos);
-    const Key cell = end > level ? key >> shift_below(end) << shift_below(end) : anchor;
-    if (end == q) {
-      sorted_leaf(s, cur, pos, count, end, cell);
-    } else {
-      const int shift = shift_below(end + 1);
-      std::array<std::uint32_t, kChildren> size{};  // children sizes without a branch per pair
-      for (std::size_t i = 0; i < count; ++i) ++size[(cur[i].key >> shift) & (kChildren - 1)];
-      std::size_t i = 0;
-      for (Key c = 0; c < kChildren; ++c) {
-        if (size[c] == 0)
-          s.put(cell + (c << shift), end + 1, pos + i);
-        else if (size[c] <= k)
-          sorted_leaf(s, cur + i, pos + i, size[c], end + 1, cell + (c << shift));
-        else
-          sorted_node(s, cur + i, pos + i, size[c], end + 1, cell + (c << shift));
-        i += size[c];
-      }
-    }
+    body(end, end > level ? key >> shift_below(end) << shift_below(end) : anchor);
     for (int j = end; j > level; --j)
       s.put_run(parent(j), Key(1) << shift_below(j), digit(j) + 1, kChildren, j, pos + count);
   }
