@@ -74,6 +74,11 @@ for out_name, extra, complete in cases:
         os.close(master)
         names = set(os.listdir(d))
         if names and names != complete:
+            # Killed during the commit: its renaming child (io/atomic_file.h) outlives the CLI by
+            # a few system calls and completes the set; look again once it has.
+            time.sleep(0.5)
+            names = set(os.listdir(d))
+        if names and names != complete:
             failures.append(f"{out_name} {extra} killed {delay:.4f} s into its output (exit "
                             f"{rc}): left {sorted(names)}")
         elif names:

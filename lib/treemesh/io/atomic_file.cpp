@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -16,6 +17,8 @@ namespace treemesh::io {
 namespace fs = std::filesystem;
 
 namespace {
+thread_local OutputTransaction* t_outer = nullptr;  // the innermost OutputScope's
+
 std::string named_temporary(const std::string& target) {
   return target + ".tmp-" + std::to_string(::getpid());
 }
@@ -65,24 +68,70 @@ std::string OutputTransaction::add(const std::string& target) {
 }
 
 void OutputTransaction::commit() {
-  for (auto& f : files_) {
-    std::string from = f.write_path;
-    if (f.fd >= 0) {
-      // Give the unnamed file a temporary name, then rename it onto the target (linkat cannot
-      // replace an existing file).
-      from = named_temporary(f.target);
-      ::unlink(from.c_str());
-      if (::linkat(AT_FDCWD, f.write_path.c_str(), AT_FDCWD, from.c_str(), AT_SYMLINK_FOLLOW) != 0)
-        throw IoError("cannot write " + f.target + ": " + std::strerror(errno));
-    }
-    std::error_code ec;
-    fs::rename(from, f.target, ec);
-    if (ec) {
-      fs::remove(from, ec);
-      throw IoError("cannot write " + f.target + ": " + ec.message());
-    }
+  if (t_outer != nullptr && t_outer != this) {
+    // An OutputScope is open: the outer transaction names these files with its own.
+    for (auto& f : files_) t_outer->files_.push_back(f);
+    files_.clear();
+    committed_ = true;
+    return;
   }
+  // The renames run in a vfork()ed child: SIGKILL stops only the parent (suspended until the
+  // child exits), so once the first file is named the others follow, and a killed run leaves
+  // nothing or the whole set (the set appears a few system calls after the parent's death).
+  // The child only makes system calls on strings prepared here.
+  const std::size_t n = files_.size();
+  std::vector<std::string> from(n);
+  for (std::size_t i = 0; i < n; ++i)
+    from[i] = files_[i].fd >= 0 ? named_temporary(files_[i].target) : files_[i].write_path;
+  int pipe_fd[2];
+  if (::pipe2(pipe_fd, O_CLOEXEC) != 0)
+    throw IoError("cannot write " + (n ? files_[0].target : std::string()) + ": " +
+                  std::strerror(errno));
+  const pid_t pid = ::vfork();
+  if (pid == 0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const File& f = files_[i];
+      int failed = 0;
+      if (f.fd >= 0) {
+        // A temporary name first, then the rename onto the target (linkat cannot replace).
+        ::unlink(from[i].c_str());
+        if (::linkat(AT_FDCWD, f.write_path.c_str(), AT_FDCWD, from[i].c_str(),
+                     AT_SYMLINK_FOLLOW) != 0)
+          failed = errno;
+      }
+      if (!failed && ::rename(from[i].c_str(), f.target.c_str()) != 0) {
+        failed = errno;
+        ::unlink(from[i].c_str());
+      }
+      if (failed) {
+        const int report[2] = {static_cast<int>(i), failed};
+        (void)!::write(pipe_fd[1], report, sizeof report);
+        ::_exit(1);
+      }
+    }
+    ::_exit(0);
+  }
+  ::close(pipe_fd[1]);
+  int status = 0;
+  const bool started = pid > 0;
+  if (started)
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+  int report[2] = {-1, 0};
+  const bool reported = ::read(pipe_fd[0], report, sizeof report) == sizeof report;
+  ::close(pipe_fd[0]);
+  if (!started)
+    throw IoError("cannot write the output: vfork failed: " + std::string(std::strerror(errno)));
+  if (reported && report[0] >= 0 && static_cast<std::size_t>(report[0]) < n)
+    throw IoError("cannot write " + files_[report[0]].target + ": " + std::strerror(report[1]));
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw IoError("cannot write " + (n ? files_[0].target : std::string()) +
+                  ": the renaming process failed");
   committed_ = true;
 }
+
+OutputScope::OutputScope(OutputTransaction& outer) : prev_(t_outer) { t_outer = &outer; }
+
+OutputScope::~OutputScope() { t_outer = prev_; }
 
 }  // namespace treemesh::io

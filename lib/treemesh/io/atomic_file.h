@@ -30,16 +30,33 @@ class TREEMESH_API OutputTransaction {
   /// @throws IoError when the target's directory does not exist or the target is a directory.
   std::string add(const std::string& target);
   /// Names every temporary file as its target (linked to "TARGET.tmp-PID", then renamed, so an
-  /// existing target is replaced atomically). @throws IoError naming the file that failed.
+  /// existing target is replaced atomically), in a vfork()ed child, so that a SIGKILL of this
+  /// process during the commit cannot stop it half-way: a killed run leaves no file or all of
+  /// them. Inside an OutputScope of another transaction, hands the files to that one instead.
+  /// @throws IoError naming the file that failed.
   void commit();
 
  private:
+  friend class OutputScope;
   struct File {
     std::string write_path, target;
     int fd = -1;  ///< the unnamed file's descriptor, or -1 for a named temporary
   };
   std::vector<File> files_;
   bool committed_ = false;
+};
+
+/// While alive, commit() of every other transaction on this thread moves its files into
+/// `outer`, whose own commit then names them all at once (several writers' files as one set).
+class TREEMESH_API OutputScope {
+ public:
+  explicit OutputScope(OutputTransaction& outer);
+  ~OutputScope();
+  OutputScope(const OutputScope&) = delete;
+  OutputScope& operator=(const OutputScope&) = delete;
+
+ private:
+  OutputTransaction* prev_;
 };
 
 }  // namespace treemesh::io

@@ -156,9 +156,9 @@ std::string boundary_vtu_path_for(const std::string& vtu_path) {
 
 namespace {
 
-/// OUT.vtu + OUT_boundary.vtu, and OUT.pvd naming both when options.collection_file: the .pvd
-/// is written to its temporary name first and renamed after the two .vtu files; should that
-/// rename fail, the .vtu files are removed again, so the three appear together or not at all.
+/// OUT.vtu + OUT_boundary.vtu, and OUT.pvd naming both when options.collection_file: one
+/// transaction (the .vtu writer's joins it through an OutputScope), so the three appear
+/// together or not at all.
 template <int Dim>
 void write_vtu_with_collection(const SimplexMesh<Dim>& m, const std::string& path,
                                const MeshWriteOptions& options) {
@@ -169,15 +169,11 @@ void write_vtu_with_collection(const SimplexMesh<Dim>& m, const std::string& pat
   OutputTransaction tx;
   const std::string pvd = collection_path_for(path);
   write_collection(tx.add(pvd), pvd, {{"volume", path}, {"boundary", boundary_vtu_path_for(path)}});
-  detail::write_vtu(m, path, options);
-  try {
-    tx.commit();
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(path, ec);
-    fs::remove(boundary_vtu_path_for(path), ec);
-    throw;
+  {
+    const OutputScope scope(tx);  // the .vtu files join tx: the three are named together
+    detail::write_vtu(m, path, options);
   }
+  tx.commit();
 }
 
 }  // namespace
