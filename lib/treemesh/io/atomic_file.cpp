@@ -19,6 +19,14 @@ namespace fs = std::filesystem;
 namespace {
 thread_local OutputTransaction* t_outer = nullptr;  // the innermost OutputScope's
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define TREEMESH_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define TREEMESH_SANITIZED 1
+#endif
+#endif
+
 std::string named_temporary(const std::string& target) {
   return target + ".tmp-" + std::to_string(::getpid());
 }
@@ -75,8 +83,8 @@ void OutputTransaction::commit() {
     committed_ = true;
     return;
   }
-  // The renames run in a vfork()ed child: SIGKILL stops only the parent (suspended until the
-  // child exits), so once the first file is named the others follow, and a killed run leaves
+  // The renames run in a child process: SIGKILL stops only the parent (which waits for the
+  // child), so once the first file is named the others follow, and a killed run leaves
   // nothing or the whole set (the set appears a few system calls after the parent's death).
   // The child only makes system calls on strings prepared here.
   const std::size_t n = files_.size();
@@ -87,7 +95,14 @@ void OutputTransaction::commit() {
   if (::pipe2(pipe_fd, O_CLOEXEC) != 0)
     throw IoError("cannot write " + (n ? files_[0].target : std::string()) + ": " +
                   std::strerror(errno));
+    // vfork() (no copy of the address space; called here, as a vfork()ed child must not return
+    // from the function that forked); fork() under the sanitizers, whose run-time state a
+    // vfork()ed child would share with its parent. The child only makes system calls.
+#ifdef TREEMESH_SANITIZED
+  const pid_t pid = ::fork();
+#else
   const pid_t pid = ::vfork();
+#endif
   if (pid == 0) {
     for (std::size_t i = 0; i < n; ++i) {
       const File& f = files_[i];
