@@ -315,6 +315,8 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("flip_bad_after", ms.flips.bad_after)
       .add("flip_seconds", ms.flips.seconds)
       .add("smooth_seconds", ms.smooth.seconds)
+      .add("smooth_visits", ms.smooth.visited)
+      .add("smooth_moves", ms.smooth.moves + ms.smooth.max_moves)
       .add("seconds", fm.seconds);
   if (!o.no_check)
     j.add("contract_ok", r.contract.ok)

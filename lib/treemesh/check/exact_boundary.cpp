@@ -168,14 +168,18 @@ void check_groups(Checking& k) {
   const double tol = k.tol;
   auto& r = k.r;
   const GroupIndex groups(s);
+  // A vertex is in about six boundary triangles, mostly of one group: each (vertex, group)
+  // answer is looked up once.
+  std::unordered_map<std::uint64_t, bool> on_group;
   for (std::size_t t = 0; t < m.boundary.size(); ++t) {
     const int g = m.boundary_marker[t];
     bool in = groups.has(g);
     for (auto v : m.boundary[t]) {
       if (!in) break;
-      double d2 = 0;
-      groups.closest(g, m.vertices[v], &d2);
-      in = d2 <= tol * tol;
+      const std::uint64_t key = (std::uint64_t{v} << 32) | static_cast<std::uint32_t>(g);
+      const auto [it, fresh] = on_group.try_emplace(key, false);
+      if (fresh) it->second = groups.within(g, m.vertices[v], tol);
+      in = it->second;
     }
     if (!in) {
       ++r.triangles_off_group;

@@ -955,8 +955,11 @@ Vec<3> FeatureConstraints::project(std::uint32_t v, const Vec<3>& x, Vec<3>* nor
     if (normal) *normal = {0, 0, 0};
     return best;
   }
+  // Where v was last put is a close hint: the smoothing's candidates are near it.
+  if (last_.size() != where_.size()) last_.assign(where_.size(), s_->triangles.size());
   std::size_t t = 0;
-  const Vec<3> q = groups_->closest(-1 - where_[v], x, nullptr, &t);
+  const Vec<3> q = groups_->closest_near(-1 - where_[v], x, last_[v], nullptr, &t);
+  last_[v] = t;
   if (normal) {
     const auto& c = s_->triangles[t];
     const Vec<3>& a = s_->vertices[c[0]];

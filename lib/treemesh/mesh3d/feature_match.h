@@ -115,7 +115,8 @@ class TREEMESH_API FeatureConstraints {
   const std::vector<std::uint32_t>& pinned() const { return pinned_; }
   /// The curve vertices that may slide along their curves (movable, and pinned), ascending.
   const std::vector<std::uint32_t>& sliding() const { return sliding_; }
-  /// For TetSmoothParams::boundary_projection.
+  /// For TetSmoothParams::boundary_projection. Not for concurrent calls: it keeps each face
+  /// vertex's last triangle as the next search's hint.
   Vec<3> project(std::uint32_t v, const Vec<3>& x, Vec<3>* normal) const;
 
  private:
@@ -131,6 +132,7 @@ class TREEMESH_API FeatureConstraints {
   /// Curve vertices that may slide: the piece of their curve they stay on.
   std::unordered_map<std::uint32_t, std::vector<Vec<3>>> windows_;
   std::vector<std::uint32_t> fixed_, movable_, pinned_, sliding_;
+  mutable std::vector<std::size_t> last_;  ///< per vertex: the triangle project() last chose
 };
 
 /// Moves boundary vertices of m onto the features `f` of surface `s` (see above) and sets the

@@ -134,6 +134,7 @@ void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& i
     } else {
       st.smooth.moved += ss.moved;  // a vertex moved in both rounds counts twice
       st.smooth.moves += ss.moves;
+      st.smooth.max_moves += ss.max_moves;
       st.smooth.visited += ss.visited;
       st.smooth.boundary_moved += ss.boundary_moved;
       st.smooth.min_dihedral_after = ss.min_dihedral_after;

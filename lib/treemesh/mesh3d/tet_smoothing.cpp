@@ -198,6 +198,7 @@ class Smoother {
   double cos_cap_ = -2;     // its cosine
   double floor_ = 0;        // smallest angle allowed in the max phase
   double cos_floor_ = 2;    // its cosine
+  double cos_tet_floor_ = 2;  // cosine of params.max_phase_floor
   double cos_turn_ = -1;    // smallest cosine between a boundary normal and its start
   Incidence star_, bstar_;  // tets per vertex; boundary faces per vertex
   std::vector<TetMesh::Facet> bfaces_;
@@ -217,9 +218,11 @@ bool Smoother::evaluate(std::uint32_t v, const P& x, double& lo, double& hi, boo
     for (double ck : c) tmax = std::max(tmax, ck), cmin = std::min(cmin, ck);
     cmax = std::max(cmax, tmax);
     // Max phase with a floor F: no tet's smallest angle falls below min(F, where it is now).
-    if (tet_floor &&
-        tmax > std::cos(std::min(params_.max_phase_floor, tlo_[star_.items[i]] - 1e-7) / kRad))
-      return false;
+    if (tet_floor) {
+      const double now = tlo_[star_.items[i]] - 1e-7;
+      if (tmax > (now >= params_.max_phase_floor ? cos_tet_floor_ : std::cos(now / kRad)))
+        return false;
+    }
   }
   if (bounded && (max_phase_ ? cmax > cos_floor_ : cmin < cos_cap_)) return false;
   lo = angle_of(cmax);
@@ -409,6 +412,7 @@ void Smoother::run(TetSmoothStats& st) {
     cos_cap_ = std::cos(cap_ / kRad);
   }
   cos_turn_ = std::cos(params_.max_normal_turn / kRad);
+  cos_tet_floor_ = std::cos(params_.max_phase_floor / kRad);
   star_.build(nv, m_.cells);
 
   // Kinds: vertices of listed facets are fixed unless on a face of one tet; those on the
@@ -425,8 +429,17 @@ void Smoother::run(TetSmoothStats& st) {
     m_.boundary = std::move(listed);
     m_.boundary_marker = std::move(markers);
   }
-  const double on_surface = proj_ ? 1e-9 * proj_->diagonal() : 0;
+  // The listed fixed vertices first: they need no projection (in the exact mode's band, most
+  // of the boundary is fixed, and each projection is a closest-point query).
   std::vector<char> seen(nv, 0);
+  for (auto v : params_.fixed) {
+    if (v >= nv)
+      throw ParameterError("smooth_tets: fixed vertex " + std::to_string(v) + " of " +
+                           std::to_string(nv));
+    kind_[v] = Kind::kFixed;
+    seen[v] = 1;
+  }
+  const double on_surface = proj_ ? 1e-9 * proj_->diagonal() : 0;
   for (const auto& f : bfaces_)
     for (auto v : f) {
       if (seen[v]) continue;
@@ -443,12 +456,6 @@ void Smoother::run(TetSmoothStats& st) {
         cross3(m_.vertices[q[1]] - m_.vertices[q[0]], m_.vertices[q[2]] - m_.vertices[q[0]]);
     const double l = std::sqrt(dot3(n, n));
     bnormal_[f] = l > 0 ? (1 / l) * n : P{0, 0, 0};
-  }
-  for (auto v : params_.fixed) {
-    if (v >= nv)
-      throw ParameterError("smooth_tets: fixed vertex " + std::to_string(v) + " of " +
-                           std::to_string(nv));
-    kind_[v] = Kind::kFixed;
   }
   for (std::size_t v = 0; v < nv; ++v) {
     if (star_.begin(v) == star_.end(v)) kind_[v] = Kind::kFixed;

@@ -32,20 +32,20 @@ struct GroupIndex::Tree {
   AabbTree tree;
 };
 
-GroupIndex::GroupIndex(const TriangleSurface& s) : s_(s) {}
+GroupIndex::GroupIndex(const TriangleSurface& s)
+    : s_(s), tags_(s.triangle_tag.begin(), s.triangle_tag.end()) {
+  std::sort(tags_.begin(), tags_.end());
+  tags_.erase(std::unique(tags_.begin(), tags_.end()), tags_.end());
+}
 GroupIndex::~GroupIndex() = default;
 
-bool GroupIndex::has(int tag) const {
-  return std::find(s_.triangle_tag.begin(), s_.triangle_tag.end(), tag) != s_.triangle_tag.end();
-}
+bool GroupIndex::has(int tag) const { return std::binary_search(tags_.begin(), tags_.end(), tag); }
 
-Vec<3> GroupIndex::closest(int tag, const Vec<3>& p, double* squared_distance,
-                           std::size_t* triangle) const {
+const GroupIndex::Tree* GroupIndex::tree(int tag) const {
   auto& slot = trees_[tag];
   if (!slot && !has(tag)) {  // no such group: nothing to be near
     trees_.erase(tag);
-    if (squared_distance) *squared_distance = 1e300;
-    return p;
+    return nullptr;
   }
   if (!slot) {
     slot = std::make_unique<Tree>();
@@ -60,7 +60,47 @@ Vec<3> GroupIndex::closest(int tag, const Vec<3>& p, double* squared_distance,
     slot->tree.build();
     slot->tree.accelerate_distance_queries();
   }
-  const auto hit = slot->tree.closest_point_and_primitive(pt(p));
+  return slot.get();
+}
+
+bool GroupIndex::within(int tag, const Vec<3>& p, double tol) const {
+  const Tree* tr = tree(tag);
+  if (!tr) return false;
+  const CGAL::Bbox_3 box(p[0] - tol, p[1] - tol, p[2] - tol, p[0] + tol, p[1] + tol, p[2] + tol);
+  std::vector<Iterator> hits;
+  tr->tree.all_intersected_primitives(box, std::back_inserter(hits));
+  for (const auto& it : hits) {
+    const auto& c = s_.triangles[tr->ids[static_cast<std::size_t>(it - tr->triangles.cbegin())]];
+    const Vec<3> q =
+        closest_on_triangle(p, s_.vertices[c[0]], s_.vertices[c[1]], s_.vertices[c[2]]);
+    if (dot(sub(q, p), sub(q, p)) <= tol * tol) return true;
+  }
+  return false;
+}
+
+Vec<3> GroupIndex::closest(int tag, const Vec<3>& p, double* squared_distance,
+                           std::size_t* triangle) const {
+  return closest_near(tag, p, s_.triangles.size(), squared_distance, triangle);
+}
+
+Vec<3> GroupIndex::closest_near(int tag, const Vec<3>& p, std::size_t hint,
+                                double* squared_distance, std::size_t* triangle) const {
+  const Tree* slot = tree(tag);
+  if (!slot) {
+    if (squared_distance) *squared_distance = 1e300;
+    return p;
+  }
+  const auto local = std::lower_bound(slot->ids.begin(), slot->ids.end(), hint);
+  std::pair<K::Point_3, Iterator> hit;
+  if (local != slot->ids.end() && *local == hint) {
+    const auto it = slot->triangles.cbegin() + (local - slot->ids.begin());
+    const auto& c = s_.triangles[hint];
+    hit = slot->tree.closest_point_and_primitive(
+        pt(p),
+        {pt(closest_on_triangle(p, s_.vertices[c[0]], s_.vertices[c[1]], s_.vertices[c[2]])), it});
+  } else {
+    hit = slot->tree.closest_point_and_primitive(pt(p));
+  }
   const std::size_t t = slot->ids[static_cast<std::size_t>(hit.second - slot->triangles.cbegin())];
   const auto& c = s_.triangles[t];
   const Vec<3> q = closest_on_triangle(p, s_.vertices[c[0]], s_.vertices[c[1]], s_.vertices[c[2]]);

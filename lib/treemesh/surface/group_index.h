@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "treemesh/core/export.h"
 #include "treemesh/core/vec.h"
@@ -29,10 +30,24 @@ class TREEMESH_API GroupIndex {
   /// Without triangles of `tag`: p itself, at squared distance 1e300.
   Vec<3> closest(int tag, const Vec<3>& p, double* squared_distance = nullptr,
                  std::size_t* triangle = nullptr) const;
+  /// closest() with a hint: `hint` is a surface triangle of `tag` near p (e.g. where p's vertex
+  /// was last put), which bounds the search from the start instead of the nearest-neighbour
+  /// guess (cheaper when it is close; the same point, up to ties). A hint that is not of `tag`
+  /// is ignored.
+  Vec<3> closest_near(int tag, const Vec<3>& p, std::size_t hint, double* squared_distance,
+                      std::size_t* triangle) const;
+  /// Is p within distance `tol` of a triangle of `tag`? The same answer as
+  /// closest(tag, p, &d2) with d2 <= tol^2, from a box query (the triangles whose boxes meet p's
+  /// box of half side tol), which is several times cheaper than the closest-point search.
+  /// Without triangles of `tag`: false.
+  bool within(int tag, const Vec<3>& p, double tol) const;
 
  private:
   struct Tree;
+  /// The tree of `tag`, built on first use; null when no triangle has the tag.
+  const Tree* tree(int tag) const;
   const TriangleSurface& s_;
+  std::vector<int> tags_;  ///< the tags that occur, sorted
   mutable std::map<int, std::unique_ptr<Tree>> trees_;
 };
 
