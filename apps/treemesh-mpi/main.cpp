@@ -25,8 +25,13 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("treemesh-mpi 0.1.0"));
   app.require_subcommand(1);
   treemesh::cli::MpiMeshOptions o;
-  auto* mesh =
-      app.add_subcommand("mesh", "mesh the inside of a closed surface, one piece per rank");
+  auto* mesh = app.add_subcommand(
+      "mesh",
+      "mesh the inside of a closed surface: the tets of `treemesh mesh` at the same "
+      "finest side, with its "
+      "regions, boundary markers and group names, written as one binary "
+      ".vtu piece per rank (-o OUT.pvtu) and/or one file through rank 0 "
+      "(--gather OUT.msh|OUT.vtu|...)");
   treemesh::cli::add_mpi_mesh_options(*mesh, o);
   int code = treemesh::cli::kOk;
   try {

@@ -16,6 +16,8 @@
 #include "treemesh/distributed/collective.h"
 #include "treemesh/distributed/pvtu_writer.h"
 #include "treemesh/distributed/rank_mesh.h"
+#include "treemesh/distributed/rank_tags.h"
+#include "treemesh/io/mesh_file.h"
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/mesh3d/mesh3d.h"
 #include "treemesh/surface/surface_check.h"
@@ -26,8 +28,14 @@ namespace treemesh::cli {
 void add_mpi_mesh_options(CLI::App& cmd, MpiMeshOptions& o) {
   cmd.add_option("SURFACE", o.input, "closed triangle surface (.off .obj .stl .ply ...)")
       ->required();
-  cmd.add_option("-o,--output", o.output, "output OUT.pvtu (pieces OUT_NNNN.vtu beside it)")
-      ->required();
+  cmd.add_option("-o,--output", o.output,
+                 "OUT.pvtu: one piece per rank, OUT_NNNN.vtu (tets; region, quality, rank, gid) "
+                 "and OUT_NNNN_boundary.vtu (facets; marker), binary; OUT.pvtu, "
+                 "OUT_boundary.pvtu and OUT.pvd (both) index them");
+  cmd.add_option("--gather", o.gather,
+                 "also (or instead of -o) the whole mesh in one file written by rank 0, in the "
+                 "format of its extension as `treemesh mesh` writes it (.vtu .msh .node .mesh); "
+                 "rank 0 then holds the whole mesh");
   cmd.add_option("--min-size", o.min_size,
                  "bound on the finest cell side (default: largest extent / 32)")
       ->check(number_in(0, INFINITY));
@@ -54,6 +62,11 @@ std::string per_rank(double v) {
   }
   return s + "]";
 }
+int forest_rank() {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank;
+}
 int forest_size() {
   int size = 0;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -63,7 +76,10 @@ int forest_size() {
 int run_mpi_mesh_here(const MpiMeshOptions& o) {
   const Stopwatch total;
   PeakMemory peak;
-  check_output_directory(o.output);
+  if (o.output.empty() && o.gather.empty())
+    throw ParameterError("nothing to write: give -o OUT.pvtu, --gather FILE or both");
+  if (!o.output.empty()) check_output_directory(o.output);
+  if (!o.gather.empty()) check_output_directory(o.gather);
   mesh::TriangleSurface s;
   distributed::collectively(MPI_COMM_WORLD, [&] {
     s = io::read_surface(o.input);
@@ -85,13 +101,28 @@ int run_mpi_mesh_here(const MpiMeshOptions& o) {
   const Stopwatch forest_clock;
   const distributed::BandForest forest(MPI_COMM_WORLD, index, rp);
   const double forest_s = forest_clock.seconds();
-  const distributed::RankMesh rm = distributed::mesh_rank(forest, index);
+  distributed::RankMesh rm = distributed::mesh_rank(forest, index);
   if (rm.global_cells == 0)
     throw InputError("the surface encloses no lattice tet at cell size " +
                      std::to_string(root.finest_side) + ": lower min_size");
+  const Stopwatch tags_clock;
+  const std::size_t regions = distributed::tag_rank_mesh(MPI_COMM_WORLD, rm, s, index);
+  const double tags_s = tags_clock.seconds();
   const Stopwatch write_clock;
-  distributed::write_pvtu(MPI_COMM_WORLD, o.output, rm);
+  if (!o.output.empty()) distributed::write_pvtu(MPI_COMM_WORLD, o.output, rm);
   const double write_s = write_clock.seconds();
+  const Stopwatch gather_clock;
+  if (!o.gather.empty()) {
+    mesh::TetMesh whole;
+    distributed::collectively(MPI_COMM_WORLD,
+                              [&] { whole = distributed::gather_mesh(MPI_COMM_WORLD, rm); });
+    distributed::collectively(MPI_COMM_WORLD, [&] {
+      if (forest_rank() == 0) io::write_mesh(whole, o.gather);
+    });
+  }
+  const double gather_s = gather_clock.seconds();
+  std::int64_t facets = static_cast<std::int64_t>(rm.mesh.boundary.size()), all_facets = 0;
+  MPI_Allreduce(&facets, &all_facets, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
 
   if (o.stats) {
     // Collective: every rank computes every field.
@@ -103,19 +134,21 @@ int run_mpi_mesh_here(const MpiMeshOptions& o) {
     const std::string cs = per_rank(rm.certify_s);
     const std::string ss = per_rank(rm.stuffing_s), ns = per_rank(rm.numbering_s);
     const std::string ws = per_rank(write_s), ts = per_rank(total.seconds());
+    const std::string gs = per_rank(tags_s), gas = per_rank(gather_s);
     const std::string mem = per_rank(peak.bytes());
     std::cout << "{\"ranks\": " << forest_size()
               << ", \"global_leaves\": " << forest.global_leaves()
               << ", \"global_tets\": " << rm.global_cells
-              << ", \"global_vertices\": " << rm.global_vertices << ", \"depth\": " << rp.depth
-              << ", \"finest_side\": " << root.finest_side
+              << ", \"global_vertices\": " << rm.global_vertices
+              << ", \"global_boundary_facets\": " << all_facets << ", \"regions\": " << regions
+              << ", \"depth\": " << rp.depth << ", \"finest_side\": " << root.finest_side
               << ", \"halo_layers\": " << rm.halo_layers << ", \"leaves\": " << leaves
               << ", \"tets\": " << tets << ", \"lattice_tets_with_halo\": " << lattice
               << ", \"forest_s\": " << fs << ", \"lattice_s\": " << ls << ", \"halo_s\": " << hs
               << ", \"piece_s\": " << ps << ", \"certify_s\": " << cs << ", \"tries\": " << rm.tries
-              << ", \"stuffing_s\": " << ss << ", \"numbering_s\": " << ns
-              << ", \"write_s\": " << ws << ", \"total_s\": " << ts << ", \"peak_bytes\": " << mem
-              << "}\n";
+              << ", \"stuffing_s\": " << ss << ", \"numbering_s\": " << ns << ", \"tags_s\": " << gs
+              << ", \"write_s\": " << ws << ", \"gather_s\": " << gas << ", \"total_s\": " << ts
+              << ", \"peak_bytes\": " << mem << "}\n";
   }
   return kOk;
 }

@@ -8,6 +8,7 @@ namespace treemesh::cli {
 
 struct MpiMeshOptions {
   std::string input, output;
+  std::string gather;  ///< --gather: the whole mesh in one file, written by rank 0
   double min_size = 0, max_size = 0;
   int threads = 1;  ///< per rank (the ranks share the machine's cores)
   bool stats = false;

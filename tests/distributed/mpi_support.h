@@ -34,11 +34,31 @@ inline mesh::TriangleSurface cylinder_shell(int n) {
   return s;
 }
 
-/// The test inputs: the torus of meshes/, a faceted cylinder and a thin cylinder shell built in
-/// code.
+/// Two solids with named boundary groups: the faceted cylinder with its caps tagged (side 0,
+/// bottom 1, top 2) and a smaller one beside it (radius 0.5, z in [0.5, 1.5], centre x = 2.4;
+/// tag 3): two regions, four markers, names "side", "bottom", "top", "small".
+inline mesh::TriangleSurface two_solids_with_groups(int n) {
+  mesh::TriangleSurface s = faceted_cylinder(n);
+  for (std::size_t t = 0; t < s.triangles.size(); ++t)
+    s.triangle_tag[t] = t % 4 < 2 ? 1 + t % 4 : 0;
+  const mesh::TriangleSurface small = faceted_cylinder(n);
+  const auto offset = static_cast<std::uint32_t>(s.vertices.size());
+  for (const auto& p : small.vertices)
+    s.vertices.push_back({2.4 + 0.5 * p[0], 0.5 * p[1], 0.5 + 0.5 * p[2]});
+  for (const auto& t : small.triangles) {
+    s.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    s.triangle_tag.push_back(3);
+  }
+  s.tag_names = {"side", "bottom", "top", "small"};
+  return s;
+}
+
+/// The test inputs: the torus of meshes/, a faceted cylinder, a thin cylinder shell and two
+/// solids with named groups, built in code.
 inline mesh::TriangleSurface mpi_input(const std::string& name) {
   if (name == "torus") return io::read_surface(std::string(source_dir()) + "/meshes/torus.off");
   if (name == "shell") return cylinder_shell(12);
+  if (name == "groups") return two_solids_with_groups(12);
   return faceted_cylinder(12);
 }
 

@@ -134,6 +134,7 @@ struct MeshioMesh {
   std::vector<std::vector<std::vector<long>>> block_cells;
   std::map<std::string, std::vector<std::vector<double>>> data;  // name -> block -> values
   std::map<std::string, std::vector<int>> field;
+  std::map<std::string, std::vector<double>> point_data;  // name -> values
 };
 
 constexpr const char* kMeshioScript = R"(import sys
@@ -151,6 +152,8 @@ for name, blocks in m.cell_data.items():
         print("data", name, i, *[repr(float(x)) for x in d.ravel()])
 for name, v in m.field_data.items():
     print("field", name, *[int(x) for x in v])
+for name, d in m.point_data.items():
+    print("pdata", name, *[repr(float(x)) for x in d.ravel()])
 if len(sys.argv) > 2:
     meshio.write(sys.argv[2], m, **eval(sys.argv[3]))
 )";
@@ -210,6 +213,10 @@ MeshioMesh meshio_read(const fs::path& dir, const std::string& path,
       std::string name;
       s >> name;
       for (int v; s >> v;) m.field[name].push_back(v);
+    } else if (key == "pdata") {
+      std::string name;
+      s >> name;
+      for (double v; s >> v;) m.point_data[name].push_back(v);
     }
   }
   return m;
@@ -438,6 +445,51 @@ TYPED_TEST(MeshIoBothDims, meshio_reads_the_vtu_and_its_cell_data) {
     EXPECT_EQ(b.block_cells[0][f], std::vector<long>(m.boundary[f].begin(), m.boundary[f].end()));
     EXPECT_EQ(b.data.at("marker")[0].at(f), m.boundary_marker[f]);
   }
+}
+
+// The caller's integer arrays (MeshWriteOptions::vtu_arrays), raw and compressed: meshio reads
+// them with their values and types' range (an Int64 beyond 2^31), read_mesh still reads the mesh.
+TYPED_TEST(MeshIoBothDims, the_vtu_carries_the_callers_cell_and_point_arrays) {
+  constexpr int D = TypeParam::value;
+  const auto m = sample<D>();
+  std::vector<std::int32_t> rank(m.cells.size());
+  std::vector<std::int64_t> gid(m.vertices.size());
+  for (std::size_t c = 0; c < rank.size(); ++c) rank[c] = 7 - static_cast<int>(c);
+  for (std::size_t v = 0; v < gid.size(); ++v) gid[v] = (std::int64_t{1} << 33) + 3 * v;
+  for (const bool compress : {false, true}) {
+    MeshWriteOptions o;
+    o.compress = compress;
+    o.vtu_arrays = {{"rank", false, &rank, nullptr}, {"gid", true, nullptr, &gid}};
+    const std::string p = this->path(compress ? "z.vtu" : "r.vtu");
+    write_mesh(m, p, o);
+    const auto back = read_mesh<D>(p);
+    EXPECT_EQ(back.cells, m.cells);
+    EXPECT_EQ(back.cell_region, m.cell_region);
+    EXPECT_EQ(back.boundary_marker, m.boundary_marker);
+    if (!have_meshio()) continue;
+    const MeshioMesh r = meshio_read(this->dir(), p);
+    ASSERT_EQ(r.data.count("rank"), 1u) << compress;
+    ASSERT_EQ(r.point_data.count("gid"), 1u) << compress;
+    EXPECT_EQ(r.data.at("rank")[0], std::vector<double>(rank.begin(), rank.end()));
+    EXPECT_EQ(r.point_data.at("gid"), std::vector<double>(gid.begin(), gid.end()));
+    EXPECT_EQ(r.data.count("region"), 1u);
+  }
+}
+
+TEST_F(MeshIo, bad_vtu_arrays_are_refused_and_write_nothing) {
+  const auto m = sample<3>();
+  std::vector<std::int32_t> short_one(m.cells.size() - 1), ok(m.cells.size());
+  MeshWriteOptions o;
+  o.vtu_arrays = {{"rank", false, &short_one, nullptr}};
+  expect_throw_with<InputError>([&] { write_mesh(m, path("a.vtu"), o); },
+                                {"rank", "values for", "cells"});
+  o.vtu_arrays = {{"region", false, &ok, nullptr}};
+  expect_throw_with<ParameterError>([&] { write_mesh(m, path("a.vtu"), o); }, {"region"});
+  o.vtu_arrays = {{"rank", false, &ok, nullptr}, {"rank", false, &ok, nullptr}};
+  expect_throw_with<ParameterError>([&] { write_mesh(m, path("a.vtu"), o); }, {"repeated"});
+  o.vtu_arrays = {{"rank", false, nullptr, nullptr}};
+  expect_throw_with<ParameterError>([&] { write_mesh(m, path("a.vtu"), o); }, {"exactly one"});
+  EXPECT_TRUE(files().empty());
 }
 
 TYPED_TEST(MeshIoBothDims, meshio_reads_the_msh_tags_as_physical_and_geometrical) {

@@ -16,6 +16,7 @@
 #include "treemesh/distributed/halo.h"
 #include "treemesh/distributed/local_lattice.h"
 #include "treemesh/distributed/warp_certificate.h"
+#include "treemesh/geometry/tet_boundary.h"
 
 namespace treemesh::distributed {
 
@@ -194,6 +195,27 @@ RankMesh mesh_rank(const BandForest& f, const mesh::SurfaceIndex& index,
     }
     rm.mesh.cells.push_back(cell);
     rm.mesh.cell_region.push_back(0);
+  }
+  // Boundary facets: the piece's boundary faces that are faces of own cells (every vertex of an
+  // own cell is solid, so the cells around it are all in the piece: a face of one piece cell
+  // there is a face of one cell of the whole mesh). Outward, in the piece's order.
+  {
+    using Face = std::array<std::uint32_t, 3>;
+    const auto sorted = [](Face f) {
+      std::sort(f.begin(), f.end());
+      return f;
+    };
+    std::vector<Face> own_faces;
+    own_faces.reserve(4 * rm.mesh.cells.size());
+    for (std::size_t c = 0; c < all.cells.size(); ++c)
+      if (ll.tet_layer[source[c]] == 0)
+        for (int k = 0; k < 4; ++k) own_faces.push_back(sorted(mesh::tet_face(all.cells[c], k)));
+    std::sort(own_faces.begin(), own_faces.end());
+    for (const auto& b : all.boundary)
+      if (std::binary_search(own_faces.begin(), own_faces.end(), sorted(b))) {
+        rm.mesh.boundary.push_back({local[b[0]], local[b[1]], local[b[2]]});
+        rm.mesh.boundary_marker.push_back(0);
+      }
   }
   number_vertices(f.comm(), owner, rm);
   const std::int64_t cells = static_cast<std::int64_t>(rm.mesh.cells.size());

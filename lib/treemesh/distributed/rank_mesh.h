@@ -37,7 +37,9 @@ struct RankMeshParams {
 };
 
 struct RankMesh {
-  mesh::TetMesh mesh;                   ///< own cells (region 0), vertices they use; no boundary
+  /// Own cells (region 0 until label_regions, rank_tags.h), the vertices they use, and the
+  /// boundary facets of the own cells (outward, marker 0 until tag_rank_mesh).
+  mesh::TetMesh mesh;
   std::vector<std::int64_t> global_id;  ///< per vertex
   std::vector<char> owned;              ///< per vertex: this rank numbers it
   std::int64_t global_vertices = 0;     ///< over all ranks

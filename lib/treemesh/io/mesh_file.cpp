@@ -7,6 +7,7 @@
 #include <cctype>
 #include <charconv>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -79,6 +80,26 @@ void check_writable(const SimplexMesh<Dim>& m, const std::string& path) {
   };
   check_refs(m.cells, "cell");
   check_refs(m.boundary, "boundary facet");
+}
+
+/// The caller's .vtu arrays (MeshWriteOptions::vtu_arrays): values, names, sizes.
+void check_vtu_arrays(const std::vector<VtuIntArray>& arrays, std::size_t cells,
+                      std::size_t vertices, const std::string& path) {
+  const std::string pre = "cannot write " + path + ": ";
+  std::set<std::string> names = {"region", "min_angle", "max_angle", "quality", "marker"};
+  for (const auto& a : arrays) {
+    if (!a.int32 == !a.int64)
+      throw ParameterError(pre + "vtu array \"" + a.name + "\" needs exactly one of int32, int64");
+    if (a.name.empty() || detail::safe_name(a.name) != a.name || !names.insert(a.name).second)
+      throw ParameterError(pre + "vtu array name \"" + a.name +
+                           "\" is empty, reserved, repeated or not XML-safe");
+    const std::size_t n = a.int32 ? a.int32->size() : a.int64->size();
+    const std::size_t want = a.per_point ? vertices : cells;
+    if (n != want)
+      throw InputError(pre + "vtu array \"" + a.name + "\" has " + std::to_string(n) +
+                       " values for " + std::to_string(want) +
+                       (a.per_point ? " vertices" : " cells"));
+  }
 }
 
 RawMesh read_raw(const std::string& path) {
@@ -184,7 +205,10 @@ void write_mesh(const SimplexMesh<Dim>& m, const std::string& path,
   const Format f = detail::format_of(path, "write");
   check_writable(m, path);
   switch (f) {
-    case Format::kVtu: write_vtu_with_collection(m, path, options); break;
+    case Format::kVtu:
+      check_vtu_arrays(options.vtu_arrays, m.cells.size(), m.vertices.size(), path);
+      write_vtu_with_collection(m, path, options);
+      break;
     case Format::kMsh: detail::write_msh(m, path, options.binary); break;
     case Format::kNode: detail::write_node(m, path, options); break;
     case Format::kMedit: detail::write_medit(m, path); break;

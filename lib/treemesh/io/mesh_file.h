@@ -26,9 +26,11 @@
 ///   Named tags: one Int32 FieldData array per name, called by the name, holding (tag, dim):
 ///   dim = Dim for a region, Dim - 1 for a marker (what meshio calls field_data for Gmsh's
 ///   physical groups; a name used by a region and a marker gets " (marker)" the second time).
-///   The boundary file carries the markers' arrays. OUT.pvd is a ParaView collection of the
-///   two (blocks "volume" and "boundary": vtk_collection.h); the boundary file's name has one
-///   dot only, as ParaView picks a reader by everything after the first dot.
+///   The boundary file carries the markers' arrays. MeshWriteOptions::vtu_arrays adds the
+///   caller's integer arrays to OUT.vtu (CellData or PointData, e.g. a distributed piece's
+///   `rank` and global vertex id `gid`), after the writer's own. OUT.pvd is a ParaView collection
+///   of the two (blocks "volume" and "boundary": vtk_collection.h); the boundary file's name has
+///   one dot only, as ParaView picks a reader by everything after the first dot.
 /// - .msh (MSH 4.1, binary `$MeshFormat 4.1 1 8`, little-endian, or with MeshWriteOptions::binary
 ///   false ASCII `4.1 0 8`): the tag scheme, chosen so that meshio (and
 ///   Gmsh) keep both tags as `gmsh:physical` and `gmsh:geometrical`:
@@ -82,6 +84,7 @@
 /// skipped unless they have the mesh's dimension, which is an InputError.
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -89,6 +92,16 @@
 #include "treemesh/geometry/simplex_mesh.h"
 
 namespace treemesh::io {
+
+/// An integer array the caller adds to a .vtu (MeshWriteOptions::vtu_arrays): CellData with one
+/// value per cell, or PointData with one per vertex. Exactly one of int32 / int64 is set (VTK
+/// type Int32 / Int64); the values are not owned and must live until write_mesh returns.
+struct VtuIntArray {
+  std::string name;        ///< not empty, not one of the writer's own (region, min_angle, ...)
+  bool per_point = false;  ///< PointData, one value per vertex; false: CellData, one per cell
+  const std::vector<std::int32_t>* int32 = nullptr;
+  const std::vector<std::int64_t>* int64 = nullptr;
+};
 
 /// Options of `write_mesh`.
 struct MeshWriteOptions {
@@ -109,6 +122,9 @@ struct MeshWriteOptions {
   bool compress = false;
   /// .msh: binary MSH 4.1 (default true; false: ASCII).
   bool binary = true;
+  /// .vtu: extra integer arrays of OUT.vtu (not of the boundary file), in this order after the
+  /// writer's own (raw or compressed alike). The other formats ignore them.
+  std::vector<VtuIntArray> vtu_arrays;
 };
 
 /// Writes `m` to `path` in the format of its extension (table above), all or nothing
@@ -116,7 +132,9 @@ struct MeshWriteOptions {
 /// the end.
 /// @throws ParameterError for an unknown extension; InputError when the mesh is unusable (array
 /// sizes differ, a cell or facet names a vertex that does not exist, a coordinate is not
-/// finite, a negative region or marker in .msh); IoError when a file cannot be written.
+/// finite, a negative region or marker in .msh, a vtu_arrays entry whose size is not the cell or
+/// vertex count); ParameterError for a vtu_arrays entry without values, with both, or with an
+/// empty, reserved or repeated name; IoError when a file cannot be written.
 /// O(#V + #C + #B).
 template <int Dim>
 TREEMESH_API void write_mesh(const mesh::SimplexMesh<Dim>& m, const std::string& path,

@@ -15,7 +15,10 @@
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkSmartPointer.h>
+#include <vtkTypeInt64Array.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLDataElement.h>
 #include <vtkXMLUnstructuredGridReader.h>
@@ -175,6 +178,25 @@ void write_vtu_vtk(const SimplexMesh<Dim>& m, const std::string& path,
       grid->GetCellData()->AddArray(a);
     }
   }
+  for (const VtuIntArray& extra : opt.vtu_arrays) {
+    vtkSmartPointer<vtkDataArray> a;
+    if (extra.int32) {
+      auto ints = vtkSmartPointer<vtkIntArray>::New();
+      ints->SetNumberOfValues(static_cast<vtkIdType>(extra.int32->size()));
+      std::copy(extra.int32->begin(), extra.int32->end(), ints->GetPointer(0));
+      a = ints;
+    } else {
+      auto ints = vtkSmartPointer<vtkTypeInt64Array>::New();
+      ints->SetNumberOfValues(static_cast<vtkIdType>(extra.int64->size()));
+      std::copy(extra.int64->begin(), extra.int64->end(), ints->GetPointer(0));
+      a = ints;
+    }
+    a->SetName(extra.name.c_str());
+    if (extra.per_point)
+      grid->GetPointData()->AddArray(a);
+    else
+      grid->GetCellData()->AddArray(a);
+  }
   write_grid(grid, tmp, path);
 
   if (opt.boundary_file) {
@@ -194,7 +216,7 @@ static_assert(std::endian::native == std::endian::little, "the raw .vtu writer i
 
 /// One array of a raw .vtu: where it goes, its XML attributes, its size and how to write it.
 struct RawArray {
-  const char* section;  // "FieldData", "Points", "Cells", "CellData"
+  const char* section;  // "FieldData", "Points", "Cells", "PointData", "CellData"
   const char* type;     // VTK's type name: Int32, Int64, UInt8, Float64
   std::string name;
   int components;
@@ -208,8 +230,8 @@ struct RawArray {
 };
 
 /// Writes a VTK XML UnstructuredGrid of np points and nc cells with `arrays` (in the order
-/// FieldData, Points, Cells, CellData) as raw appended data: header_type UInt64, each array's
-/// bytes after their byte count (the small ascii ones inline).
+/// FieldData, Points, Cells, PointData, CellData) as raw appended data: header_type UInt64, each
+/// array's bytes after their byte count (the small ascii ones inline).
 void write_raw_vtu(const std::string& tmp, const std::string& target, std::uint64_t np,
                    std::uint64_t nc, const std::vector<RawArray>& arrays) {
   std::vector<std::uint64_t> offset(arrays.size());
@@ -238,7 +260,7 @@ void write_raw_vtu(const std::string& tmp, const std::string& target, std::uint6
   section("FieldData", "    ");
   xml += "    <Piece NumberOfPoints=\"" + std::to_string(np) + "\" NumberOfCells=\"" +
          std::to_string(nc) + "\">\n";
-  for (const char* name : {"Points", "Cells", "CellData"}) section(name, "      ");
+  for (const char* name : {"Points", "Cells", "PointData", "CellData"}) section(name, "      ");
   xml += "    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _";
   TextOut out(tmp, target);
   out.put(xml);
@@ -323,6 +345,19 @@ void write_vtu_raw(const SimplexMesh<Dim>& m, const std::string& path,
             {"CellData", "Float64", names[k], 1, m.cells.size(), 8, [&q, k](TextOut& out) {
                out.values<double>(q.size(), [&](std::size_t c) { return q[c][k]; });
              }});
+    for (const VtuIntArray& extra : opt.vtu_arrays) {
+      const char* where = extra.per_point ? "PointData" : "CellData";
+      if (extra.int32)
+        arrays.push_back({where, "Int32", extra.name, 1, extra.int32->size(), 4,
+                          [v = extra.int32](TextOut& out) {
+                            out.bytes(v->data(), v->size() * sizeof(std::int32_t));
+                          }});
+      else
+        arrays.push_back({where, "Int64", extra.name, 1, extra.int64->size(), 8,
+                          [v = extra.int64](TextOut& out) {
+                            out.bytes(v->data(), v->size() * sizeof(std::int64_t));
+                          }});
+    }
     write_raw_vtu(tmp, path, m.vertices.size(), m.cells.size(), arrays);
   }
   if (opt.boundary_file) {

@@ -91,20 +91,6 @@ TetMesh mesh_once(const SurfaceIndex& index, std::size_t input_triangles, const 
   return m;
 }
 
-/// Boundary tags: the tag of the input triangle nearest to each boundary face's centroid (each
-/// face on its own: in parallel).
-void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index) {
-  parallel::for_chunks(m.boundary.size(), 1024, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t k = begin; k < end; ++k) {
-      Vec<3> g{0, 0, 0};
-      for (auto v : m.boundary[k])
-        for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
-      const std::size_t tri = index.nearest_triangle(g);
-      m.boundary_marker[k] = tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
-    }
-  });
-}
-
 /// Rounds of smoothing, each followed by flips (tet_flips.h) with the parameters flip_params()
 /// gives after it (no flip_params: one round of smoothing only). Flips mend tets whose pinned
 /// vertices smoothing cannot move and give the next round new room; the later rounds flip only
@@ -290,8 +276,6 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
   const auto t3 = std::chrono::steady_clock::now();
   if (params.progress) params.progress({"tags", 0, 0});
   tag_boundary(m, s, index);
-  for (std::size_t t = 0; t < s.tag_names.size(); ++t)
-    if (!s.tag_names[t].empty()) m.marker_names[static_cast<int>(t)] = s.tag_names[t];
   st.regions = label_tet_regions(m);
   st.tags_s = seconds_since(t3);
   const bool exact = params.boundary == BoundaryMode::exact;
@@ -317,6 +301,22 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
   return m;
 }
 }  // namespace
+
+void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index) {
+  m.boundary_marker.resize(m.boundary.size());
+  // Each face on its own: in parallel.
+  parallel::for_chunks(m.boundary.size(), 1024, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      Vec<3> g{0, 0, 0};
+      for (auto v : m.boundary[k])
+        for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
+      const std::size_t tri = index.nearest_triangle(g);
+      m.boundary_marker[k] = tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
+    }
+  });
+  for (std::size_t t = 0; t < s.tag_names.size(); ++t)
+    if (!s.tag_names[t].empty()) m.marker_names[static_cast<int>(t)] = s.tag_names[t];
+}
 
 TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
   TetMesh m;

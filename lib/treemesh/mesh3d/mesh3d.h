@@ -121,4 +121,11 @@ inline constexpr double kDefaultCellsAcross = 32;
 TREEMESH_API TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params = {},
                                   Mesh3dStats* stats = nullptr);
 
+/// mesh_surface's boundary tags (smooth boundary): each boundary triangle of m gets the tag
+/// (s.triangle_tag, 0 without) of the input triangle nearest to its centroid (the mean of its
+/// vertices in facet order), and m.marker_names the surface's tag_names. A face's tag depends on
+/// its three points only, so a part of the mesh (a distributed piece) gets the tags the whole
+/// mesh would. `index` is SurfaceIndex(s). O(#B log #T).
+TREEMESH_API void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index);
+
 }  // namespace treemesh::mesh
