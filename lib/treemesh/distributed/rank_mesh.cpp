@@ -205,11 +205,18 @@ RankMesh mesh_rank(const BandForest& f, const mesh::SurfaceIndex& index,
       std::sort(f.begin(), f.end());
       return f;
     };
+    // Only the faces whose three vertices are on the piece's boundary can be boundary faces.
+    std::vector<char> on_boundary(all.vertices.size(), 0);
+    for (const auto& b : all.boundary)
+      for (auto v : b) on_boundary[v] = 1;
     std::vector<Face> own_faces;
-    own_faces.reserve(4 * rm.mesh.cells.size());
     for (std::size_t c = 0; c < all.cells.size(); ++c)
       if (ll.tet_layer[source[c]] == 0)
-        for (int k = 0; k < 4; ++k) own_faces.push_back(sorted(mesh::tet_face(all.cells[c], k)));
+        for (int k = 0; k < 4; ++k) {
+          const Face f = mesh::tet_face(all.cells[c], k);
+          if (on_boundary[f[0]] && on_boundary[f[1]] && on_boundary[f[2]])
+            own_faces.push_back(sorted(f));
+        }
     std::sort(own_faces.begin(), own_faces.end());
     for (const auto& b : all.boundary)
       if (std::binary_search(own_faces.begin(), own_faces.end(), sorted(b))) {
