@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "../treemesh/cli_support.h"
@@ -18,6 +19,7 @@
 #include "treemesh/distributed/rank_mesh.h"
 #include "treemesh/distributed/rank_tags.h"
 #include "treemesh/io/mesh_file.h"
+#include "treemesh/io/vtk_collection.h"
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/mesh3d/mesh3d.h"
 #include "treemesh/surface/surface_check.h"
@@ -80,6 +82,26 @@ int run_mpi_mesh_here(const MpiMeshOptions& o) {
     throw ParameterError("nothing to write: give -o OUT.pvtu, --gather FILE or both");
   if (!o.output.empty()) check_output_directory(o.output);
   if (!o.gather.empty()) check_output_directory(o.gather);
+  if (!o.output.empty() && !o.gather.empty()) {
+    // The gathered file and its companions must not be one of the pieces' files.
+    namespace fs = std::filesystem;
+    const auto same = [](const std::string& a, const std::string& b) {
+      return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
+    };
+    std::vector<std::string> ours = {o.output, distributed::boundary_pvtu_path(o.output),
+                                     distributed::collection_pvd_path(o.output)};
+    for (int r = 0; r < forest_size(); ++r) {
+      ours.push_back(distributed::piece_path(o.output, r));
+      ours.push_back(io::boundary_vtu_path_for(ours.back()));
+    }
+    const std::vector<std::string> theirs = {o.gather, io::boundary_vtu_path_for(o.gather),
+                                             io::collection_path_for(o.gather)};
+    for (const auto& a : ours)
+      for (const auto& b : theirs)
+        if (same(a, b))
+          throw ParameterError("--gather " + o.gather + " would overwrite " + a +
+                               ", a file of -o " + o.output + ": give it another name");
+  }
   mesh::TriangleSurface s;
   distributed::collectively(MPI_COMM_WORLD, [&] {
     s = io::read_surface(o.input);

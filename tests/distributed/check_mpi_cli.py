@@ -96,6 +96,9 @@ def main():
     assert r.returncode == 2, (r.returncode, r.stderr)
     r = run(mpirun, [cli, "mesh", os.path.join(src, "meshes", "torus.off")])
     assert r.returncode == 2 and "nothing to write" in r.stderr, (r.returncode, r.stderr)
+    r = run(mpirun, [cli, "mesh", os.path.join(src, "meshes", "torus.off"), "-o", bad,
+                     "--gather", os.path.join(work, "bad.vtu")])  # both would write bad.pvd
+    assert r.returncode == 2 and "bad.pvd" in r.stderr, (r.returncode, r.stderr)
     r = run(mpirun, [cli, "mesh", os.path.join(work, "missing.off"), "-o", bad])
     assert r.returncode == 4, (r.returncode, r.stderr)
     assert r.stderr.count("cannot open") == 1, r.stderr

@@ -279,6 +279,8 @@ TEST_P(GatherTest, pieces_and_the_gathered_mesh_read_back_as_the_serial_mesh) {
     io::write_mesh(whole, dir.path(file));
     const auto back = io::read_mesh<3>(dir.path(file));
     expect_same(keys_of(back), want, file);
+    const auto bv = mesh::is_conforming(back);
+    EXPECT_TRUE(bv.ok) << file << ": " << bv.message;
     // .msh names every physical group ("marker_k" when unnamed): the serial names are among them.
     for (const auto& [k, name] : serial.marker_names)
       EXPECT_EQ(back.marker_names.count(k) ? back.marker_names.at(k) : "", name) << file;
@@ -287,6 +289,28 @@ TEST_P(GatherTest, pieces_and_the_gathered_mesh_read_back_as_the_serial_mesh) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Inputs, GatherTest, ::testing::Values("torus", "groups"));
+
+// The last rank's piece cannot be written (a directory holds its name): every rank gets the
+// IoError, and rank 0 writes no index (a .pvtu naming a missing piece would be a broken result).
+TEST(RankMesh, a_failed_piece_leaves_no_index) {
+  const SharedDir dir("failed_piece");
+  const std::string out = dir.path("out.pvtu");
+  if (mpi_rank() == 0) std::filesystem::create_directory(distributed::piece_path(out, mpi_size() - 1));
+  MPI_Barrier(MPI_COMM_WORLD);
+  distributed::RankMesh rm;
+  try {
+    distributed::write_pvtu(MPI_COMM_WORLD, out, rm);
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("_" + std::string(mpi_size() - 1 < 10 ? "000" : "00") +
+                                         std::to_string(mpi_size() - 1)),
+              std::string::npos)
+        << e.what();
+  }
+  if (mpi_rank() == 0)
+    for (const char* f : {"out.pvtu", "out_boundary.pvtu", "out.pvd"})
+      EXPECT_FALSE(std::filesystem::exists(dir.path(f))) << f;
+}
 
 }  // namespace
 }  // namespace treemesh::testing

@@ -52,7 +52,7 @@ void write_indexes(const std::string& pvtu_path, int size) {
     pieces.push_back(piece_path(pvtu_path, r));
     boundaries.push_back(io::boundary_vtu_path_for(pieces.back()));
   }
-  const std::string bpath = boundary_pvtu_path(pvtu_path), pvd = stem(pvtu_path) + ".pvd";
+  const std::string bpath = boundary_pvtu_path(pvtu_path), pvd = collection_pvd_path(pvtu_path);
   io::OutputTransaction tx;
   write_index(tx.add(pvtu_path), pvtu_path,
               "    <PPointData><PDataArray type=\"Int64\" Name=\"gid\"/></PPointData>\n"
@@ -82,6 +82,8 @@ std::string piece_path(const std::string& pvtu_path, int rank) {
 std::string boundary_pvtu_path(const std::string& pvtu_path) {
   return stem(pvtu_path) + "_boundary.pvtu";
 }
+
+std::string collection_pvd_path(const std::string& pvtu_path) { return stem(pvtu_path) + ".pvd"; }
 
 void write_pvtu(MPI_Comm comm, const std::string& pvtu_path, const RankMesh& rm) {
   int rank = 0, size = 0;

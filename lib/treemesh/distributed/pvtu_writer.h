@@ -22,6 +22,9 @@ std::string piece_path(const std::string& pvtu_path, int rank);
 /// "DIR/OUT.pvtu" -> "DIR/OUT_boundary.pvtu", the index of the boundary pieces.
 std::string boundary_pvtu_path(const std::string& pvtu_path);
 
+/// "DIR/OUT.pvtu" -> "DIR/OUT.pvd", the collection of the two indexes.
+std::string collection_pvd_path(const std::string& pvtu_path);
+
 /// @throws IoError on every rank when any rank could not write (the lowest failing rank's,
 /// collective.h); InputError likewise for an unusable mesh (io::write_mesh's).
 void write_pvtu(MPI_Comm comm, const std::string& pvtu_path, const RankMesh& rm);
