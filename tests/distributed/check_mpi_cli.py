@@ -5,8 +5,8 @@ torus with --gather writes a .pvtu naming one binary piece per rank (and a bound
 CellData (region, min_angle, max_angle, quality), CellData rank = the piece's rank, PointData gid
 consistent across the pieces (one point per id, ids 0 .. V - 1), boundary pieces with CellData
 marker; the gathered .msh holds the pieces' tets (as sorted coordinates) and boundary facets and
-passes ../shared/tools/check_mesh.py (when present); bad options exit 2, a missing input 4, and
-nothing is written then. Skips (77) without meshio.
+passes ../shared/tools/check_mesh.py within the default preset's dihedral bounds (when
+present); bad options exit 2, a missing input 4, and nothing is written then. Skips (77) without meshio.
 usage: check_mpi_cli.py MPIRUN TREEMESH_MPI SOURCE_DIR WORK_DIR"""
 import json
 import os
@@ -82,8 +82,9 @@ def main():
                           union[np.lexsort(union.T[::-1])])
     checker = os.path.join(src, "..", "shared", "tools", "check_mesh.py")
     if os.path.exists(checker):
-        c = subprocess.run([sys.executable, checker, gathered, "--json"], capture_output=True,
-                           text=True)
+        # The bounds of the default preset (stuffing.h kMinDihedralSafe), as for the serial mesh.
+        c = subprocess.run([sys.executable, checker, gathered, "--json", "--min-angle", "9.3171",
+                            "--max-angle", "161.6432"], capture_output=True, text=True)
         assert c.returncode == 0, (c.stdout, c.stderr)
         rep = json.loads(c.stdout)
         assert rep["elements"] == stats["global_tets"], rep
