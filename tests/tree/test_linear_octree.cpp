@@ -108,6 +108,16 @@ TYPED_TEST(LinearOrthtreeTest, leaves_equal_the_pointer_trees_with_duplicates_an
         expect_same_as_pointer_tree<D>(duplicate_heavy<D>(3000, seed), k, depth);
 }
 
+TYPED_TEST(LinearOrthtreeTest, leaves_equal_the_pointer_trees_at_every_depth_limit) {
+  constexpr int D = TypeParam::value;
+  // Clustered points reach every limit with many points per cell, so the radix passes near
+  // the limit are wide (a 2D pass of 4 or 5 levels once sorted 6 and went below max_depth).
+  for (double sigma : {1e-3, 1e-5, 1e-7})
+    for (int depth = 0; depth <= LinearOrthtree<D>::kMaxKeyLevels; ++depth)
+      for (std::uint32_t k : {1u, 10u})
+        expect_same_as_pointer_tree<D>(clustered_points<D>(2000, 2, sigma, 4), k, depth);
+}
+
 TYPED_TEST(LinearOrthtreeTest, leaves_equal_the_pointer_trees_for_shifted_and_large_roots) {
   constexpr int D = TypeParam::value;
   // A box straddling 0 (origin on a finer grid) and one far from the origin (few exact levels).

@@ -340,7 +340,12 @@ struct LinearOrthtree<Dim>::Builder {
           return pass<2>(s, cur, alt, pos, count, end, cell);
         case 3:
           return pass<3>(s, cur, alt, pos, count, end, cell);
+        case 4:
+          return pass<4>(s, cur, alt, pos, count, end, cell);
         default:
+          // 2D only (kMaxLevelsPerPass = 6): a pass must not sort below level q.
+          if constexpr (kMaxLevelsPerPass > 4)
+            if (levels == 5) return pass<5>(s, cur, alt, pos, count, end, cell);
           return pass<kMaxLevelsPerPass>(s, cur, alt, pos, count, end, cell);
       }
     });
