@@ -23,7 +23,9 @@
 /// partition the root, and leaf_key is increasing. The points of leaf i are
 /// `leaf_points(i)`: input indices in increasing order. A cell splits exactly when it holds more
 /// than k points and is above level D (the lecture's rule), so duplicates deeper than that stay
-/// together in a leaf at level D.
+/// together in a leaf at level D. A tree from `balance` (linear_balance.h) also splits cells
+/// for 2:1 balance; its leaves then hold at most k points unless at level D, but may hold fewer
+/// than their parent's split rule would say.
 ///
 /// The tree refers to the caller's points by index and does not keep them.
 
@@ -131,6 +133,7 @@ class TREEMESH_API LinearOrthtree {
   UninitialisedVector<PointId> order_;        ///< point ids, leaf by leaf
 
   friend struct LinearOrthtreeTestAccess;  // tests corrupt trees to show the validator fails
+  friend struct LinearBalanceAccess;       // linear_balance.cpp writes the balanced tree
 };
 
 using LinearQuadtree = LinearOrthtree<2>;

@@ -3,6 +3,7 @@
 #include "treemesh/tree/linear_validate.h"
 
 #include <algorithm>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -154,9 +155,64 @@ Validation same_leaves(const LinearOrthtree<Dim>& linear, const Orthtree<Dim>& t
   return result;
 }
 
+namespace {
+
+// The Morton key of the integer cell c at the key level q (bit j of c[a] to bit Dim j + a), bit
+// by bit.
+template <int Dim>
+std::uint64_t morton_key(const std::array<std::uint64_t, Dim>& c, int q) {
+  std::uint64_t k = 0;
+  for (int j = 0; j < q; ++j)
+    for (int a = 0; a < Dim; ++a) k |= ((c[a] >> j) & 1) << (Dim * j + a);
+  return k;
+}
+
+template <int Dim>
+std::string direction_name(const Direction<Dim>& d) {
+  std::string s = "(";
+  for (int a = 0; a < Dim; ++a) s += (a ? ", " : "") + std::to_string(int(d[a]));
+  return s + ")";
+}
+
+}  // namespace
+
+template <int Dim>
+Validation is_balanced(const LinearOrthtree<Dim>& t, BalanceKind kind) {
+  if (t.leaf_count() == 0) return fail("the tree has no leaves");
+  if (Validation v = check_partition(t); !v) return v;
+  const int q = t.key_level();
+  std::vector<std::uint64_t> keys(t.leaf_count());
+  for (std::size_t i = 0; i < keys.size(); ++i) keys[i] = t.leaf_key(i);
+  const auto dirs = directions<Dim>(max_codimension<Dim>(kind));
+  for (std::size_t i = 0; i < t.leaf_count(); ++i) {
+    const int l = t.leaf_level(i);
+    if (l < 2) continue;  // no leaf is two levels coarser than level 0 or 1
+    const auto c = t.leaf_coord(i);
+    for (const auto& d : dirs) {
+      std::array<std::uint64_t, Dim> at;  // the neighbour's lowest corner at the key level
+      bool inside = true;
+      for (int a = 0; a < Dim; ++a) {
+        const std::int64_t x = static_cast<std::int64_t>(c[a]) + d[a];
+        inside = inside && x >= 0 && x < (std::int64_t(1) << l);
+        at[a] = static_cast<std::uint64_t>(x) << (q - l);
+      }
+      if (!inside) continue;
+      const auto j = static_cast<std::size_t>(
+          std::upper_bound(keys.begin(), keys.end(), morton_key<Dim>(at, q)) - keys.begin() - 1);
+      if (t.leaf_level(j) < l - 1)
+        return fail(leaf_name(i, l) + " touches " + leaf_name(j, t.leaf_level(j)) +
+                    " in the direction " + direction_name<Dim>(d) +
+                    ": levels differ by more than one");
+    }
+  }
+  return {};
+}
+
 template TREEMESH_API Validation is_valid<2>(const LinearOrthtree<2>&, std::span<const Vec<2>>);
 template TREEMESH_API Validation is_valid<3>(const LinearOrthtree<3>&, std::span<const Vec<3>>);
 template TREEMESH_API Validation same_leaves(const LinearOrthtree<2>&, const Orthtree<2>&);
 template TREEMESH_API Validation same_leaves(const LinearOrthtree<3>&, const Orthtree<3>&);
+template TREEMESH_API Validation is_balanced(const LinearOrthtree<2>&, BalanceKind);
+template TREEMESH_API Validation is_balanced(const LinearOrthtree<3>&, BalanceKind);
 
 }  // namespace treemesh::tree

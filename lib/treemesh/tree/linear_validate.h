@@ -28,4 +28,13 @@ TREEMESH_API Validation is_valid(const LinearOrthtree<Dim>& t, std::span<const V
 template <int Dim>
 TREEMESH_API Validation same_leaves(const LinearOrthtree<Dim>& linear, const Orthtree<Dim>& tree);
 
+/// Checks 2:1 balance of the given kind (direction.h) without the balance code: the leaves
+/// must partition the root in Morton order (as in is_valid), and for each leaf A of level l and
+/// each constrained direction, the leaf holding the lowest corner of the same-size cell across
+/// that direction (found by binary search over the anchors) must be of level l - 1 or deeper.
+/// A leaf two or more levels coarser than a leaf B that it touches is found from B this way.
+/// O(leaves * directions * log leaves).
+template <int Dim>
+TREEMESH_API Validation is_balanced(const LinearOrthtree<Dim>& t, BalanceKind kind);
+
 }  // namespace treemesh::tree
