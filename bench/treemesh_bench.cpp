@@ -25,6 +25,16 @@
 //            same tree (same result).
 //            peer: "CGAL Orthtree grade": grade() (2:1 across faces, the same definition) on a
 //            tree freshly constructed and refined (untimed) for each repeat.
+//            "ours_linear_s": treemesh::tree::balance(LinearOctree, points, {face})
+//            (linear_balance.h) on the linear tree of the same points at depth 21 (built
+//            untimed), its result included (leaves and the points moved into them);
+//            "linear_ratio" = peer_s / ours_linear_s; "linear_trees_match": its leaf counts
+//            before and after equal the pointer tree's.
+//            "p4est_s": p8est_balance(P8EST_CONNECT_FACE) of Debian's p4est on one rank, on a
+//            forest of one tree whose leaves are the linear tree's (built untimed with
+//            p8est_build, copied untimed per repeat; no points: p4est has none);
+//            "linear_vs_p4est_ratio" = p4est_s / ours_linear_s (> 1: ours is faster). Null
+//            when the bench was built without p4est ("p4est" says why).
 //   Every time is the best of R repeats (default 3, 1 with --quick), taken with
 //   std::chrono::steady_clock; building inputs and destroying trees are never timed.
 //
@@ -69,7 +79,9 @@
 #include <string_view>
 #include <vector>
 
+#include "bench_p4est.h"
 #include "treemesh/tree/balance.h"
+#include "treemesh/tree/linear_balance.h"
 #include "treemesh/tree/linear_octree.h"
 #include "treemesh/tree/linear_validate.h"
 #include "treemesh/tree/orthtree.h"
@@ -451,6 +463,25 @@ int run_balance(const Options& opt) {
       if (r == 0) peer = counts_of(t);
     }
 
+    // The linear octree's balance (linear_balance.h) on the linear tree of the same points at
+    // depth 21 (the same leaves as the pointer tree's unless a leaf would be deeper than 21).
+    treemesh::tree::LinearOrthtreeParams lp;
+    lp.capacity = c.capacity;
+    lp.max_depth = kLinearMaxDepth;
+    const auto lin = treemesh::tree::LinearOctree::build(pts, lp);
+    double linear_s = std::numeric_limits<double>::infinity();
+    std::size_t linear_leaves = 0;
+    for (int r = 0; r < repeats; ++r) {
+      Stopwatch sw;
+      const auto b = treemesh::tree::balance<3>(lin, pts, {treemesh::tree::BalanceKind::face});
+      linear_s = std::min(linear_s, sw.seconds());
+      linear_leaves = b.leaf_count();
+    }
+
+    // p4est's balance of the same leaves (bench_p4est.cpp).
+    const P4estBalance p4 = time_p4est_balance(lin, repeats);
+    const double p4est_s = p4.available ? p4.seconds : std::nan("");
+
     case_header("balance", c, repeats)
         .num("ours_s", ours_s)
         .str("peer", "CGAL Orthtree grade")
@@ -470,6 +501,22 @@ int run_balance(const Options& opt) {
         .num("ours_octants_per_s", static_cast<double>(ours.leaves) / ours_s)
         .num("peer_octants_per_s", static_cast<double>(peer.leaves) / peer_s)
         .boolean("trees_match", ours == peer && ours_before == peer_before)
+        .num("ours_linear_s", linear_s)
+        .num("linear_ratio", peer_s / linear_s)
+        .num("linear_octants_per_s", static_cast<double>(linear_leaves) / linear_s)
+        .integer("linear_leaves_before", lin.leaf_count())
+        .integer("linear_leaves", linear_leaves)
+        .boolean("linear_trees_match",
+                 lin.leaf_count() == ours_before.leaves && linear_leaves == ours.leaves)
+        .str("p4est", p4.note)
+        .num("p4est_s", p4est_s)
+        .num("linear_vs_p4est_ratio", p4est_s / linear_s)
+        .num("p4est_octants_per_s", static_cast<double>(p4.leaves_after) / p4est_s)
+        .integer("p4est_leaves_before", p4.leaves_before)
+        .integer("p4est_leaves", p4.leaves_after)
+        .boolean("p4est_balanced", p4.balanced)
+        .boolean("p4est_trees_match", p4.available && p4.leaves_before == lin.leaf_count() &&
+                                          p4.leaves_after == linear_leaves)
         .print();
   }
   return 0;

@@ -14,6 +14,8 @@
 // G's own parent P or in a neighbour P + e' of it; the records of one P are built in a scan of
 // the records of I(j) (which are grouped by P, being sorted), the ones of P + e' (e' != 0) are
 // collected apart and sorted.
+//
+// The leaves then come from a depth-first walk over the records; see the comment at Walk.
 #include "treemesh/tree/linear_balance.h"
 
 #include <algorithm>
@@ -179,11 +181,24 @@ LinearOrthtree<Dim> LinearBalanceAccess::run(const LinearOrthtree<Dim>& t,
 
   // The input's leaves of level l >= 2 as records of their parents (level l - 1), for I(l - 1).
   std::vector<std::vector<Record>> leaf_parents(depth + 1);
-  for (std::size_t i = 0; i < t.leaf_count(); ++i) {
+  for (std::size_t i = 0, n = t.leaf_count(); i < n;) {
     const int l = t.level_[i];
-    if (l < 2) continue;
-    const Key x = t.key_[i] >> (Dim * (q - l + 1));
+    if (l < 2) {
+      ++i;
+      continue;
+    }
+    const int shift = Dim * (q - l);
+    const Key x = t.key_[i] >> (shift + Dim);
+    // Leaves i and i + kc - 1 of level l, kc - 1 cells apart: the leaves between are of level l
+    // too (they lie in the same parent), so these are all the children of one cell.
+    if ((t.key_[i] >> shift & (kc - 1)) == 0 && i + kc - 1 < n && t.level_[i + kc - 1] == l &&
+        t.key_[i + kc - 1] == t.key_[i] + (Key(kc - 1) << shift)) {
+      put(leaf_parents[l], {x >> Dim, std::uint32_t(1) << (x & (kc - 1))});
+      i += kc;
+      continue;
+    }
     put(leaf_parents[l], {x >> Dim, std::uint32_t(1) << (x & (kc - 1))});
+    ++i;
   }
 
   // sets[j] = I(j) for 1 <= j < depth, deepest first.
@@ -234,68 +249,177 @@ LinearOrthtree<Dim> LinearBalanceAccess::run(const LinearOrthtree<Dim>& t,
   out.first_.resize(leaves + 1);
   out.order_.resize(t.order_.size());
 
+  // Depth-first over the internal cells in Morton order. Outside the input leaves that balance
+  // splits, every leaf met is an input leaf (kept with its points). Inside one, its points are
+  // partitioned among the children at each level by the children's planes (exact doubles,
+  // the tie rule: p <= mid goes low), stably, so every leaf lists its ids increasing.
+  using PointId = typename Tree::PointId;
   struct Walk {
     const Tree& in;
-    Tree& out;
     std::span<const Vec<Dim>> points;
     const std::vector<std::vector<Record>>& sets;
     int q, depth;
+    Key* key;
+    std::uint8_t* level;
+    std::uint32_t* first;
+    PointId* order;
     std::vector<std::size_t> cursor;  // per level: the next record of sets[level]
     std::size_t leaf = 0, pos = 0;    // output leaf and point position
-    std::size_t src = 0;              // the input leaf holding the current output leaf
-    std::vector<std::pair<Key, typename Tree::PointId>> split;  // the points of a split leaf
-    std::size_t split_at = 0;
+    std::size_t src = 0;              // the next input leaf (all before it are done)
+    std::vector<PointId> stack;       // the point ids of the cells inside a split leaf
 
-    void node(Key cell, int level) {  // an internal cell
-      std::uint32_t mask = 0;
-      const int l = level + 1;
-      if (l < depth && cursor[l] < sets[l].size() && sets[l][cursor[l]].key == cell)
-        mask = sets[l][cursor[l]++].mask;
+    std::uint32_t children(Key cell, int l) {  // the mask of cell's internal children
+      if (l >= depth || cursor[l] >= sets[l].size() || sets[l][cursor[l]].key != cell) return 0;
+      return sets[l][cursor[l]++].mask;
+    }
+    void put_leaf(Key anchor, int l) {
+      key[leaf] = anchor;
+      level[leaf] = static_cast<std::uint8_t>(l);
+      first[leaf] = static_cast<std::uint32_t>(pos);
+      ++leaf;
+    }
+    /// Input leaves [src, src + count), kept as they are.
+    void keep(std::size_t count) {
+      const std::uint32_t* f = in.first_.data() + src;
+      const std::uint32_t from = f[0], to = f[count];
+      const auto shift = static_cast<std::int64_t>(pos) - from;
+      std::copy_n(in.key_.data() + src, count, key + leaf);
+      std::copy_n(in.level_.data() + src, count, level + leaf);
+      for (std::size_t i = 0; i < count; ++i)
+        first[leaf + i] = static_cast<std::uint32_t>(f[i] + shift);
+      std::copy(in.order_.data() + from, in.order_.data() + to, order + pos);
+      leaf += count;
+      src += count;
+      pos += to - from;
+    }
+
+    // An internal cell outside the split input leaves: its children, each an input leaf (kept
+    // or split) or an internal cell of the input, start at input leaf src.
+    void node(Key cell, int l) {
+      const std::uint32_t mask = children(cell, l + 1);
+      if (mask == 0) return keep(kc);
       for (int b = 0; b < kc; ++b) {
-        const Key child = cell << Dim | Key(b);
-        if ((mask >> b) & 1)
-          node(child, l);
-        else
-          emit(child, l);
+        if (!((mask >> b) & 1)) {
+          keep(1);
+        } else if (in.level_[src] == l + 1) {
+          split(cell << Dim | Key(b), l + 1);
+          ++src;
+        } else {
+          node(cell << Dim | Key(b), l + 1);
+        }
       }
     }
 
-    void emit(Key cell, int level) {
-      const Key anchor = cell << (Dim * (q - level));
-      const Key end = anchor + (Key(1) << (Dim * (q - level)));
-      while ((in.key_[src] + (Key(1) << (Dim * (q - in.level_[src])))) <= anchor) ++src;
-      out.key_[leaf] = anchor;
-      out.level_[leaf] = static_cast<std::uint8_t>(level);
-      out.first_[leaf] = static_cast<std::uint32_t>(pos);
-      ++leaf;
-      const auto ids = in.leaf_points(src);
-      if (in.level_[src] == level) {  // an input leaf, kept
-        std::copy(ids.begin(), ids.end(), out.order_.begin() + static_cast<std::ptrdiff_t>(pos));
-        pos += ids.size();
-        return;
-      }
-      if (anchor == in.key_[src]) {  // the first part of a split input leaf: sort its points
-        split.clear();
-        for (const auto id : ids) {
-          const auto k = in.key_of(points[id]);
-          if (!k || *k < in.key_[src] ||
-              *k >= in.key_[src] + (Key(1) << (Dim * (q - in.level_[src]))))
+    // The input leaf src, of level l, which balance splits.
+    void split(Key cell, int l) {
+      if (in.first_[src] == in.first_[src + 1]) return empty(cell, l);
+      const std::size_t base = stack.size();
+      const Box<Dim> box = in.cell(src);
+      const auto c = in.leaf_coord(src);
+      for (std::uint32_t i = in.first_[src], e = in.first_[src + 1]; i < e; ++i) {
+        const PointId id = in.order_[i];
+        for (int a = 0; a < Dim;
+             ++a) {  // in the cell under the tie rule (the root's low side is closed)
+          const double x = points[id][a];
+          if (!((x > box.lo[a] || (c[a] == 0 && x == box.lo[a])) && x <= box.hi[a]))
             throw InputError("balance: point " + std::to_string(id) +
                              " is not in its leaf's cell (pass the points the tree was built "
                              "from)");
-          split.emplace_back(*k, id);
         }
-        std::sort(split.begin(), split.end());
-        split_at = 0;
+        stack.push_back(id);
       }
-      const std::size_t from = pos;
-      for (; split_at < split.size() && split[split_at].first < end; ++split_at)
-        out.order_[pos++] = split[split_at].second;
-      std::sort(out.order_.begin() + static_cast<std::ptrdiff_t>(from),
-                out.order_.begin() + static_cast<std::ptrdiff_t>(pos));
+      inner(cell, l, box.lo, in.side(l), base, stack.size());
+      stack.resize(base);
+    }
+
+    // An internal cell inside a split input leaf, with lowest corner lo and side h, whose point
+    // ids are stack[b, e).
+    void inner(Key cell, int l, const Vec<Dim>& lo, double h, std::size_t b, std::size_t e) {
+      if (b == e) return empty(cell, l);
+      const std::uint32_t mask = children(cell, l + 1);
+      const double half = h / 2;
+      Vec<Dim> mid;
+      for (int a = 0; a < Dim; ++a) mid[a] = lo[a] + half;
+      if (e - b == 1) {  // one point (the common case for small capacities): no partition
+        const int s = slot(points[stack[b]], mid);
+        for (int c = 0; c < kc; ++c) {
+          const Key child = cell << Dim | Key(c);
+          if ((mask >> c) & 1) {
+            if (c != s) {
+              empty(child, l + 1);
+              continue;
+            }
+            Vec<Dim> clo;
+            for (int a = 0; a < Dim; ++a) clo[a] = ((c >> a) & 1) ? mid[a] : lo[a];
+            inner(child, l + 1, clo, half, b, e);
+            continue;
+          }
+          put_leaf(child << (Dim * (q - l - 1)), l + 1);
+          if (c == s) order[pos++] = stack[b];
+        }
+        return;
+      }
+      // Stable partition of stack[b, e) by child slot onto the top of the stack.
+      std::array<std::uint32_t, kc + 1> off{};
+      for (std::size_t i = b; i < e; ++i) ++off[slot(points[stack[i]], mid) + 1];
+      for (int c = 0; c < kc; ++c) off[c + 1] += off[c];
+      const std::size_t top = stack.size();
+      stack.resize(top + (e - b));
+      {
+        std::array<std::uint32_t, kc> at;
+        std::copy(off.begin(), off.begin() + kc, at.begin());
+        for (std::size_t i = b; i < e; ++i) {
+          const PointId id = stack[i];
+          stack[top + at[slot(points[id], mid)]++] = id;
+        }
+      }
+      for (int c = 0; c < kc; ++c) {
+        const Key child = cell << Dim | Key(c);
+        const std::size_t cb = top + off[c], ce = top + off[c + 1];
+        if ((mask >> c) & 1) {
+          Vec<Dim> clo;
+          for (int a = 0; a < Dim; ++a) clo[a] = ((c >> a) & 1) ? mid[a] : lo[a];
+          inner(child, l + 1, clo, half, cb, ce);
+          continue;
+        }
+        put_leaf(child << (Dim * (q - l - 1)), l + 1);
+        for (std::size_t i = cb; i < ce; ++i) order[pos++] = stack[i];
+      }
+      stack.resize(top);
+    }
+
+    // An internal cell inside a split input leaf, without points.
+    void empty(Key cell, int l) {
+      const std::uint32_t mask = children(cell, l + 1);
+      for (int c = 0; c < kc; ++c) {
+        const Key child = cell << Dim | Key(c);
+        if ((mask >> c) & 1)
+          empty(child, l + 1);
+        else
+          put_leaf(child << (Dim * (q - l - 1)), l + 1);
+      }
+    }
+
+    static int slot(const Vec<Dim>& p, const Vec<Dim>& mid) {
+      int s = 0;
+      for (int a = 0; a < Dim; ++a) s |= int(p[a] > mid[a]) << a;
+      return s;
     }
   };
-  Walk w{t, out, points, sets, q, depth, std::vector<std::size_t>(depth + 1, 0), 0, 0, 0, {}, 0};
+  Walk w{t,
+         points,
+         sets,
+         q,
+         depth,
+         out.key_.data(),
+         out.level_.data(),
+         out.first_.data(),
+         out.order_.data(),
+         std::vector<std::size_t>(depth + 1, 0),
+         0,
+         0,
+         0,
+         {}};
   w.node(0, 0);
   out.first_[leaves] = static_cast<std::uint32_t>(w.pos);
   return out;

@@ -15,11 +15,13 @@
 /// stay within a sibling group's own parent come out of a scan in key order, only the
 /// neighbours across it (at most 6 records per group in 3D for faces) need a sort, and a merge
 /// of three sorted lists gives the next level. The leaves are then emitted by a depth-first walk
-/// over the records (Morton order), and the points of every input leaf that was split are
-/// distributed to its new leaves by their keys.
+/// over the records (Morton order): input leaves that stay are copied (in runs where they are
+/// siblings), and the points of an input leaf that balance splits are partitioned among its new
+/// leaves by the children's split planes (the tie rule of orthtree.h: p <= mid goes low).
 ///
-/// Time O(m log m) for m internal cells of the result (the sort of the cross records), memory
-/// O(m) besides the result.
+/// Time O(L + m + p d) for L input leaves, m internal cells of the result, p points in split
+/// leaves and d levels of splitting (the cross records are sorted by LSD radix passes of 11
+/// bits per level: at most 6 passes in 3D); memory O(m) besides the result. One thread.
 
 #include <span>
 
