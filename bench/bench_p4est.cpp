@@ -71,6 +71,10 @@ p8est_t* forest_of(const treemesh::tree::LinearOctree& t, p8est_connectivity_t* 
 
 }  // namespace
 
+constexpr std::size_t kCheckedOctants = 4'000'000;
+
+int p4est_max_level() { return P8EST_QMAXLEVEL; }
+
 P4estBalance time_p4est_balance(const treemesh::tree::LinearOctree& t, int repeats) {
   P4estBalance r;
   if (t.depth() > P8EST_QMAXLEVEL) {
@@ -92,7 +96,9 @@ P4estBalance time_p4est_balance(const treemesh::tree::LinearOctree& t, int repea
     r.seconds = std::min(r.seconds, s);
     if (i == 0) {
       r.leaves_after = static_cast<std::size_t>(f->global_num_quadrants);
-      r.balanced = p8est_is_balanced(f, P8EST_CONNECT_FACE) != 0;
+      // p8est_is_balanced searches every neighbour (minutes at 40M octants): smaller trees only.
+      r.balanced_checked = r.leaves_after <= kCheckedOctants;
+      r.balanced = r.balanced_checked && p8est_is_balanced(f, P8EST_CONNECT_FACE) != 0;
     }
     p8est_destroy(f);
   }
@@ -102,6 +108,8 @@ P4estBalance time_p4est_balance(const treemesh::tree::LinearOctree& t, int repea
 }
 
 #else
+
+int p4est_max_level() { return 0; }
 
 P4estBalance time_p4est_balance(const treemesh::tree::LinearOctree&, int) {
   P4estBalance r;

@@ -14,7 +14,11 @@ struct P4estBalance {
   std::string note;
   double seconds = std::numeric_limits<double>::infinity();  // best of the repeats
   std::size_t leaves_before = 0, leaves_after = 0;
-  bool balanced = false;  // p8est_is_balanced(face) after the first repeat (untimed)
+  bool balanced_checked = false;  // p8est_is_balanced ran (untimed; for up to 4M octants)
+  bool balanced = false;          // and said yes
 };
 
 P4estBalance time_p4est_balance(const treemesh::tree::LinearOctree& t, int repeats);
+
+/// The deepest level of a p8est octant (P8EST_QMAXLEVEL), or 0 without p4est.
+int p4est_max_level();

@@ -33,8 +33,11 @@
 //            "p4est_s": p8est_balance(P8EST_CONNECT_FACE) of Debian's p4est on one rank, on a
 //            forest of one tree whose leaves are the linear tree's (built untimed with
 //            p8est_build, copied untimed per repeat; no points: p4est has none);
-//            "linear_vs_p4est_ratio" = p4est_s / ours_linear_s (> 1: ours is faster). Null
-//            when the bench was built without p4est ("p4est" says why).
+//            "linear_vs_p4est_ratio" = p4est_s / ours_linear_on_p4est_tree_s (> 1: ours is
+//            faster). p8est octants go to level 18: when the linear tree is deeper, both run on
+//            the tree of the same points at depth 18 ("p4est_tree_max_depth"); otherwise
+//            ours_linear_on_p4est_tree_s = ours_linear_s. Null when the bench was built without
+//            p4est ("p4est" says why).
 //   Every time is the best of R repeats (default 3, 1 with --quick), taken with
 //   std::chrono::steady_clock; building inputs and destroying trees are never timed.
 //
@@ -469,17 +472,33 @@ int run_balance(const Options& opt) {
     lp.capacity = c.capacity;
     lp.max_depth = kLinearMaxDepth;
     const auto lin = treemesh::tree::LinearOctree::build(pts, lp);
-    double linear_s = std::numeric_limits<double>::infinity();
+    auto time_linear = [&](const treemesh::tree::LinearOctree& t, std::size_t& leaves) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int r = 0; r < repeats; ++r) {
+        Stopwatch sw;
+        const auto b = treemesh::tree::balance<3>(t, pts, {treemesh::tree::BalanceKind::face});
+        best = std::min(best, sw.seconds());
+        leaves = b.leaf_count();
+      }
+      return best;
+    };
     std::size_t linear_leaves = 0;
-    for (int r = 0; r < repeats; ++r) {
-      Stopwatch sw;
-      const auto b = treemesh::tree::balance<3>(lin, pts, {treemesh::tree::BalanceKind::face});
-      linear_s = std::min(linear_s, sw.seconds());
-      linear_leaves = b.leaf_count();
-    }
+    const double linear_s = time_linear(lin, linear_leaves);
 
-    // p4est's balance of the same leaves (bench_p4est.cpp).
-    const P4estBalance p4 = time_p4est_balance(lin, repeats);
+    // p4est's balance of the same leaves (bench_p4est.cpp). Its octants go to level 18 only:
+    // for a deeper tree both balance the tree of the same points at that depth instead.
+    int p4_depth = kLinearMaxDepth;
+    std::optional<treemesh::tree::LinearOctree> shallow;
+    const treemesh::tree::LinearOctree* p4_tree = &lin;
+    double linear_p4_s = linear_s;
+    std::size_t linear_p4_leaves = linear_leaves;
+    if (p4est_max_level() > 0 && lin.depth() > p4est_max_level()) {
+      lp.max_depth = p4_depth = p4est_max_level();
+      shallow = treemesh::tree::LinearOctree::build(pts, lp);
+      p4_tree = &*shallow;
+      linear_p4_s = time_linear(*shallow, linear_p4_leaves);
+    }
+    const P4estBalance p4 = time_p4est_balance(*p4_tree, repeats);
     const double p4est_s = p4.available ? p4.seconds : std::nan("");
 
     case_header("balance", c, repeats)
@@ -509,14 +528,17 @@ int run_balance(const Options& opt) {
         .boolean("linear_trees_match",
                  lin.leaf_count() == ours_before.leaves && linear_leaves == ours.leaves)
         .str("p4est", p4.note)
+        .integer("p4est_tree_max_depth", static_cast<std::uint64_t>(p4_depth))
+        .num("ours_linear_on_p4est_tree_s", linear_p4_s)
         .num("p4est_s", p4est_s)
-        .num("linear_vs_p4est_ratio", p4est_s / linear_s)
+        .num("linear_vs_p4est_ratio", p4est_s / linear_p4_s)
         .num("p4est_octants_per_s", static_cast<double>(p4.leaves_after) / p4est_s)
         .integer("p4est_leaves_before", p4.leaves_before)
         .integer("p4est_leaves", p4.leaves_after)
+        .boolean("p4est_balance_checked", p4.balanced_checked)
         .boolean("p4est_balanced", p4.balanced)
-        .boolean("p4est_trees_match", p4.available && p4.leaves_before == lin.leaf_count() &&
-                                          p4.leaves_after == linear_leaves)
+        .boolean("p4est_trees_match", p4.available && p4.leaves_before == p4_tree->leaf_count() &&
+                                          p4.leaves_after == linear_p4_leaves)
         .print();
   }
   return 0;
