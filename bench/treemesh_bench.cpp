@@ -20,7 +20,9 @@
 //            but at depth 21 (the linear tree's 63-bit keys). "same_as_pointer_tree": the
 //            leaves equal Octree::build's at the same depth (tree::same_leaves, untimed).
 //   balance  ours: treemesh::tree::balance(tree, {BalanceKind::face}) (default algorithm: ripple)
-//            on a tree built (untimed) as in `tree`; "ours_octants_per_s" = leaves after
+//            on a tree built (untimed) as in `tree` but at max depth 21, as every tree of this
+//            subcommand (the linear tree's 63-bit keys; "max_depth" says 21), so that all
+//            balance the same tree; "ours_octants_per_s" = leaves after
 //            balancing / ours_s; "ours_worklist_s" is the lecture's worklist algorithm on the
 //            same tree (same result).
 //            peer: "CGAL Orthtree grade": grade() (2:1 across faces, the same definition) on a
@@ -296,10 +298,10 @@ Counts counts_of(const CgalOctree& t) {
   return c;
 }
 
-treemesh::tree::OrthtreeParams tree_params(std::uint32_t capacity) {
+treemesh::tree::OrthtreeParams tree_params(std::uint32_t capacity, int max_depth = kMaxDepth) {
   treemesh::tree::OrthtreeParams p;
   p.capacity = capacity;
-  p.max_depth = kMaxDepth;
+  p.max_depth = max_depth;
   return p;
 }
 
@@ -345,13 +347,14 @@ class JsonLine {
 };
 
 /// The keys every subcommand prints first.
-JsonLine case_header(std::string_view subcommand, const Case& c, int repeats) {
+JsonLine case_header(std::string_view subcommand, const Case& c, int repeats,
+                     int max_depth = kMaxDepth) {
   JsonLine j;
   j.str("case", c.name(subcommand))
       .integer("n", c.n)
       .integer("capacity", c.capacity)
       .str("dist", to_string(c.dist))
-      .integer("max_depth", kMaxDepth)
+      .integer("max_depth", static_cast<std::uint64_t>(max_depth))
       .integer("repeat", static_cast<std::uint64_t>(repeats));
   return j;
 }
@@ -428,7 +431,7 @@ int run_balance(const Options& opt) {
     Counts ours, ours_before;
     std::size_t ours_splits = 0;
     for (int r = 0; r < repeats; ++r) {
-      Octree t = Octree::build(pts, tree_params(c.capacity));
+      Octree t = Octree::build(pts, tree_params(c.capacity, kLinearMaxDepth));
       if (r == 0) ours_before = counts_of(t);
       treemesh::tree::BalanceParams bp;
       bp.kind = treemesh::tree::BalanceKind::face;
@@ -444,7 +447,7 @@ int run_balance(const Options& opt) {
     // The lecture's worklist algorithm, for comparison (same result, see balance.h).
     double worklist_s = std::numeric_limits<double>::infinity();
     for (int r = 0; r < repeats; ++r) {
-      Octree t = Octree::build(pts, tree_params(c.capacity));
+      Octree t = Octree::build(pts, tree_params(c.capacity, kLinearMaxDepth));
       treemesh::tree::BalanceParams bp;
       bp.kind = treemesh::tree::BalanceKind::face;
       bp.algorithm = treemesh::tree::BalanceAlgorithm::worklist;
@@ -458,7 +461,7 @@ int run_balance(const Options& opt) {
     for (int r = 0; r < repeats; ++r) {
       CgalPoints cp = to_cgal(pts);
       CgalOctree t(cp, {}, kCgalEnlargeRatio);  // references (and reorders) cp
-      t.refine(kMaxDepth, c.capacity);
+      t.refine(kLinearMaxDepth, c.capacity);
       if (r == 0) peer_before = counts_of(t);
       Stopwatch sw;
       t.grade();
@@ -501,7 +504,7 @@ int run_balance(const Options& opt) {
     const P4estBalance p4 = time_p4est_balance(*p4_tree, repeats);
     const double p4est_s = p4.available ? p4.seconds : std::nan("");
 
-    case_header("balance", c, repeats)
+    case_header("balance", c, repeats, kLinearMaxDepth)
         .num("ours_s", ours_s)
         .str("peer", "CGAL Orthtree grade")
         .num("peer_s", peer_s)
