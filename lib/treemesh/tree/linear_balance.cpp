@@ -189,16 +189,13 @@ LinearOrthtree<Dim> LinearBalanceAccess::run(const LinearOrthtree<Dim>& t,
     }
     const int shift = Dim * (q - l);
     const Key x = t.key_[i] >> (shift + Dim);
-    // Leaves i and i + kc - 1 of level l, kc - 1 cells apart: the leaves between are of level l
-    // too (they lie in the same parent), so these are all the children of one cell.
-    if ((t.key_[i] >> shift & (kc - 1)) == 0 && i + kc - 1 < n && t.level_[i + kc - 1] == l &&
-        t.key_[i + kc - 1] == t.key_[i] + (Key(kc - 1) << shift)) {
-      put(leaf_parents[l], {x >> Dim, std::uint32_t(1) << (x & (kc - 1))});
-      i += kc;
-      continue;
-    }
     put(leaf_parents[l], {x >> Dim, std::uint32_t(1) << (x & (kc - 1))});
-    ++i;
+    // Leaves i and i + kc - 1 of level l, kc - 1 cells apart: the leaves between are of level l
+    // too (they lie in the same parent), so these are all the children of one cell; skip them.
+    const bool siblings = (t.key_[i] >> shift & (kc - 1)) == 0 && i + kc - 1 < n &&
+                          t.level_[i + kc - 1] == l &&
+                          t.key_[i + kc - 1] == t.key_[i] + (Key(kc - 1) << shift);
+    i += siblings ? kc : 1;
   }
 
   // sets[j] = I(j) for 1 <= j < depth, deepest first.

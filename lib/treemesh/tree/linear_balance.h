@@ -43,8 +43,8 @@ struct LinearBalanceParams {
 /// its leaves may hold fewer points than the capacity allows (balance splits them), so
 /// `is_valid` (linear_validate.h), which checks the build's split rule, does not apply to it.
 /// Idempotent: a balanced tree comes back unchanged.
-/// @throws InputError when points.size() differs from t.size() or a point lies outside the
-///         root cube.
+/// @throws InputError when points.size() differs from t.size(), or when a point of a leaf that
+///         balance splits is not in that leaf's cell (other points than the build's).
 template <int Dim>
 TREEMESH_API LinearOrthtree<Dim> balance(const LinearOrthtree<Dim>& t,
                                          std::span<const Vec<Dim>> points,
