@@ -20,11 +20,26 @@
 //            but at depth 21 (the linear tree's 63-bit keys). "same_as_pointer_tree": the
 //            leaves equal Octree::build's at the same depth (tree::same_leaves, untimed).
 //   balance  ours: treemesh::tree::balance(tree, {BalanceKind::face}) (default algorithm: ripple)
-//            on a tree built (untimed) as in `tree`; "ours_octants_per_s" = leaves after
+//            on a tree built (untimed) as in `tree` but at max depth 21, as every tree of this
+//            subcommand (the linear tree's 63-bit keys; "max_depth" says 21), so that all
+//            balance the same tree; "ours_octants_per_s" = leaves after
 //            balancing / ours_s; "ours_worklist_s" is the lecture's worklist algorithm on the
 //            same tree (same result).
 //            peer: "CGAL Orthtree grade": grade() (2:1 across faces, the same definition) on a
 //            tree freshly constructed and refined (untimed) for each repeat.
+//            "ours_linear_s": treemesh::tree::balance(LinearOctree, points, {face})
+//            (linear_balance.h) on the linear tree of the same points at depth 21 (built
+//            untimed), its result included (leaves and the points moved into them);
+//            "linear_ratio" = peer_s / ours_linear_s; "linear_trees_match": its leaf counts
+//            before and after equal the pointer tree's.
+//            "p4est_s": p8est_balance(P8EST_CONNECT_FACE) of Debian's p4est on one rank, on a
+//            forest of one tree whose leaves are the linear tree's (built untimed with
+//            p8est_build, copied untimed per repeat; no points: p4est has none);
+//            "linear_vs_p4est_ratio" = p4est_s / ours_linear_on_p4est_tree_s (> 1: ours is
+//            faster). p8est octants go to level 18: when the linear tree is deeper, both run on
+//            the tree of the same points at depth 18 ("p4est_tree_max_depth"); otherwise
+//            ours_linear_on_p4est_tree_s = ours_linear_s. Null when the bench was built without
+//            p4est ("p4est" says why).
 //   Every time is the best of R repeats (default 3, 1 with --quick), taken with
 //   std::chrono::steady_clock; building inputs and destroying trees are never timed.
 //
@@ -69,7 +84,9 @@
 #include <string_view>
 #include <vector>
 
+#include "bench_p4est.h"
 #include "treemesh/tree/balance.h"
+#include "treemesh/tree/linear_balance.h"
 #include "treemesh/tree/linear_octree.h"
 #include "treemesh/tree/linear_validate.h"
 #include "treemesh/tree/orthtree.h"
@@ -281,10 +298,10 @@ Counts counts_of(const CgalOctree& t) {
   return c;
 }
 
-treemesh::tree::OrthtreeParams tree_params(std::uint32_t capacity) {
+treemesh::tree::OrthtreeParams tree_params(std::uint32_t capacity, int max_depth = kMaxDepth) {
   treemesh::tree::OrthtreeParams p;
   p.capacity = capacity;
-  p.max_depth = kMaxDepth;
+  p.max_depth = max_depth;
   return p;
 }
 
@@ -330,13 +347,14 @@ class JsonLine {
 };
 
 /// The keys every subcommand prints first.
-JsonLine case_header(std::string_view subcommand, const Case& c, int repeats) {
+JsonLine case_header(std::string_view subcommand, const Case& c, int repeats,
+                     int max_depth = kMaxDepth) {
   JsonLine j;
   j.str("case", c.name(subcommand))
       .integer("n", c.n)
       .integer("capacity", c.capacity)
       .str("dist", to_string(c.dist))
-      .integer("max_depth", kMaxDepth)
+      .integer("max_depth", static_cast<std::uint64_t>(max_depth))
       .integer("repeat", static_cast<std::uint64_t>(repeats));
   return j;
 }
@@ -413,7 +431,7 @@ int run_balance(const Options& opt) {
     Counts ours, ours_before;
     std::size_t ours_splits = 0;
     for (int r = 0; r < repeats; ++r) {
-      Octree t = Octree::build(pts, tree_params(c.capacity));
+      Octree t = Octree::build(pts, tree_params(c.capacity, kLinearMaxDepth));
       if (r == 0) ours_before = counts_of(t);
       treemesh::tree::BalanceParams bp;
       bp.kind = treemesh::tree::BalanceKind::face;
@@ -429,7 +447,7 @@ int run_balance(const Options& opt) {
     // The lecture's worklist algorithm, for comparison (same result, see balance.h).
     double worklist_s = std::numeric_limits<double>::infinity();
     for (int r = 0; r < repeats; ++r) {
-      Octree t = Octree::build(pts, tree_params(c.capacity));
+      Octree t = Octree::build(pts, tree_params(c.capacity, kLinearMaxDepth));
       treemesh::tree::BalanceParams bp;
       bp.kind = treemesh::tree::BalanceKind::face;
       bp.algorithm = treemesh::tree::BalanceAlgorithm::worklist;
@@ -443,7 +461,7 @@ int run_balance(const Options& opt) {
     for (int r = 0; r < repeats; ++r) {
       CgalPoints cp = to_cgal(pts);
       CgalOctree t(cp, {}, kCgalEnlargeRatio);  // references (and reorders) cp
-      t.refine(kMaxDepth, c.capacity);
+      t.refine(kLinearMaxDepth, c.capacity);
       if (r == 0) peer_before = counts_of(t);
       Stopwatch sw;
       t.grade();
@@ -451,7 +469,42 @@ int run_balance(const Options& opt) {
       if (r == 0) peer = counts_of(t);
     }
 
-    case_header("balance", c, repeats)
+    // The linear octree's balance (linear_balance.h) on the linear tree of the same points at
+    // depth 21 (the same leaves as the pointer tree's unless a leaf would be deeper than 21).
+    treemesh::tree::LinearOrthtreeParams lp;
+    lp.capacity = c.capacity;
+    lp.max_depth = kLinearMaxDepth;
+    const auto lin = treemesh::tree::LinearOctree::build(pts, lp);
+    auto time_linear = [&](const treemesh::tree::LinearOctree& t, std::size_t& leaves) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int r = 0; r < repeats; ++r) {
+        Stopwatch sw;
+        const auto b = treemesh::tree::balance<3>(t, pts, {treemesh::tree::BalanceKind::face});
+        best = std::min(best, sw.seconds());
+        leaves = b.leaf_count();
+      }
+      return best;
+    };
+    std::size_t linear_leaves = 0;
+    const double linear_s = time_linear(lin, linear_leaves);
+
+    // p4est's balance of the same leaves (bench_p4est.cpp). Its octants go to level 18 only:
+    // for a deeper tree both balance the tree of the same points at that depth instead.
+    int p4_depth = kLinearMaxDepth;
+    std::optional<treemesh::tree::LinearOctree> shallow;
+    const treemesh::tree::LinearOctree* p4_tree = &lin;
+    double linear_p4_s = linear_s;
+    std::size_t linear_p4_leaves = linear_leaves;
+    if (p4est_max_level() > 0 && lin.depth() > p4est_max_level()) {
+      lp.max_depth = p4_depth = p4est_max_level();
+      shallow = treemesh::tree::LinearOctree::build(pts, lp);
+      p4_tree = &*shallow;
+      linear_p4_s = time_linear(*shallow, linear_p4_leaves);
+    }
+    const P4estBalance p4 = time_p4est_balance(*p4_tree, repeats);
+    const double p4est_s = p4.available ? p4.seconds : std::nan("");
+
+    case_header("balance", c, repeats, kLinearMaxDepth)
         .num("ours_s", ours_s)
         .str("peer", "CGAL Orthtree grade")
         .num("peer_s", peer_s)
@@ -470,6 +523,25 @@ int run_balance(const Options& opt) {
         .num("ours_octants_per_s", static_cast<double>(ours.leaves) / ours_s)
         .num("peer_octants_per_s", static_cast<double>(peer.leaves) / peer_s)
         .boolean("trees_match", ours == peer && ours_before == peer_before)
+        .num("ours_linear_s", linear_s)
+        .num("linear_ratio", peer_s / linear_s)
+        .num("linear_octants_per_s", static_cast<double>(linear_leaves) / linear_s)
+        .integer("linear_leaves_before", lin.leaf_count())
+        .integer("linear_leaves", linear_leaves)
+        .boolean("linear_trees_match",
+                 lin.leaf_count() == ours_before.leaves && linear_leaves == ours.leaves)
+        .str("p4est", p4.note)
+        .integer("p4est_tree_max_depth", static_cast<std::uint64_t>(p4_depth))
+        .num("ours_linear_on_p4est_tree_s", linear_p4_s)
+        .num("p4est_s", p4est_s)
+        .num("linear_vs_p4est_ratio", p4est_s / linear_p4_s)
+        .num("p4est_octants_per_s", static_cast<double>(p4.leaves_after) / p4est_s)
+        .integer("p4est_leaves_before", p4.leaves_before)
+        .integer("p4est_leaves", p4.leaves_after)
+        .boolean("p4est_balance_checked", p4.balanced_checked)
+        .boolean("p4est_balanced", p4.balanced)
+        .boolean("p4est_trees_match", p4.available && p4.leaves_before == p4_tree->leaf_count() &&
+                                          p4.leaves_after == linear_p4_leaves)
         .print();
   }
   return 0;
