@@ -240,8 +240,8 @@ void print_summary(const MeshOptions& o, const mesh::Pslg& pslg, const Mesh2dRun
   if (r.ok) {
     std::printf("  %-8s %8.3f s ", "output", r.write_s);
     for (const auto& f : r.outs) std::printf(" %s", f.c_str());
-    std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", r.total_s,
-                paraview_file(o).c_str());
+    const std::string hint = open_hint(o);
+    std::printf("\n  total %.3f s.%s%s\n", r.total_s, hint.empty() ? "" : " ", hint.c_str());
   }
 }
 

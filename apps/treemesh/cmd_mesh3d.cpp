@@ -300,6 +300,9 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("sharpest_convex_crease", ms.sharpest_convex_crease)
       .add("refused_moves", fm.refused_moves)
       .add("curve_detours", fm.curve_detours)
+      .add("chords_over", ms.chords.chords_over)
+      .add("chord_splits", ms.chords.splits)
+      .add("chord_splits_refused", ms.chords.refused)
       .add("straddling_vertices", fm.straddling_vertices)
       .add("max_move", fm.max_move)
       .add("problem_count", fm.problem_count)
@@ -439,6 +442,12 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
         "exact", fm.seconds, ms.feature_edges, ms.sharpest_convex_crease, fm.corners_matched,
         fm.corners, fm.curves_matched, fm.curves, fm.patches, fm.refused_moves, fm.curve_detours,
         fm.max_move / ms.finest_side);
+    if (ms.chords.chords_over > 0)
+      std::printf(
+          "  %-8s %8s    curve chords off the curve by more than %g of the median edge: "
+          "%zu, split %zu (%zu splits refused)\n",
+          "", "", ms.chords.tolerance_used, ms.chords.chords_over, ms.chords.splits,
+          ms.chords.refused);
     if (ms.flips.passes > 0)
       std::printf("  %-8s %8s    flips: %zu 2-3, %zu edge removals (%zu on flat faces); band tets outside 18-150 deg: %zu -> %zu\n",
                   "", "", ms.flips.flips23, ms.flips.edge_removals, ms.flips.boundary_edge_removals,
@@ -496,8 +505,8 @@ void print_check_summary(const MeshOptions& o, const Mesh3dRun& r) {
   if (r.conf.ok) {
     std::printf("  %-8s %8.3f s ", "output", r.write_s);
     for (const auto& f : r.outs) std::printf(" %s", f.c_str());
-    std::printf("\n  total %.3f s. Open in ParaView: paraview %s\n", r.total_s,
-                paraview_file(o).c_str());
+    const std::string hint = open_hint(o);
+    std::printf("\n  total %.3f s.%s%s\n", r.total_s, hint.empty() ? "" : " ", hint.c_str());
   }
 }
 

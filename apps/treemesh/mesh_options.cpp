@@ -71,9 +71,14 @@ std::vector<std::string> output_files(const std::string& path, int dim, int orde
   return {path};
 }
 
-std::string paraview_file(const MeshOptions& o) {
-  if (o.order == 1 && ends_with(o.output, ".vtu")) return io::collection_path_for(o.output);
-  return o.output;
+std::string open_hint(const MeshOptions& o) {
+  if (ends_with(o.output, ".vtu"))
+    return "Open in ParaView: paraview " +
+           (o.order == 1 ? io::collection_path_for(o.output) : o.output);
+  // ParaView 5.11 has no reader for .msh or Medit .mesh; Gmsh reads both.
+  if (ends_with(o.output, ".msh") || ends_with(o.output, ".mesh"))
+    return "Open in Gmsh: gmsh " + o.output;
+  return "";  // TetGen's .node/.ele: for TetGen's own tools
 }
 
 void check_outputs(const MeshOptions& o, int dim) {

@@ -46,9 +46,10 @@ bool is_surface_file(const std::string& path);
 /// dimension `dim` (mesh_writer.h, quadratic_mesh_writer.h tables).
 std::vector<std::string> output_files(const std::string& path, int dim, int order = 1);
 
-/// The file to open in ParaView for o.output: OUT.pvd (volume + boundary) for a first-order
-/// .vtu, else o.output.
-std::string paraview_file(const MeshOptions& o);
+/// The summary's last words on where to look at o.output: "Open in ParaView: paraview OUT.pvd"
+/// (volume + boundary; OUT.vtu for a second-order mesh), "Open in Gmsh: gmsh OUT" for .msh and
+/// .mesh (ParaView 5.11 reads neither), empty for TetGen's .node/.ele.
+std::string open_hint(const MeshOptions& o);
 
 /// Refuses, before the meshing (which may be long), outputs that write_mesh or the stats would
 /// refuse after it: an unknown mesh extension (ParameterError, write_mesh's wording) and a

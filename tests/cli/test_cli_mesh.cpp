@@ -272,9 +272,16 @@ class CliMesh : public treemesh::testing::TempDirTest {
       const auto r = run("mesh " + in + " -o " + out + " --stats " + stats + " " + args);
       EXPECT_EQ(r.code, 0) << r.out << r.err;
       EXPECT_NE(r.out.find("is_conforming ok, respects_input ok"), std::string::npos) << r.out;
-      // A .vtu opens in ParaView as its collection (volume + boundary), the others as they are.
-      const std::string open = f.files.back() == ".pvd" ? path("out.pvd") : out;
-      EXPECT_NE(r.out.find("paraview " + open + "\n"), std::string::npos) << r.out;
+      // A .vtu opens in ParaView as its collection (volume + boundary); .msh and .mesh in Gmsh
+      // (ParaView 5.11 reads neither); TetGen's files get no hint.
+      if (f.ext == std::string(".vtu"))
+        EXPECT_NE(r.out.find("Open in ParaView: paraview " + path("out.pvd") + "\n"),
+                  std::string::npos)
+            << r.out;
+      else if (f.ext == std::string(".node"))
+        EXPECT_EQ(r.out.find("Open in"), std::string::npos) << r.out;
+      else
+        EXPECT_NE(r.out.find("Open in Gmsh: gmsh " + out + "\n"), std::string::npos) << r.out;
       for (const auto& suffix : f.files)
         EXPECT_TRUE(fs::exists(path("out" + suffix))) << "out" << suffix;
       const FlatJson j(slurp(stats));

@@ -15,6 +15,7 @@
 #include "treemesh/check/quality.h"
 #include "treemesh/core/error.h"
 #include "treemesh/geometry/tet_boundary.h"
+#include "treemesh/mesh3d/polyline.h"
 #include "treemesh/surface/group_index.h"
 
 namespace treemesh::mesh {
@@ -36,32 +37,13 @@ double dist2(const Vec<3>& a, const Vec<3>& b) {
   return d;
 }
 
-/// A feature curve as a polyline with arc lengths: point at arc length t, nearest point.
-struct Polyline {
-  std::vector<Vec<3>> p;
-  std::vector<double> arc;  // arc[k]: length up to p[k]
-  Polyline(const TriangleSurface& s, const FeatureCurve& c) {
-    for (auto v : c.vertices) p.push_back(s.vertices[v]);
-    measure();
-  }
-  explicit Polyline(std::vector<Vec<3>> points) : p(std::move(points)) { measure(); }
-  void measure() {
-    arc.assign(1, 0);
-    for (std::size_t k = 1; k < p.size(); ++k)
-      arc.push_back(arc.back() + std::sqrt(dist2(p[k - 1], p[k])));
-  }
-  double length() const { return arc.back(); }
-  Vec<3> at(double t) const {
-    t = std::clamp(t, 0.0, length());
-    std::size_t k =
-        static_cast<std::size_t>(std::upper_bound(arc.begin(), arc.end(), t) - arc.begin());
-    k = std::clamp<std::size_t>(k, 1, p.size() - 1);
-    const double len = arc[k] - arc[k - 1];
-    const double u = len > 0 ? (t - arc[k - 1]) / len : 0;
-    if (u <= 0) return p[k - 1];
-    if (u >= 1) return p[k];
-    Vec<3> q;
-    for (int a = 0; a < 3; ++a) q[a] = p[k - 1][a] + u * (p[k][a] - p[k - 1][a]);
+/// A feature curve's polyline (polyline.h).
+struct Polyline : detail::Polyline {
+  Polyline(const TriangleSurface& s, const FeatureCurve& c) : detail::Polyline(points(s, c)) {}
+  explicit Polyline(std::vector<Vec<3>> q) : detail::Polyline(std::move(q)) {}
+  static std::vector<Vec<3>> points(const TriangleSurface& s, const FeatureCurve& c) {
+    std::vector<Vec<3>> q;
+    for (auto v : c.vertices) q.push_back(s.vertices[v]);
     return q;
   }
 };
@@ -622,8 +604,18 @@ std::vector<std::size_t> Matcher::move_onto_curve(const std::vector<std::uint32_
     std::vector<std::size_t> refused;
     for (std::size_t i : pending) {
       if (round > 0) make_room(path[i], line);
-      if (move(path[i], line.at(t[i]))) {
-        placed_at_[path[i]] = t[i];
+      // The last round also tries other points of the curve between the neighbours' planned
+      // parameters (the nearest one can be blocked where another vertex is in the way): the
+      // chain's order is kept, since each stays strictly between its neighbours' parameters.
+      double ti = t[i];
+      bool ok = move(path[i], line.at(ti));
+      for (double frac : {0.5, 0.3, 0.7, 0.15, 0.85}) {
+        if (ok || round < 2) break;
+        ti = t[i - 1] + frac * (t[i + 1] - t[i - 1]);
+        ok = ti > t[i - 1] && ti < t[i + 1] && move(path[i], line.at(ti));
+      }
+      if (ok) {
+        placed_at_[path[i]] = ti;
         role_[path[i]] = kCurve;
         curve_of_[path[i]] = static_cast<int>(index);
         ++st_.curve_vertices;
@@ -658,11 +650,7 @@ void Matcher::set_windows(const std::vector<std::uint32_t>& path, const Polyline
     if (!param(i - 1, tp) || !param(i, t) || !param(i + 1, tn)) continue;
     const double lo = t - 0.4 * (t - tp), hi = t + 0.4 * (tn - t);
     if (!(lo < t && t < hi)) continue;
-    std::vector<Vec<3>> w{line.at(lo)};
-    for (std::size_t k = 0; k < line.p.size(); ++k)
-      if (line.arc[k] > lo && line.arc[k] < hi) w.push_back(line.p[k]);
-    w.push_back(line.at(hi));
-    window_[v] = std::move(w);
+    window_[v] = line.piece(lo, hi);
   }
 }
 
@@ -935,6 +923,16 @@ class FeatureConstraintsBuilder {
     if (sliding) c.sliding_.push_back(v);
   }
 };
+
+void FeatureConstraints::add_fixed_curve_vertex(std::uint32_t v, int c) {
+  if (v < where_.size() || c < 0 || static_cast<std::size_t>(c) >= curves_.size())
+    throw ParameterError("add_fixed_curve_vertex: vertex " + std::to_string(v) +
+                         " is not new or curve " + std::to_string(c) + " does not exist");
+  where_.resize(v + 1, kNowhere);
+  where_[v] = c;
+  fixed_.push_back(v);
+  pinned_.push_back(v);
+}
 
 Vec<3> FeatureConstraints::project(std::uint32_t v, const Vec<3>& x, Vec<3>* normal) const {
   if (where_[v] == kNowhere) {  // no constraint: it stays (it is fixed anyway)

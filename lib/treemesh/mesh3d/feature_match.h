@@ -115,6 +115,23 @@ class TREEMESH_API FeatureConstraints {
   const std::vector<std::uint32_t>& pinned() const { return pinned_; }
   /// The curve vertices that may slide along their curves (movable, and pinned), ascending.
   const std::vector<std::uint32_t>& sliding() const { return sliding_; }
+  /// The curve vertex v is on (an index into SurfaceFeatures::curves), or -1.
+  int curve_of(std::uint32_t v) const {
+    return v < where_.size() && where_[v] >= 0 ? where_[v] : -1;
+  }
+  /// Curve c's points (a loop repeats its first point last).
+  const std::vector<Vec<3>>& curve_points(int c) const {
+    return curves_[static_cast<std::size_t>(c)].p;
+  }
+  /// The piece of its curve a sliding curve vertex stays on, or null.
+  const std::vector<Vec<3>>* window(std::uint32_t v) const {
+    const auto it = windows_.find(v);
+    return it == windows_.end() ? nullptr : &it->second;
+  }
+  void set_window(std::uint32_t v, std::vector<Vec<3>> w) { windows_[v] = std::move(w); }
+  /// Adds vertex v (the largest id so far) as a fixed, pinned vertex on curve c: a vertex
+  /// inserted on a curve (curve_chords.h).
+  void add_fixed_curve_vertex(std::uint32_t v, int c);
   /// For TetSmoothParams::boundary_projection. Not for concurrent calls: it keeps each face
   /// vertex's last triangle as the next search's hint.
   Vec<3> project(std::uint32_t v, const Vec<3>& x, Vec<3>* normal) const;

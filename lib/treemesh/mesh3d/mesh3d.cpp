@@ -289,6 +289,7 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
     st.sharpest_convex_crease = f.sharpest_convex;
     FeatureConstraints fc;
     match_features(m, s, index, f, st.finest_side, params.matching, &st.matching, &fc);
+    split_curve_chords(m, fc, st.matching.moved, params.chords, &st.chords);
     if (params.matching.optimise || params.smooth) optimise_exact(m, s, index, fc, params, st);
   } else if (params.smooth) {
     TetSmoothParams sp = params.smoothing;

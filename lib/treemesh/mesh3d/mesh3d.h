@@ -24,6 +24,7 @@
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
 #include "treemesh/mesh3d/band_refine.h"
+#include "treemesh/mesh3d/curve_chords.h"
 #include "treemesh/mesh3d/feature_match.h"
 #include "treemesh/mesh3d/manifold_repair.h"
 #include "treemesh/mesh3d/mesh_limits.h"
@@ -77,6 +78,7 @@ struct Mesh3dParams {
   BoundaryMode boundary = BoundaryMode::smooth;
   FeatureParams features;        ///< exact: what counts as a feature (surface_features.h)
   FeatureMatchParams matching;   ///< exact
+  CurveChordParams chords;       ///< exact: curve chords split after matching (curve_chords.h)
   /// Output tets and peak memory (mesh_limits.h): estimated after balancing, before the lattice
   /// is built; a LimitError when either would be exceeded. Default: no tet limit, memory 80% of
   /// the machine's.
@@ -105,6 +107,7 @@ struct Mesh3dStats {
   std::size_t feature_edges = 0, feature_corners = 0, feature_curves = 0;
   double sharpest_convex_crease = 180;  ///< smallest interior dihedral of a feature edge
   FeatureMatchStats matching;
+  CurveChordStats chords;
   TetFlipStats flips;                   ///< exact only: the band's 2-3 / 3-2 flips
   double refine_s = 0, lattice_s = 0, stuffing_s = 0, repair_s = 0, tags_s = 0;
 };
