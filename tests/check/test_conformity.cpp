@@ -228,6 +228,65 @@ TEST(Conformity2D, a_long_edge_with_many_hanging_vertices_fails) {
   expect_fail(is_conforming(m), {"lies inside edge (2, 18) at (1, 0) - (0, 1)", "T-junction"});
 }
 
+/// An n x n grid of squares of side h from (x0, y0), two triangles each, cells (i, j) for which
+/// skip(i, j) is true left out; no boundary list. Appended to m (vertex ids offset).
+template <class Skip>
+void add_grid(Tri& m, int n, double x0, double y0, double h, Skip skip) {
+  const auto base = static_cast<std::uint32_t>(m.vertices.size());
+  auto id = [&](int i, int j) { return base + static_cast<std::uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.vertices.push_back({x0 + i * h, y0 + j * h});
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      if (skip(i, j)) continue;
+      m.cells.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.cells.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      m.cell_region.insert(m.cell_region.end(), {0, 0});
+    }
+}
+
+TEST(Conformity2D, a_grid_with_holes_and_an_island_in_one_conforms) {
+  // 6 x 6 squares without two 2 x 2 blocks (two holes inside the outline's box), and a separate
+  // 1 x 1 grid inside the first hole (an island: a body inside a hole). Unused vertices allowed.
+  Tri m;
+  add_grid(m, 6, 0, 0, 1, [](int i, int j) {
+    return (i >= 1 && i < 3 && j >= 1 && j < 3) || (i >= 3 && i < 5 && j >= 3 && j < 5);
+  });
+  add_grid(m, 2, 1.25, 1.25, 0.5, [](int, int) { return false; });
+  expect_ok(is_conforming(m, {.allow_unreferenced_vertices = true}));
+}
+
+TEST(Conformity2D, a_grid_over_another_with_a_vertex_in_its_edge_fails) {
+  // A 2 x 2 grid of half squares lying inside a 4 x 4 grid (covered twice, boundaries apart):
+  // its vertex (2, 1.25) lies inside the big grid's edge (2, 1) - (2, 2).
+  Tri m;
+  add_grid(m, 4, 0, 0, 1, [](int, int) { return false; });
+  add_grid(m, 2, 1.5, 1.25, 0.5, [](int, int) { return false; });
+  expect_fail(is_conforming(m), {"lies inside edge", "T-junction"});
+  // The same across the big grid's outline (the boundaries cross): (3, 2.25) in (3, 2) - (3, 3).
+  Tri crossing;
+  add_grid(crossing, 4, 0, 0, 1, [](int, int) { return false; });
+  add_grid(crossing, 2, 3, 2.25, 1, [](int, int) { return false; });
+  expect_fail(is_conforming(crossing), {"lies inside edge", "T-junction"});
+}
+
+TEST(Conformity2D, two_grids_apart_conform_and_a_vertex_hanging_in_one_is_found) {
+  Tri m;
+  add_grid(m, 3, 0, 0, 1, [](int, int) { return false; });
+  add_grid(m, 3, 5, 0, 1, [](int, int) { return false; });
+  expect_ok(is_conforming(m));
+  // The second grid's square (0, 0) as three triangles, one with the midpoint of the square's
+  // diagonal as a vertex: that point hangs inside the other triangle's diagonal.
+  const std::size_t c = 18;  // the second grid's first triangle (5, 0) (6, 0) (6, 1)
+  const auto v = static_cast<std::uint32_t>(m.vertices.size());
+  m.vertices.push_back({5.5, 0.5});
+  const auto t = m.cells[c];
+  m.cells[c] = {t[0], t[1], v};
+  m.cells.push_back({t[1], t[2], v});
+  m.cell_region.push_back(0);
+  expect_fail(is_conforming(m), {"(5.5, 0.5) lies inside edge", "T-junction"});
+}
+
 TEST(Conformity2D, unreferenced_vertices_fail_unless_allowed) {
   Tri m = square_grid(1);
   m.vertices.push_back({5, 5});

@@ -810,6 +810,30 @@ int enclosure_sign(const SimplexMesh<3>& m,
   return volume > 0 ? 1 : -1;
 }
 
+/// The pairs (i, j) of boxes (lo..., hi...) with box i inside box j, by a sweep along x (only
+/// boxes whose x ranges overlap can contain one another); nullopt when more than max_pairs.
+template <int D>
+std::optional<std::vector<std::pair<std::uint32_t, std::uint32_t>>> contained_boxes(
+    const std::vector<std::array<double, 2 * D>>& box, std::size_t max_pairs) {
+  auto inside = [&](std::size_t i, std::size_t j) {
+    for (int a = 0; a < D; ++a)
+      if (box[i][a] < box[j][a] || box[i][D + a] > box[j][D + a]) return false;
+    return true;
+  };
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> contained;
+  std::vector<std::uint32_t> by_x(box.size());
+  for (std::uint32_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
+  std::sort(by_x.begin(), by_x.end(), [&](auto x, auto y) { return box[x][0] < box[y][0]; });
+  for (std::size_t s = 0; s < by_x.size(); ++s)
+    for (std::size_t t = s + 1; t < by_x.size() && box[by_x[t]][0] <= box[by_x[s]][D]; ++t) {
+      const std::uint32_t i = by_x[s], j = by_x[t];
+      if (inside(i, j)) contained.emplace_back(i, j);
+      if (inside(j, i)) contained.emplace_back(j, i);
+      if (contained.size() > max_pairs) return std::nullopt;
+    }
+  return contained;
+}
+
 /// True when the edge-connected components of the boundary (`count` of them, union-find
 /// `parent` / `root` over the faces `bt.faces`, with boxes `boxes`) keep the number of
 /// tetrahedra over every point at 0 or 1 (conformity.h): with N[i][j] the winding number of
@@ -842,23 +866,9 @@ bool components_unnested(const SimplexMesh<3>& m, const BoundaryTable& bt,
       box[c][3 + a] = std::max(box[c][3 + a], fb.max_coord(a));
     }
   }
-  auto inside = [&](std::size_t i, std::size_t j) {
-    for (int a = 0; a < 3; ++a)
-      if (box[i][a] < box[j][a] || box[i][3 + a] > box[j][3 + a]) return false;
-    return true;
-  };
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> contained;  // (i, j): box i in box j
-  // Sweep along x: only boxes whose x ranges overlap can contain one another.
-  std::vector<std::uint32_t> by_x(box.size());
-  for (std::uint32_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
-  std::sort(by_x.begin(), by_x.end(), [&](auto x, auto y) { return box[x][0] < box[y][0]; });
-  for (std::size_t s = 0; s < by_x.size(); ++s)
-    for (std::size_t t = s + 1; t < by_x.size() && box[by_x[t]][0] <= box[by_x[s]][3]; ++t) {
-      const std::uint32_t i = by_x[s], j = by_x[t];
-      if (inside(i, j)) contained.emplace_back(i, j);
-      if (inside(j, i)) contained.emplace_back(j, i);
-      if (contained.size() > kMaxContained) return false;
-    }
+  const auto found = contained_boxes<3>(box, kMaxContained);
+  if (!found) return false;
+  const auto& contained = *found;
   if (contained.empty()) return true;
   // The faces of each component, and a vertex of each that only it uses.
   std::vector<std::vector<std::array<std::uint32_t, 3>>> faces(box.size());
@@ -933,6 +943,140 @@ bool boundary_rules_out_hanging(const SimplexMesh<3>& m, const BoundaryTable& bt
   // body / cavity (conformity.h). A few are the case to speed up (separate or linked bodies,
   // cavities); many fall back to the search.
   return components == 1 || components_unnested(m, bt, boxes, parent, root, components);
+}
+
+/// Boundary edges e and f (distinct records) meet other than in the endpoint they share: the same
+/// edge (both endpoints shared), collinear and overlapping from the shared endpoint, or crossing
+/// or touching (exact).
+bool boundary_edges_meet(const SimplexMesh<2>& m, const std::array<std::uint32_t, 2>& e,
+                         const std::array<std::uint32_t, 2>& f) {
+  auto pt = [&](std::uint32_t v) { return point<2>(m.vertices[v]); };
+  const int shared = (e[0] == f[0]) + (e[0] == f[1]) + (e[1] == f[0]) + (e[1] == f[1]);
+  if (shared == 2) return true;
+  if (shared == 1) {
+    const std::uint32_t s = e[0] == f[0] || e[0] == f[1] ? e[0] : e[1];
+    const auto p = pt(e[0] == s ? e[1] : e[0]), q = pt(f[0] == s ? f[1] : f[0]), ps = pt(s);
+    // Only in s unless p, s, q are collinear with p and q on the same side of s.
+    return CGAL::collinear(p, ps, q) && !CGAL::collinear_are_ordered_along_line(p, ps, q);
+  }
+  return CGAL::do_intersect(K::Segment_2(pt(e[0]), pt(e[1])), K::Segment_2(pt(f[0]), pt(f[1])));
+}
+
+/// The winding number around v of the closed oriented polygon `edges` (exact: Sunday's crossing
+/// rule with exact orientations). v must lie on none of the edges.
+int winding_number(const SimplexMesh<2>& m, const std::vector<std::array<std::uint32_t, 2>>& edges,
+                   const Vec<2>& v) {
+  const auto pv = point<2>(v);
+  int w = 0;
+  for (const auto& e : edges) {
+    const Vec<2>& a = m.vertices[e[0]];
+    const Vec<2>& b = m.vertices[e[1]];
+    if (a[1] <= v[1]) {
+      if (b[1] > v[1] && CGAL::orientation(point<2>(a), point<2>(b), pv) == CGAL::LEFT_TURN) ++w;
+    } else if (b[1] <= v[1] &&
+               CGAL::orientation(point<2>(a), point<2>(b), pv) == CGAL::RIGHT_TURN) {
+      --w;
+    }
+  }
+  return w;
+}
+
+/// True when the boundary edges (edges of exactly one triangle, as it orients them, the domain
+/// on their left) prove that no vertex hangs (check 7 cannot fail): the 2D form of the 3D
+/// certificate (conformity.h). Every boundary vertex starts one boundary edge and ends one, so
+/// the boundary is disjoint closed polygons; two boundary edges meet only in the endpoint they
+/// share (exact; candidate pairs from box_self_intersection_d); and the polygons are nested only
+/// as holes in bodies: with N[i][j] the winding number of polygon j around polygon i (0 unless
+/// i's box lies in j's, else exact from a vertex of i) and S_i its sum over j, S_i <= 0 for a
+/// counter-clockwise polygon (a body) and S_i <= 1 for a clockwise one (a hole), as in 3D.
+/// At most 4096 polygons and 64 pairs of boxes in one another (more: false).
+/// O(B log B + K) for B boundary edges and K pairs of touching boxes, plus the winding numbers.
+bool boundary_rules_out_hanging(const SimplexMesh<2>& m, const FacetTable<2>& ft) {
+  using Edge = std::array<std::uint32_t, 2>;
+  std::vector<Edge> edges;
+  ft.for_each_group([&](const auto& key, std::size_t b, std::size_t n) {
+    if (n == 1) edges.push_back(ft.oriented(key, ft.rec(b)));
+    return true;
+  });
+  const std::size_t nb = edges.size();
+  if (nb == 0) return false;
+  // One outgoing and one incoming boundary edge at every boundary vertex.
+  constexpr std::uint32_t kNone = 0xffffffffu;
+  std::vector<std::uint32_t> out(m.vertices.size(), kNone);
+  std::vector<char> in(m.vertices.size(), 0);
+  for (std::uint32_t k = 0; k < nb; ++k) {
+    if (out[edges[k][0]] != kNone || in[edges[k][1]]) return false;
+    out[edges[k][0]] = k;
+    in[edges[k][1]] = 1;
+  }
+  // Embedded: boundary edges meet only in shared endpoints.
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::uint32_t>;
+  std::vector<Box> boxes;
+  boxes.reserve(nb);
+  for (std::uint32_t k = 0; k < nb; ++k) {
+    const Vec<2>& a = m.vertices[edges[k][0]];
+    const Vec<2>& b = m.vertices[edges[k][1]];
+    double lo[2] = {std::min(a[0], b[0]), std::min(a[1], b[1])};
+    double hi[2] = {std::max(a[0], b[0]), std::max(a[1], b[1])};
+    boxes.emplace_back(lo, hi, k);
+  }
+  bool meet = false;
+  CGAL::box_self_intersection_d(
+      boxes.begin(), boxes.end(),
+      [&](const Box& x, const Box& y) {
+        if (!meet) meet = boundary_edges_meet(m, edges[x.info()], edges[y.info()]);
+      },
+      std::ptrdiff_t{1000});
+  if (meet) return false;
+  // The polygons (cycles of `out`), their edges and boxes (lo x, lo y, hi x, hi y).
+  constexpr std::size_t kMaxPolygons = 4096, kMaxContained = 64;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::uint32_t> poly(nb, kNone);
+  std::vector<std::vector<Edge>> polys;
+  std::vector<std::array<double, 4>> box;
+  for (std::uint32_t k0 = 0; k0 < nb; ++k0) {
+    if (poly[k0] != kNone) continue;
+    if (polys.size() == kMaxPolygons) return false;
+    const auto c = static_cast<std::uint32_t>(polys.size());
+    polys.emplace_back();
+    box.push_back({inf, inf, -inf, -inf});
+    for (std::uint32_t k = k0; poly[k] == kNone; k = out[edges[k][1]]) {
+      if (out[edges[k][1]] == kNone) return false;  // not closed (checks 4-5 rule it out)
+      poly[k] = c;
+      polys[c].push_back(edges[k]);
+      const Vec<2>& a = m.vertices[edges[k][0]];
+      for (int ax = 0; ax < 2; ++ax) {
+        box[c][ax] = std::min(box[c][ax], a[ax]);
+        box[c][2 + ax] = std::max(box[c][2 + ax], a[ax]);
+      }
+    }
+  }
+  if (polys.size() == 1) return true;
+  const auto contained = contained_boxes<2>(box, kMaxContained);
+  if (!contained) return false;
+  // Embedded polygons share no vertex (one in and one out edge each), so any vertex of i is off
+  // j; its winding number is j's around all of i.
+  std::vector<int> sum(polys.size(), 0);
+  for (const auto& [i, j] : *contained)
+    sum[i] += winding_number(m, polys[j], m.vertices[polys[i][0][0]]);
+  for (std::size_t i = 0; i < polys.size(); ++i) {
+    if (sum[i] <= 0) continue;
+    if (sum[i] > 1) return false;
+    // Clockwise (a hole)? The turn at the lowest vertex (by x, then y) is the polygon's (exact;
+    // collinear there would be an overlap, which the embedding test rejected).
+    std::size_t low = 0;
+    const auto& p = polys[i];
+    for (std::size_t k = 1; k < p.size(); ++k) {
+      const Vec<2>& a = m.vertices[p[k][0]];
+      const Vec<2>& b = m.vertices[p[low][0]];
+      if (a[0] < b[0] || (a[0] == b[0] && a[1] < b[1])) low = k;
+    }
+    const std::uint32_t prev = p[(low + p.size() - 1) % p.size()][0];
+    if (CGAL::orientation(point<2>(m.vertices[prev]), point<2>(m.vertices[p[low][0]]),
+                          point<2>(m.vertices[p[low][1]])) != CGAL::RIGHT_TURN)
+      return false;
+  }
+  return true;
 }
 
 /// Check 9: every vertex is used by a cell.
@@ -1036,6 +1180,8 @@ Validation check(const SimplexMesh<Dim>& m, const ConformityParams& params) {
     bool ruled_out = false;
     if constexpr (Dim == 3)
       ruled_out = check_boundary_surface(*bt, d).ok && boundary_rules_out_hanging(m, *bt);
+    else
+      ruled_out = boundary_rules_out_hanging(m, ft);
     if (!ruled_out) {
       if (Validation v = check_hanging_edges(ft, d, used); !v) return v;
       if constexpr (Dim == 3)

@@ -38,7 +38,12 @@
 ///     inside an interior face or edge, or an interior vertex inside any face or edge, would then
 ///     cover some points twice (the cells around that face or edge, or around that vertex, cover
 ///     a whole neighbourhood), and a boundary vertex inside a boundary face or edge makes two
-///     boundary faces meet outside what they share. Otherwise (and in 2D) the candidates are the
+///     boundary faces meet outside what they share. In 2D the same argument runs on the boundary
+///     edges (edges of exactly one triangle): when every boundary vertex starts one and ends one
+///     (disjoint closed polygons), two of them meet only in the endpoint they share (exact), and
+///     the polygons are nested only as holes in bodies (the same S_i rule; N[i][j] by an exact
+///     crossing count from a vertex of i, body or hole by the exact turn at a lowest vertex), the
+///     search is skipped. Otherwise the candidates are the
 ///     vertices in each edge's or face's bounding box, found by CGAL's box_intersection_d
 ///     (O(n log^Dim n + k), graded or not, instead of #facets x #V); the reported violation is
 ///     the same either way;
@@ -61,8 +66,8 @@
 /// Not checked: vertices inside a cell's interior, and overlaps of cells that share no facet.
 ///
 /// Complexity: O(F) for the facet table (F = (Dim + 1) #C; a counting sort by the smallest vertex,
-/// 12 bytes a facet in 3D), O(B log B + K) for the boundary surface in 3D (B boundary faces, K
-/// pairs of touching boxes), and the box search of check 7 only when the boundary cannot rule
+/// 12 bytes a facet in 3D), O(B log B + K) for the boundary (B boundary faces or edges, K pairs
+/// of touching boxes), and the box search of check 7 only when the boundary cannot rule
 /// hanging vertices out. At most 2^31 - 1 cells (more is reported as a violation).
 
 #include "treemesh/core/export.h"
