@@ -110,7 +110,6 @@ void check_mesh(const MeshOptions& o, const mesh::Pslg& pslg, Mesh2dRun& r) {
 /// Quality, overall and away from the input's small angles (input_angles.h).
 void measure_quality(const MeshOptions& o, const mesh::Pslg& pslg, Mesh2dRun& r) {
   Stopwatch sw_q;
-  r.q = mesh::quality_report(r.m);
   // With -c the hull edges are segments to the mesher (mesh2d.cpp), so their corners count.
   const mesh::Pslg hulled = o.convex_hull ? mesh::close_with_convex_hull(pslg) : mesh::Pslg{};
   const mesh::Pslg& features = o.convex_hull ? hulled : pslg;
@@ -118,14 +117,13 @@ void measure_quality(const MeshOptions& o, const mesh::Pslg& pslg, Mesh2dRun& r)
   r.wedges = mesh::small_input_wedges(features, domain, 60.0);
   const auto& wedges = r.wedges;
   const auto near = mesh::near_small_wedges(r.m, features, wedges);
-  const auto cq = mesh::cell_qualities(r.m);
-  for (std::size_t c = 0; c < cq.size(); ++c) {
-    if (near[c]) {
+  // One pass over the cells' qualities: the report's callback sees them in cell order.
+  r.q = mesh::quality_report<2>(r.m, {}, [&](std::size_t c, const mesh::CellQuality& q) {
+    if (near[c])
       ++r.near_count;
-      continue;
-    }
-    r.away.add(cq[c].min_angle, cq[c].max_angle);
-  }
+    else
+      r.away.add(q.min_angle, q.max_angle);
+  });
   if (!wedges.empty())
     r.smallest_wedge = std::min_element(wedges.begin(), wedges.end(), [](auto& a, auto& b) {
                          return a.angle < b.angle;

@@ -106,11 +106,17 @@ CellQuality tet_quality(const std::array<Vec<3>, 4>& p) {
 }  // namespace
 
 std::array<double, 3> triangle_angles(const Vec<2>& a, const Vec<2>& b, const Vec<2>& c) {
-  const std::array<Vec<3>, 3> p{Vec<3>{a[0], a[1], 0}, Vec<3>{b[0], b[1], 0},
-                                Vec<3>{c[0], c[1], 0}};
+  // In the plane |u x v| = |u0 v1 - u1 v0|: the same double as the 3D formula with z = 0
+  // (sqrt(x * x) is |x| unless x * x overflows or underflows, where this one is the exact one).
+  const std::array<const Vec<2>*, 3> p{&a, &b, &c};
   std::array<double, 3> out;
-  for (int i = 0; i < 3; ++i)
-    out[i] = angle_between(sub(p[(i + 1) % 3], p[i]), sub(p[(i + 2) % 3], p[i]));
+  for (int i = 0; i < 3; ++i) {
+    const Vec<2>& o = *p[i];
+    const Vec<2>& q = *p[(i + 1) % 3];
+    const Vec<2>& r = *p[(i + 2) % 3];
+    const double ux = q[0] - o[0], uy = q[1] - o[1], vx = r[0] - o[0], vy = r[1] - o[1];
+    out[i] = std::atan2(std::abs(ux * vy - uy * vx), ux * vx + uy * vy) * kDeg;
+  }
   return out;
 }
 
