@@ -8,8 +8,8 @@
 #include "treemesh/mesh2d/mesh2d.h"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
-#include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_criteria_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
@@ -20,13 +20,12 @@
 #include <cstring>
 #include <limits>
 #include <set>
-#include <unordered_map>
 
 #include "treemesh/core/error.h"
 #include "treemesh/mesh2d/feature_refine.h"
-#include "treemesh/pslg/input_domain.h"
 #include "treemesh/mesh2d/octilinear.h"
 #include "treemesh/mesh2d/quad_templates.h"
+#include "treemesh/pslg/input_domain.h"
 #include "treemesh/tree/neighbour.h"
 
 namespace treemesh::mesh {
@@ -114,29 +113,61 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 Vec<2> centre_of(const Box<2>& b) { return {0.5 * (b.lo[0] + b.hi[0]), 0.5 * (b.lo[1] + b.hi[1])}; }
 
 /// Mesh vertex ids by exact coordinates: template corners and strip vertices on the interface
-/// are the same doubles, so they merge.
+/// are the same doubles, so they merge. An open-addressing table (linear probing, load at most
+/// 1/2) of the coordinates' bits: one probe of 24 bytes per lookup, no node per vertex (the
+/// std::unordered_map it replaces allocated one each and was 8 % of the whole command; Boost
+/// 1.74 has no flat map).
 class VertexIndex {
  public:
   std::uint32_t id(const Vec<2>& p, std::vector<Vec<2>>& vertices) {
-    Key k;
+    Slot k;
     std::memcpy(&k.a, &p[0], 8);
     std::memcpy(&k.b, &p[1], 8);
-    auto [it, fresh] = map_.try_emplace(k, static_cast<std::uint32_t>(vertices.size()));
-    if (fresh) vertices.push_back(p);
-    return it->second;
+    if (2 * (size_ + 1) > slots_.size()) grow(std::max<std::size_t>(64, 2 * slots_.size()));
+    std::size_t i = hash(k) & (slots_.size() - 1);
+    for (;; i = (i + 1) & (slots_.size() - 1)) {
+      Slot& s = slots_[i];
+      if (s.id == kEmpty) break;
+      if (s.a == k.a && s.b == k.b) return s.id;
+    }
+    k.id = static_cast<std::uint32_t>(vertices.size());
+    slots_[i] = k;
+    ++size_;
+    vertices.push_back(p);
+    return k.id;
+  }
+  /// Room for n vertices without rehashing.
+  void reserve(std::size_t n) {
+    std::size_t cap = 64;
+    while (cap < 2 * n) cap *= 2;
+    if (cap > slots_.size()) grow(cap);
   }
 
  private:
-  struct Key {
-    std::uint64_t a, b;
-    bool operator==(const Key& o) const { return a == o.a && b == o.b; }
+  static constexpr std::uint32_t kEmpty = 0xffffffffu;
+  struct Slot {
+    std::uint64_t a = 0, b = 0;
+    std::uint32_t id = kEmpty;
   };
-  struct Hash {
-    std::size_t operator()(const Key& k) const {
-      return std::hash<std::uint64_t>()(k.a * 0x9E3779B97F4A7C15ull ^ k.b);
+  static std::size_t hash(const Slot& k) {
+    std::uint64_t h = k.a * 0x9E3779B97F4A7C15ull ^ (k.b + 0x632BE59BD9B4E019ull);
+    h ^= h >> 32;
+    h *= 0xD6E8FEB86659FD93ull;
+    h ^= h >> 32;
+    return static_cast<std::size_t>(h);
+  }
+  void grow(std::size_t cap) {
+    std::vector<Slot> old(cap);
+    old.swap(slots_);
+    for (const Slot& s : old) {
+      if (s.id == kEmpty) continue;
+      std::size_t i = hash(s) & (cap - 1);
+      while (slots_[i].id != kEmpty) i = (i + 1) & (cap - 1);
+      slots_[i] = s;
     }
-  };
-  std::unordered_map<Key, std::uint32_t, Hash> map_;
+  }
+  std::vector<Slot> slots_;
+  std::size_t size_ = 0;
 };
 
 // Side i of a leaf: 0 bottom (-y), 1 right (+x), 2 top (+y), 3 left (-x); corners i, i+1.
@@ -557,6 +588,9 @@ TriMesh mesh_pslg(const Pslg& pslg, const Mesh2dParams& params, Mesh2dStats* sta
   auto t2 = std::chrono::steady_clock::now();
   TriMesh m;
   VertexIndex index;
+  // About one corner per kept leaf plus the midpoints of its split sides, and the strip's.
+  index.reserve(input.vertices.size() + 2 * strip.kept_leaves.size() +
+                strip.cdt.number_of_vertices());
   for (const auto& v : input.vertices) index.id(v, m.vertices);  // input vertices keep their ids
   add_template_cells(m, index, t, strip, kl.region, st);
   add_strip_cells(m, index, strip, rq, input, domain, st);
