@@ -11,6 +11,16 @@ bound A calibrated (untimed) so its count matches ours, time = the call. Gmsh: a
 PSLG (curve loops from the segments), `gmsh -2 -clmax S` with S calibrated likewise, time = the
 process wall time (includes its start-up, about 0.05 s). Angles of every mesh by the same formula.
 Prints one JSON object per peer and size; peers that are not installed are skipped with a note.
+
+  bench/compare_2d_peers.py --whole [--triangle-bin PATH] [--poly ...] [--sizes ...]
+
+The whole command as a user times it (issue 12): ours = `treemesh mesh POLY -s H -o OUT.vtu`
+with its default checks and output, Triangle = the `triangle -pq30a<A> -Q POLY` C program
+(writes .node/.ele/.poly; `--triangle-bin`, default `triangle` on PATH), A calibrated (untimed)
+to our count; both child processes, best of `--repeat` wall times, peak RSS from wait4. Without
+the C program the wheel's triangulate() call is timed instead (no process start, no output:
+flattering to Triangle). rate_ratio = (our triangles / our s) / (Triangle's / its s): >= 1 meets
+the issue's 2D target.
 """
 import argparse
 import json
@@ -62,6 +72,80 @@ def ours(cli, poly, h, tmp):
                     "--stats", str(stats)], check=True)
     s = json.loads(stats.read_text())
     return s["seconds"]["mesh"], s["triangles"], s["quality"]["min_angle"], s["quality"]["max_angle"]
+
+
+def timed_child(cmd, cwd=None, tmp=None):
+    """Wall seconds and peak RSS (MB) of one child process. The peak comes from /usr/bin/time
+    when it is there (wait4 in this process would count the forked copy of the Python process
+    before exec), else None."""
+    gnu_time = shutil.which("time") or ("/usr/bin/time" if os.path.exists("/usr/bin/time") else None)
+    rss_file = None
+    if gnu_time and tmp is not None:
+        rss_file = Path(tmp) / "rss.txt"
+        cmd = [gnu_time, "-f", "%M", "-o", str(rss_file)] + list(cmd)
+    t0 = time.perf_counter()
+    subprocess.run(cmd, cwd=cwd, stdout=subprocess.DEVNULL, check=True)
+    dt = time.perf_counter() - t0
+    mb = float(rss_file.read_text().split()[-1]) / 1024.0 if rss_file else None
+    return dt, mb
+
+
+def whole_ours(cli, poly, h, tmp, repeat):
+    out, stats = tmp / "whole.vtu", tmp / "whole.json"
+    cmd = [cli, "mesh", poly, "-s", repr(h), "-o", str(out), "-q", "--stats", str(stats)]
+    runs = [timed_child(cmd, tmp=tmp) for _ in range(repeat)]
+    s = json.loads(stats.read_text())
+    best = min(runs)
+    return best[0], best[1], s["triangles"], s["quality"]["min_angle"], s["seconds"]
+
+
+def whole_triangle(binary, poly, area, tmp, repeat):
+    """(seconds, MB, triangles, min angle) of `triangle -pq30a<area> -Q`, best of repeat."""
+    work = tmp / "tri"
+    work.mkdir(exist_ok=True)
+    shutil.copy(poly, work / "in.poly")
+    cmd = [binary, "-pq30a%.15f" % area, "-Q", "in.poly"]
+    runs = [timed_child(cmd, cwd=work, tmp=tmp) for _ in range(repeat)]
+    pts = np.loadtxt(work / "in.1.node", comments="#", skiprows=1, usecols=(0, 1, 2))
+    tris = np.loadtxt(work / "in.1.ele", comments="#", skiprows=1, usecols=(1, 2, 3), dtype=np.int64)
+    order = np.argsort(pts[:, 0])  # node numbers (0- or 1-based) -> rows
+    index = np.empty(int(pts[:, 0].max()) + 1, dtype=np.int64)
+    index[pts[order, 0].astype(np.int64)] = order
+    tris = index[tris]
+    pts = pts[:, 1:]
+    best = min(runs)
+    return best[0], best[1], len(tris), angles(pts, tris)[0]
+
+
+def whole_mode(a):
+    binary = a.triangle_bin or shutil.which("triangle")
+    verts, segs, holes = read_poly(a.poly)
+    tmp = Path(tempfile.mkdtemp(prefix="treemesh-whole-"))
+    for h in (float(x) for x in a.sizes.split(",")):
+        o_s, o_mb, o_n, o_min, o_sec = whole_ours(a.cli, a.poly, h, tmp, a.repeat)
+        row = {"case": f"whole2d/{Path(a.poly).stem}/h={h}", "max_size": h, "ours_s": o_s,
+               "ours_mb": o_mb, "ours_triangles": o_n, "ours_min_angle": o_min,
+               "ours_stages_s": {k: o_sec[k] for k in ("mesh", "check", "quality", "write")}}
+        area = h * h / 2
+        if binary:
+            for _ in range(3):  # calibrate the count (untimed)
+                _, _, n, _ = whole_triangle(binary, a.poly, area, tmp, 1)
+                area *= n / o_n
+            t_s, t_mb, t_n, t_min = whole_triangle(binary, a.poly, area, tmp, a.repeat)
+            row.update({"peer": "triangle -pq30a (C program, whole process)", "peer_s": t_s,
+                        "peer_mb": t_mb})
+        else:
+            for _ in range(3):
+                _, n, _, _ = run_triangle(verts, segs, holes, area)
+                area *= n / o_n
+            t_s, t_n, t_min, _ = min((run_triangle(verts, segs, holes, area)
+                                      for _ in range(a.repeat)), key=lambda r: r[0])
+            row.update({"peer": "triangle wheel triangulate() call only", "peer_s": t_s})
+        row.update({"peer_triangles": t_n, "peer_min_angle": t_min,
+                    "rate_ratio": (o_n / o_s) / (t_n / t_s)})
+        print(json.dumps(row), flush=True)
+    shutil.rmtree(tmp, ignore_errors=True)
+    return 0
 
 
 def run_triangle(verts, segs, holes, area):
@@ -139,7 +223,13 @@ def main():
     ap.add_argument("--poly", default=str(ROOT.parent / "shared" / "corpus" / "poly2d" / "A.poly"))
     ap.add_argument("--sizes", default="0.003,0.0012")
     ap.add_argument("--peers", default="triangle,gmsh", help="comma list of triangle, gmsh")
+    ap.add_argument("--whole", action="store_true",
+                    help="whole processes: treemesh mesh -o OUT.vtu (default checks) vs triangle")
+    ap.add_argument("--triangle-bin", default=None, help="--whole: Triangle's C program")
+    ap.add_argument("--repeat", type=int, default=3, help="--whole: best of this many runs")
     a = ap.parse_args()
+    if a.whole:
+        return whole_mode(a)
     verts, segs, holes = read_poly(a.poly)
     peers = set(a.peers.split(","))
     gmsh = shutil.which("gmsh") if "gmsh" in peers else None
