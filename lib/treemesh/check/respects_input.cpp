@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstring>
 #include <map>
+#include <span>
 #include <sstream>
 #include <vector>
 
@@ -28,25 +29,40 @@ std::string fmt(const Vec<2>& v) {
 
 tree::Validation respects_input(const TriMesh& m, const Pslg& input,
                                 const RespectsInputParams& params) {
-  // Exact coordinates -> mesh vertex.
-  std::map<std::pair<double, double>, std::uint32_t> at;
-  for (std::uint32_t i = 0; i < m.vertices.size(); ++i)
-    at.emplace(std::pair{m.vertices[i][0], m.vertices[i][1]}, i);
+  // Exact coordinates of the input vertices -> the first mesh vertex there (one pass over the
+  // mesh vertices; a map of the few input vertices, not of the whole mesh).
+  std::map<std::pair<double, double>, long long> at;
+  for (const auto& v : input.vertices) at.emplace(std::pair{v[0], v[1]}, -1);
+  for (std::uint32_t i = 0; i < m.vertices.size(); ++i) {
+    auto it = at.find({m.vertices[i][0], m.vertices[i][1]});
+    if (it != at.end() && it->second < 0) it->second = i;
+  }
   auto find = [&](const Vec<2>& v) -> long long {
     auto it = at.find({v[0], v[1]});
-    return it == at.end() ? -1 : static_cast<long long>(it->second);
+    return it == at.end() ? -1 : it->second;
   };
-  // Vertex adjacency from the triangles.
-  std::vector<std::vector<std::uint32_t>> adj(m.vertices.size());
+  // Vertex adjacency from the triangles, compressed rows: the sorted distinct neighbours of v
+  // are nbr[start[v], end[v]).
+  const std::size_t nv = m.vertices.size();
+  std::vector<std::size_t> start(nv + 1, 0), end(nv);
+  for (const auto& c : m.cells)
+    for (auto v : c) start[v + 1] += 2;
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<std::uint32_t> nbr(start[nv]);
+  for (std::size_t v = 0; v < nv; ++v) end[v] = start[v];
   for (const auto& c : m.cells)
     for (int i = 0; i < 3; ++i) {
-      adj[c[i]].push_back(c[(i + 1) % 3]);
-      adj[c[(i + 1) % 3]].push_back(c[i]);
+      nbr[end[c[i]]++] = c[(i + 1) % 3];
+      nbr[end[c[(i + 1) % 3]]++] = c[i];
     }
-  for (auto& a : adj) {
-    std::sort(a.begin(), a.end());
-    a.erase(std::unique(a.begin(), a.end()), a.end());
+  for (std::size_t v = 0; v < nv; ++v) {
+    auto* b = nbr.data() + start[v];
+    std::sort(b, nbr.data() + end[v]);
+    end[v] = start[v] + (std::unique(b, nbr.data() + end[v]) - b);
   }
+  auto adj = [&](std::uint32_t v) {
+    return std::span<const std::uint32_t>(nbr.data() + start[v], end[v] - start[v]);
+  };
   std::vector<char> used(m.vertices.size(), 0);
   for (const auto& c : m.cells)
     for (auto v : c) used[v] = 1;
@@ -90,7 +106,7 @@ tree::Validation respects_input(const TriMesh& m, const Pslg& input,
     while (cur != static_cast<std::uint32_t>(vb)) {
       long long next = -1;
       const double tc = param(m.vertices[cur]);
-      for (std::uint32_t w : adj[cur]) {
+      for (std::uint32_t w : adj(cur)) {
         if (w == static_cast<std::uint32_t>(vb)) {
           next = w;
           break;
