@@ -68,6 +68,7 @@ struct Mesh2dRun {
   std::size_t near_count = 0;            // triangles near them
   AngleRange away;                       // angles of the other triangles
   double smallest_wedge = 0;
+  std::vector<std::array<double, 3>> cell_quality;  // min, max angle, radius ratio (.vtu)
   std::vector<std::string> outs;
   double read_s = 0, mesh_s = 0, check_s = 0, quality_s = 0, write_s = 0, total_s = 0;
 };
@@ -117,8 +118,12 @@ void measure_quality(const MeshOptions& o, const mesh::Pslg& pslg, Mesh2dRun& r)
   r.wedges = mesh::small_input_wedges(features, domain, 60.0);
   const auto& wedges = r.wedges;
   const auto near = mesh::near_small_wedges(r.m, features, wedges);
-  // One pass over the cells' qualities: the report's callback sees them in cell order.
+  // One pass over the cells' qualities: the report's callback sees them in cell order; it also
+  // keeps the per-cell values the .vtu writes.
+  const bool keep = o.order == 1 && ends_with(o.output, ".vtu");
+  if (keep) r.cell_quality.resize(r.m.cells.size());
   r.q = mesh::quality_report<2>(r.m, {}, [&](std::size_t c, const mesh::CellQuality& q) {
+    if (keep) r.cell_quality[c] = {q.min_angle, q.max_angle, q.radius_ratio};
     if (near[c])
       ++r.near_count;
     else
@@ -135,7 +140,8 @@ void measure_quality(const MeshOptions& o, const mesh::Pslg& pslg, Mesh2dRun& r)
 void write_outputs(const MeshOptions& o, Mesh2dRun& r) {
   Stopwatch sw_write;
   if (r.ok) {
-    r.outs = write_mesh_output(r.m, o);
+    r.outs = write_mesh_output(r.m, o, nullptr, nullptr,
+                               r.cell_quality.empty() ? nullptr : &r.cell_quality);
   }
   r.write_s = sw_write.seconds();
   r.total_s = r.read_s + r.mesh_s + r.check_s + r.quality_s + r.write_s;
