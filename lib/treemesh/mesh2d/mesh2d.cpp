@@ -285,7 +285,22 @@ LocalSizeCriteria::SizeFn strip_size_bound(const tree::Quadtree& t,
     const Vec<2> g{(a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3};
     double s = size_bound ? size_bound(g) : std::numeric_limits<double>::infinity();
     double leaf_side = 0;
-    for (const Vec<2>& p : {g, Vec<2>{a.x(), a.y()}, Vec<2>{b.x(), b.y()}, Vec<2>{c.x(), c.y()}}) {
+    // The centroid's leaf; a corner strictly inside its square (the split planes origin +
+    // coord * side, as locate compares them) is in the same leaf, without a locate from the root.
+    const tree::NodeId gl = t.locate(g);
+    double lo[2] = {0, 0}, hi[2] = {0, 0};
+    if (gl != tree::kNoNode) {
+      const auto& nd = t.node(gl);
+      const double h = t.side(nd.level);
+      leaf_side = h;
+      for (int ax = 0; ax < 2; ++ax) {
+        lo[ax] = t.origin()[ax] + static_cast<double>(nd.coord[ax]) * h;
+        hi[ax] = t.origin()[ax] + static_cast<double>(nd.coord[ax] + 1) * h;
+      }
+    }
+    for (const Vec<2>& p : {Vec<2>{a.x(), a.y()}, Vec<2>{b.x(), b.y()}, Vec<2>{c.x(), c.y()}}) {
+      if (gl != tree::kNoNode && lo[0] < p[0] && p[0] < hi[0] && lo[1] < p[1] && p[1] < hi[1])
+        continue;
       const tree::NodeId leaf = t.locate(p);
       if (leaf != tree::kNoNode) leaf_side = std::max(leaf_side, t.side(t.node(leaf).level));
     }
