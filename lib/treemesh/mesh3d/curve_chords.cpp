@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <unordered_set>
+#include <optional>
 #include <vector>
 
 #include "treemesh/check/quality.h"
@@ -137,8 +137,8 @@ class ChordSplitter {
   const Polyline& polyline(int c) {
     const auto i = static_cast<std::size_t>(c);
     if (lines_.size() <= i) lines_.resize(i + 1);
-    if (lines_[i].empty()) lines_[i].push_back(Polyline(fc_.curve_points(c)));
-    return lines_[i].front();
+    if (!lines_[i]) lines_[i].emplace(fc_.curve_points(c));
+    return *lines_[i];
   }
 
   /// The piece of `line` a window spans, as arc lengths (a window may run either way: matching
@@ -244,7 +244,7 @@ class ChordSplitter {
   CurveChordStats& st_;
   double tol_ = 0, on_ = 0;
   std::vector<std::uint32_t> start_, items_;
-  std::vector<std::vector<Polyline>> lines_;  // per curve, built on first use (0 or 1 each)
+  std::vector<std::optional<Polyline>> lines_;  // per curve, built on first use
 };
 
 }  // namespace
