@@ -22,6 +22,7 @@
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/quality.h"
 #include "treemesh/core/error.h"
+#include "treemesh/geometry/tet_boundary.h"
 #include "treemesh/lattice/bcc_lattice.h"
 #include "treemesh/stuffing/stuffing.h"
 #include "treemesh/tree/balance.h"
@@ -333,6 +334,104 @@ TEST(Stuffing, random_spheres_and_tori_hold_every_guarantee) {
   }
   EXPECT_EQ(graded, shapes - (shapes + 3) / 4);
   EXPECT_GT(tori, shapes / 10);
+}
+
+/// band_tree with the band's depth a function of the place: finest(c) in [1, d] at a cell
+/// centre c, so the surface crosses level transitions (graded tets) wherever finest changes.
+template <class Sdf, class Finest>
+Octree varying_band_tree(int d, Sdf sdf, Finest finest) {
+  auto t = Octree::build(std::vector<Vec<3>>{}, {0, 0, 0}, 1.0, {.capacity = 1, .max_depth = d});
+  std::vector<tree::NodeId> stack{t.root()};
+  while (!stack.empty()) {
+    const auto n = stack.back();
+    stack.pop_back();
+    const Box<3> b = t.cell(n);
+    const Vec<3> c{0.5 * (b.lo[0] + b.hi[0]), 0.5 * (b.lo[1] + b.hi[1]), 0.5 * (b.lo[2] + b.hi[2])};
+    const int here = finest(c);
+    if (t.node(n).level >= here) continue;
+    const double h = b.hi[0] - b.lo[0];
+    if (std::abs(sdf(c)) > 0.5 * std::sqrt(3.0) * h + 3 * std::ldexp(1.0, -here)) continue;
+    const auto first = t.split(n);
+    for (int s = 0; s < 8; ++s) stack.push_back(first + s);
+  }
+  tree::balance(t, {.kind = tree::BalanceKind::face_edge});
+  return t;
+}
+
+TEST(Stuffing, graded_surface_crossing_level_changes_gives_a_valid_mesh) {
+  // The surface crosses graded tets where the band's level changes (one or two levels, across
+  // planes and a ball): with graded_surface the mesh is conforming with a closed boundary of
+  // the shape's topology, every tet positive, boundary vertices on the zero set, and the volume
+  // within 5% of the shape's (10% with two levels). Without it the same lattice is refused.
+  std::mt19937_64 rng(77);
+  int steiner = 0, refused = 0, crossed = 0;
+  long below = 0, all = 0;
+  double worst_min = 180, worst_max = 0;
+  for (int k = 0; k < 12; ++k) {
+    const RandomShape shape = RandomShape::draw(rng, std::ldexp(1.0, -6));
+    const int d = 6, jump = k % 3 == 2 ? 2 : 1;
+    const double cut = 0.35 + 0.3 * std::uniform_real_distribution<double>(0, 1)(rng);
+    const int axis = k % 3;
+    auto finest = [&](const Vec<3>& c) {
+      if (k % 4 == 3) {  // a finer ball
+        const double r = std::hypot(c[0] - cut, c[1] - 0.5, c[2] - 0.5);
+        return r < 0.2 ? d : d - jump;
+      }
+      return c[axis] < cut ? d : d - jump;
+    };
+    SCOPED_TRACE("shape " + std::to_string(k) + " (" + std::to_string(shape.parts.size()) +
+                 " parts, levels " + std::to_string(d - jump) + ".." + std::to_string(d) + ")");
+    const Octree t = varying_band_tree(
+        d, [&](const Vec<3>& p) { return shape(p); }, finest);
+    Field f;
+    f.value = [&](const Vec<3>& p) { return -shape(p); };
+    const auto lat = lattice::graded_bcc_lattice(t);
+    const double unit = 0.5 * t.side(t.depth());
+    StuffingParams p;
+    p.graded_surface = true;
+    StuffingStats st;
+    const mesh::TetMesh m = stuff(lat, t.cell(t.root()).lo, unit, f, p, &st);
+    const auto conf = mesh::is_conforming(m);
+    ASSERT_TRUE(conf.ok) << conf.message;
+    double volume = 0;
+    for (const auto& c : m.cells) {
+      const double v6 =
+          mesh::volume6(m.vertices[c[0]], m.vertices[c[1]], m.vertices[c[2]], m.vertices[c[3]]);
+      EXPECT_GT(v6, 0);
+      volume += v6 / 6;
+      const auto a = mesh::dihedral_angles(m.vertices[c[0]], m.vertices[c[1]], m.vertices[c[2]],
+                                           m.vertices[c[3]]);
+      worst_min = std::min(worst_min, *std::min_element(a.begin(), a.end()));
+      below += *std::min_element(a.begin(), a.end()) < kMinDihedralSafe.min_dihedral;
+      ++all;
+      worst_max = std::max(worst_max, *std::max_element(a.begin(), a.end()));
+    }
+    // Parts a few finest cells wide lose more volume on the coarser side.
+    EXPECT_NEAR(volume, shape.volume(), (jump == 2 ? 0.1 : 0.05) * shape.volume());
+    std::set<std::uint32_t> bv;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> be;
+    double off = 0;
+    for (const auto& f3 : m.boundary)
+      for (int i = 0; i < 3; ++i) {
+        bv.insert(f3[i]);
+        be.insert(std::minmax(f3[i], f3[(i + 1) % 3]));
+        off = std::max(off, std::abs(shape(m.vertices[f3[i]])));
+      }
+    EXPECT_EQ(long(bv.size()) - long(be.size()) + long(m.boundary.size()), shape.euler());
+    EXPECT_LE(off, 1e-9);
+    crossed += st.graded_cut_tets > 0;
+    steiner += static_cast<int>(st.steiner_points);
+    refused += static_cast<int>(st.warps_refused);
+    if (st.graded_cut_tets > 0) {
+      EXPECT_THROW(stuff(lat, t.cell(t.root()).lo, unit, f), InputError);
+    }
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GE(crossed, 8);
+  std::printf(
+      "graded surface: %d of 12 shapes cross graded tets, %d Steiner points, %d warps "
+      "refused, dihedral angles [%.2f, %.2f], %ld of %ld tets below the preset's minimum\n",
+      crossed, steiner, refused, worst_min, worst_max, below, all);
 }
 
 TEST(Stuffing, errors) {

@@ -1,12 +1,14 @@
 // Isosurface stuffing on the graded BCC lattice (stuffing.h; docs/mesh3d.md "Stuffing"): cut
 // points, any-order warping, the paper's stencils with the quad-diagonal rules A and B, integer
-// orientation, tets whose four vertices are all zero discarded.
+// orientation, tets whose four vertices are all zero discarded. With graded_surface also the
+// graded tets' stencils, Steiner vertices for cyclic prisms and refused warps (stuffing.h).
 #include "treemesh/stuffing/stuffing.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include "treemesh/core/error.h"
@@ -66,8 +68,51 @@ class Stuffer {
     st_.lattice_tets = lat_.tets.size();
     signs();
     cuts();
-    warp();
-    return stencils();
+    if (st_.graded_cut_tets == 0) {
+      warp();
+      st_.warp_rounds = 1;
+      return stencils();
+    }
+    // The surface crosses graded tets: warping has no guarantee there. Warp, stuff, and refuse
+    // the warps of the lattice vertices of every lattice tet that made a non-positive tet.
+    const std::vector<std::int8_t> sign0 = sign_;
+    std::vector<char> refused(lat_.vertices.size(), 0);
+    std::vector<std::uint32_t> source;
+    if (!source_) source_ = &source;
+    for (int round = 1;; ++round) {
+      warp(&refused);
+      source_->clear();
+      mesh::TetMesh m = stencils();
+      st_.warp_rounds = round;
+      std::size_t added = 0;
+      std::size_t bad = SIZE_MAX;
+      for (std::size_t c = 0; c < m.cells.size(); ++c) {
+        const auto& q = m.cells[c];
+        if (mesh::volume6(m.vertices[q[0]], m.vertices[q[1]], m.vertices[q[2]], m.vertices[q[3]]) >
+            0)
+          continue;
+        bad = c;
+        for (auto v : lat_.tets[(*source_)[c]])
+          if (warp_cut_[v] != kNone && !refused[v]) refused[v] = 1, ++added;
+      }
+      if (bad == SIZE_MAX) {
+        if (source_ == &source) source_ = nullptr;
+        return m;
+      }
+      if (added == 0 || round == 8)
+        throw Error("stuffing: a tet of the graded lattice near " +
+                    to_string<3>(m.vertices[m.cells[bad][0]]) +
+                    " stays inverted after refusing its warps (the surface is too complex for "
+                    "the cells there)");
+      st_.warps_refused += added;
+      sign_ = sign0;
+      for (auto& e : cuts_) e.alive = true;
+      m_ = mesh::TetMesh{};
+      inner_.clear();
+      st_.kept_whole = st_.stencil_tets = st_.quadruple_zero_discarded = st_.inverted_bcc = 0;
+      st_.steiner_points = 0;
+      st_.warped = 0;
+    }
   }
 
  private:
@@ -86,11 +131,13 @@ class Stuffer {
       if (l[a] == lo_[a] || l[a] == hi_[a]) return false;
     return true;
   }
+  /// Axis-parallel: a BCC tet's long edges (two per tet, at every level); its four short ones
+  /// change all three coordinates. Graded tets have other edges too (face diagonals), all short.
   bool is_long(std::uint32_t a, std::uint32_t b) const {
     const I3 la = L(a), lb = L(b);
-    for (int k = 0; k < 3; ++k)
-      if ((la[k] - lb[k]) % 2 != 0) return false;
-    return true;
+    int differ = 0;
+    for (int k = 0; k < 3; ++k) differ += la[k] != lb[k];
+    return differ == 1;
   }
   bool is_bcc(std::size_t t) const { return lat_.tet_kind[t] == lattice::TetKind::bcc; }
   /// The position of a cut point, recomputed (the same expression each time: the same bits).
@@ -165,10 +212,13 @@ class Stuffer {
       bool plus = false, minus = false;
       for (auto x : v) plus |= sign_[x] > 0, minus |= sign_[x] < 0;
       if (!(plus && minus)) continue;
-      if (!is_bcc(t))
-        throw InputError("the surface crosses a graded lattice tet near " +
-                         to_string<3>(lat_.vertices[v[0]]) +
-                         ": the octree must be at its finest level around the whole surface");
+      if (!is_bcc(t)) {
+        if (!params_.graded_surface)
+          throw InputError("the surface crosses a graded lattice tet near " +
+                           to_string<3>(lat_.vertices[v[0]]) +
+                           ": the octree must be at its finest level around the whole surface");
+        ++st_.graded_cut_tets;
+      }
       for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j) {
           if (sign_[v[i]] * sign_[v[j]] >= 0) continue;
@@ -213,7 +263,7 @@ class Stuffer {
   /// Any-order warping in ascending vertex id (docs/mesh3d.md, "Stuffing"): only endpoints of cut
   /// edges can be violated, so the pass runs over the (vertex, cut) incidences sorted by vertex,
   /// each vertex's cuts in ascending cut id (the tie-break among equally near violators).
-  void warp() {
+  void warp(const std::vector<char>* refused = nullptr) {
     warp_cut_.assign(lat_.vertices.size(), kNone);
     std::vector<std::uint64_t> inc;
     inc.reserve(2 * cuts_.size());
@@ -226,6 +276,10 @@ class Stuffer {
       const auto v = std::uint32_t(inc[i] >> 32);
       std::size_t j = i;
       while (j < inc.size() && std::uint32_t(inc[j] >> 32) == v) ++j;
+      if (refused && (*refused)[v]) {
+        i = j;
+        continue;
+      }
       double best_d = INFINITY;
       std::uint32_t best = kNone;
       for (std::size_t k = i; k < j; ++k) {
@@ -246,14 +300,21 @@ class Stuffer {
       i = j;
     }
     // Post-condition 4.5.1: no alive cut point violates an endpoint.
+    // (A refused vertex may stay violated.)
+    auto violated = [&](std::uint32_t v, double fr, const Cut& e) {
+      return fr < alpha(e) && !(refused && (*refused)[v]);
+    };
     for (const auto& e : cuts_)
-      if (e.alive && (e.t_a() < alpha(e) || 1 - e.t_a() < alpha(e) || sign_[e.a] * sign_[e.b] >= 0))
+      if (e.alive && (violated(e.a, e.t_a(), e) || violated(e.b, 1 - e.t_a(), e) ||
+                      sign_[e.a] * sign_[e.b] >= 0))
         throw Error("stuffing: a cut point still violates an endpoint after warping (a bug)");
   }
 
   // ---- stencils ------------------------------------------------------------------------------
 
-  /// An output vertex: a lattice vertex (edge == kNone) or the cut point of an edge.
+  /// An output vertex: a lattice vertex (edge == kNone), the cut point of an edge, or a Steiner
+  /// vertex (edge == kSteiner, v = its index in the chunk's `steiner` list).
+  static constexpr std::uint32_t kSteiner = 0xfffffffeu;
   struct Item {
     std::uint32_t v = 0;
     std::uint32_t edge = 0xffffffffu;
@@ -265,52 +326,75 @@ class Stuffer {
       throw Error("stuffing: a stencil needs a cut point that does not exist (a bug)");
     return {0, c};
   }
-  /// Reference coordinates in units of unit/2 (the integer orientation of docs/mesh3d.md,
-  /// "Stuffing").
-  I3 ref(const Item& i) const {
-    if (i.edge == 0xffffffffu) {
-      const I3 l = L(i.v);
-      return {2 * l[0], 2 * l[1], 2 * l[2]};
-    }
-    const Cut& e = cuts_[i.edge];
-    const I3 la = L(e.a), lb = L(e.b);
-    return {la[0] + lb[0], la[1] + lb[1], la[2] + lb[2]};
-  }
-  std::uint32_t out_vertex(const Item& i) {
-    std::uint32_t& id = i.edge == kNone ? lattice_out_[i.v] : cut_out_[i.edge];
-    if (id == kNone) {
-      id = static_cast<std::uint32_t>(m_.vertices.size());
-      m_.vertices.push_back(i.edge == kNone ? pos(i.v) : cut_pos(cuts_[i.edge]));
-      inner_.push_back(i.edge == kNone && sign_[i.v] > 0 && strictly_inside_lattice(i.v));
-    }
-    return id;
-  }
+  /// A Steiner vertex of a chunk: its position and reference coordinates.
+  struct Steiner {
+    Vec<3> p;
+    I3 ref;
+  };
   /// One chunk of lattice tets' stencils: the output tets as items, oriented, and the counts.
   struct StencilChunk {
     std::vector<std::array<Item, 4>> tets;
     std::vector<std::uint32_t> source;  ///< per tet its lattice tet (when source_ is asked for)
+    std::vector<Steiner> steiner;
     std::size_t kept_whole = 0, stencil_tets = 0, quadruple_zero = 0, inverted = 0;
+    std::size_t steiner_points = 0;
+    bool flat = false;  ///< a tet flat in reference coordinates was refused
   };
+  /// Reference coordinates in units of unit/12: lattice vertices at their place, cut points at
+  /// their edge's midpoint, Steiner vertices at the centroid of their prism's six vertices (the
+  /// integer orientation of docs/mesh3d.md, "Stuffing", scaled by 6).
+  I3 ref(const Item& i, const StencilChunk& sc) const {
+    if (i.edge == kSteiner) return sc.steiner[i.v].ref;
+    if (i.edge == kNone) {
+      const I3 l = L(i.v);
+      return {12 * l[0], 12 * l[1], 12 * l[2]};
+    }
+    const Cut& e = cuts_[i.edge];
+    const I3 la = L(e.a), lb = L(e.b);
+    return {6 * (la[0] + lb[0]), 6 * (la[1] + lb[1]), 6 * (la[2] + lb[2])};
+  }
+  Vec<3> item_pos(const Item& i) const {
+    return i.edge == kNone ? pos(i.v) : cut_pos(cuts_[i.edge]);
+  }
+  std::uint32_t out_vertex(const Item& i, const std::vector<std::uint32_t>& steiner_ids) {
+    if (i.edge == kSteiner) return steiner_ids[i.v];
+    std::uint32_t& id = i.edge == kNone ? lattice_out_[i.v] : cut_out_[i.edge];
+    if (id == kNone) {
+      id = static_cast<std::uint32_t>(m_.vertices.size());
+      m_.vertices.push_back(item_pos(i));
+      inner_.push_back(i.edge == kNone && sign_[i.v] > 0 && strictly_inside_lattice(i.v));
+    }
+    return id;
+  }
+  /// Appends tet (a, b, c, d), positively oriented in reference coordinates. A tet flat there is
+  /// a bug for a BCC tet (the paper's stencils never are); for a graded one it sets sc.flat.
   void emit(StencilChunk& out, Item a, Item b, Item c, Item d) const {
-    const I3 p = ref(a), q = ref(b), r = ref(c), s = ref(d);
-    __extension__ typedef __int128 W;  // products of three 2^22-bit differences
+    const I3 p = ref(a, out), q = ref(b, out), r = ref(c, out), s = ref(d, out);
+    __extension__ typedef __int128 W;  // products of three 2^36-bit differences
     const W ux = q[0] - p[0], uy = q[1] - p[1], uz = q[2] - p[2];
     const W vx = r[0] - p[0], vy = r[1] - p[1], vz = r[2] - p[2];
     const W wx = s[0] - p[0], wy = s[1] - p[1], wz = s[2] - p[2];
     const W det = ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx);
-    if (det == 0) throw Error("stuffing: a stencil tet is flat in reference coordinates (a bug)");
+    if (det == 0) {
+      if (!params_.graded_surface)
+        throw Error("stuffing: a stencil tet is flat in reference coordinates (a bug)");
+      out.flat = true;
+      return;
+    }
     if (det < 0) std::swap(c, d);
     out.tets.push_back({a, b, c, d});
   }
 
   /// The quad diagonal of lattice face (a, b, o), a and b inside, o outside: returns (x, y) for
-  /// the diagonal x - c(y, o). Rule A when a-b is short, rule B (parity) when it is long.
+  /// the diagonal x - c(y, o). A function of the face alone (the same for both tets at it, in
+  /// either order of a and b). A BCC face (one long edge): rule A when a-b is short (the
+  /// diagonal ends at the cut point of the long edge), rule B (parity, at the face's level) when
+  /// a-b is long. Other faces (graded tets only): the diagonal from the smaller vertex id.
   std::pair<std::uint32_t, std::uint32_t> face_rule(std::uint32_t a, std::uint32_t b,
                                                     std::uint32_t o) const {
-    if (!is_long(a, b)) {
-      if (is_long(a, o)) return {b, a};
-      return {a, b};
-    }
+    const bool ab = is_long(a, b), ao = is_long(a, o), bo = is_long(b, o);
+    if (!ab && ao != bo) return ao ? std::pair{b, a} : std::pair{a, b};
+    if (!ab || ao || bo) return a < b ? std::pair{a, b} : std::pair{b, a};
     const I3 La = L(a), Lb = L(b), Lo = L(o);
     int axis = 0;
     for (int k = 0; k < 3; ++k)
@@ -319,8 +403,63 @@ class Stuffer {
     int m = 0;
     for (int k = 0; k < 3; ++k)
       if (k != axis && Lo[k] < La[k]) ++m;
-    const int red = (La[0] % 2 != 0) ? 1 : 0;
+    // The parity of u's first coordinate in units of half the long edge: red (centres) odd,
+    // black (corners) even on a BCC face of any level.
+    const I3 Lu = L(u);
+    const std::int64_t len = std::abs(La[axis] - Lb[axis]);
+    const int red = ((2 * Lu[0] / len) % 2 != 0) ? 1 : 0;
     return (m + red) % 2 == 0 ? std::pair{u, l} : std::pair{l, u};
+  }
+
+  /// Cones the boundary triangles `tris` of a lattice tet's inside prism (six vertices `six`)
+  /// from a Steiner vertex at their centroid.
+  void steiner_cone(StencilChunk& sc, const std::array<Item, 6>& six,
+                    const std::vector<std::array<Item, 3>>& tris) const {
+    Steiner st{{0, 0, 0}, {0, 0, 0}};
+    for (const auto& i : six) {
+      const Vec<3> p = item_pos(i);
+      const I3 r = ref(i, sc);
+      for (int k = 0; k < 3; ++k) st.p[k] += p[k] / 6, st.ref[k] += r[k] / 6;
+    }
+    sc.steiner.push_back(st);
+    const Item s{static_cast<std::uint32_t>(sc.steiner.size() - 1), kSteiner};
+    for (const auto& t : tris) emit(sc, s, t[0], t[1], t[2]);
+  }
+
+  /// The stencil of a graded tet's prism (2 in, 2 out or 3 in, 1 out) whose face diagonals
+  /// admit no split into three tets, or whose split was flat: a Steiner cone.
+  void prism_steiner(StencilChunk& sc, const std::uint32_t* in, int ni,
+                     const std::uint32_t* out) const {
+    auto L = [&](std::uint32_t x) { return lattice_item(x); };
+    auto C = [&](std::uint32_t x, std::uint32_t y) { return cut_item(x, y); };
+    std::vector<std::array<Item, 3>> tris;
+    // The quad on lattice face (a, b, o), split along its rule's diagonal x - c(y, o).
+    auto quad = [&](std::uint32_t a, std::uint32_t b, std::uint32_t o) {
+      const auto [x, y] = face_rule(a, b, o);
+      tris.push_back({L(x), L(y), C(y, o)});
+      tris.push_back({L(x), C(y, o), C(x, o)});
+    };
+    std::array<Item, 6> six;
+    if (ni == 2) {
+      const std::uint32_t a = in[0], b = in[1], o1 = out[0], o2 = out[1];
+      six = {L(a), L(b), C(a, o1), C(a, o2), C(b, o1), C(b, o2)};
+      tris.push_back({L(a), C(a, o1), C(a, o2)});
+      tris.push_back({L(b), C(b, o1), C(b, o2)});
+      quad(a, b, o1);
+      quad(a, b, o2);
+      tris.push_back({C(a, o1), C(b, o1), C(b, o2)});
+      tris.push_back({C(a, o1), C(b, o2), C(a, o2)});
+    } else {
+      const std::uint32_t o = out[0];
+      six = {L(in[0]), L(in[1]), L(in[2]), C(in[0], o), C(in[1], o), C(in[2], o)};
+      tris.push_back({L(in[0]), L(in[1]), L(in[2])});
+      tris.push_back({C(in[0], o), C(in[1], o), C(in[2], o)});
+      quad(in[0], in[1], o);
+      quad(in[1], in[2], o);
+      quad(in[0], in[2], o);
+    }
+    steiner_cone(sc, six, tris);
+    ++sc.steiner_points;
   }
 
   /// The stencil of lattice tet t (docs/mesh3d.md, "Stuffing"), appended to `out`.
@@ -348,6 +487,9 @@ class Stuffer {
       return;
     }
     const std::size_t before = sc.tets.size();
+    const std::size_t steiner_before = sc.steiner_points;
+    const bool bcc = is_bcc(t);
+    sc.flat = false;
     auto L = [&](std::uint32_t x) { return lattice_item(x); };
     auto C = [&](std::uint32_t x, std::uint32_t y) { return cut_item(x, y); };
     if (ni == 1 && no == 3) {
@@ -365,24 +507,53 @@ class Stuffer {
       const auto [x, y] = face_rule(in[0], in[1], out[0]);
       const std::uint32_t o1 = out[0], o2 = out[1];
       const auto check = face_rule(in[0], in[1], o2);
-      if (check.first != y || check.second != x)
+      if (check.first == y && check.second == x) {
+        emit(sc, L(x), L(y), C(x, o2), C(y, o1));
+        emit(sc, L(x), C(x, o1), C(x, o2), C(y, o1));
+        emit(sc, L(y), C(x, o2), C(y, o1), C(y, o2));
+      } else if (bcc) {
         throw Error("stuffing: prism face diagonals share an endpoint (a bug)");
-      emit(sc, L(x), L(y), C(x, o2), C(y, o1));
-      emit(sc, L(x), C(x, o1), C(x, o2), C(y, o1));
-      emit(sc, L(y), C(x, o2), C(y, o1), C(y, o2));
+      } else {
+        // Graded: both diagonals leave x; the prism is a cone from x.
+        emit(sc, L(x), L(y), C(y, o1), C(y, o2));
+        emit(sc, L(x), C(x, o1), C(y, o1), C(y, o2));
+        emit(sc, L(x), C(x, o1), C(y, o2), C(x, o2));
+      }
     } else if (ni == 3 && no == 1) {
       const std::uint32_t o = out[0];
       int k = 0;
-      while (k < 3 && !is_long(in[k], o)) ++k;
-      if (k == 3) throw Error("stuffing: a truncated tet without a long edge to outside (a bug)");
-      const std::uint32_t iL = in[k], a = in[(k + 1) % 3], b = in[(k + 2) % 3];
-      const auto [x, y] = face_rule(a, b, o);
-      emit(sc, L(iL), L(a), L(b), C(iL, o));
-      emit(sc, L(x), L(y), C(y, o), C(iL, o));
-      emit(sc, L(x), C(x, o), C(y, o), C(iL, o));
+      if (bcc) {
+        while (k < 3 && !is_long(in[k], o)) ++k;
+        if (k == 3) throw Error("stuffing: a truncated tet without a long edge to outside (a bug)");
+      } else {
+        // The sink: the inside vertex whose cut point both other quads' diagonals reach.
+        auto reaches = [&](std::uint32_t u, std::uint32_t w) {
+          return face_rule(u, w, o) == std::pair{u, w};
+        };
+        while (k < 3 && !(reaches(in[(k + 1) % 3], in[k]) && reaches(in[(k + 2) % 3], in[k]))) ++k;
+      }
+      if (k == 3) {
+        prism_steiner(sc, in, 3, out);
+      } else {
+        const std::uint32_t iL = in[k], a = in[(k + 1) % 3], b = in[(k + 2) % 3];
+        const auto [x, y] = face_rule(a, b, o);
+        emit(sc, L(iL), L(a), L(b), C(iL, o));
+        emit(sc, L(x), L(y), C(y, o), C(iL, o));
+        emit(sc, L(x), C(x, o), C(y, o), C(iL, o));
+      }
     } else {
       throw Error("stuffing: unhandled sign pattern (a bug)");
     }
+    if (sc.flat && ((ni == 2 && no == 2) || (ni == 3 && no == 1)) &&
+        sc.steiner_points == steiner_before) {
+      // A split flat in reference coordinates: the Steiner cone instead.
+      sc.tets.resize(before);
+      sc.flat = false;
+      prism_steiner(sc, in, ni, out);
+    }
+    if (sc.flat)
+      throw Error("stuffing: a stencil tet of a graded lattice tet near " +
+                  to_string<3>(lat_.vertices[v[0]]) + " is flat (a bug)");
     sc.stencil_tets += sc.tets.size() - before;
   }
 
@@ -402,10 +573,16 @@ class Stuffer {
           return c;
         },
         [&](StencilChunk&& c, std::size_t begin, std::size_t end) {
+          std::vector<std::uint32_t> steiner_ids;
+          for (const auto& sp : c.steiner) {
+            steiner_ids.push_back(static_cast<std::uint32_t>(m_.vertices.size()));
+            m_.vertices.push_back(sp.p);
+            inner_.push_back(0);
+          }
           for (const auto& q : c.tets) {
             // Braced lists evaluate left to right: the ids of a, b, c, d in that order.
-            m_.cells.push_back(
-                {out_vertex(q[0]), out_vertex(q[1]), out_vertex(q[2]), out_vertex(q[3])});
+            m_.cells.push_back({out_vertex(q[0], steiner_ids), out_vertex(q[1], steiner_ids),
+                                out_vertex(q[2], steiner_ids), out_vertex(q[3], steiner_ids)});
             m_.cell_region.push_back(0);
           }
           if (source_) source_->insert(source_->end(), c.source.begin(), c.source.end());
@@ -413,6 +590,7 @@ class Stuffer {
           st_.stencil_tets += c.stencil_tets;
           st_.quadruple_zero_discarded += c.quadruple_zero;
           st_.inverted_bcc += c.inverted;
+          st_.steiner_points += c.steiner_points;
           advance(end - begin);
         });
     // A face of three inside lattice vertices off the root's boundary is shared by the tets that

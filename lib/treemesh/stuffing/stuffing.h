@@ -11,7 +11,10 @@
 /// Lattice coordinates: every lattice vertex is L = (p - origin) / unit with integer L, unit =
 /// half the side of the finest leaf (black = all even, red = all odd on the finest grid). The
 /// surface must cross only BCC tets (the finest, uniform part of the lattice): a graded tet with
-/// vertices of both signs is an InputError naming its place. Default preset: alpha_long = 0.24999,
+/// vertices of both signs is an InputError naming its place, unless StuffingParams::
+/// graded_surface allows it (local refinement, docs/mesh3d.md "Local refinement"): then graded
+/// tets and coarser BCC tets are cut too, with no proven angle bound for their tets, and a warp
+/// that would invert a tet is undone. Default preset: alpha_long = 0.24999,
 /// alpha_short = 0.41189 ("minimum dihedral, safe"), guaranteed dihedral range [9.3171, 161.6432]
 /// degrees; quadruple-zero tets (all four vertices on the surface) are discarded.
 
@@ -54,6 +57,14 @@ struct Field {
 
 struct StuffingParams {
   Preset preset = kMinDihedralSafe;
+  /// Let the surface cross graded tets and BCC tets of any level (an octree refined further
+  /// near thin parts). Their stencils follow the same quad-diagonal rules where the face has a
+  /// BCC face's edges (so faces shared with BCC tets agree), else the diagonal from the smaller
+  /// vertex id; a prism whose three diagonals turn in a cycle gets a Steiner vertex at its
+  /// centroid (8 tets). A warp that leaves an output tet of non-positive volume is refused and
+  /// the stencils rerun (at most 8 rounds). The preset's proven range holds only for the tets
+  /// of finest BCC tets away from the refined parts.
+  bool graded_surface = false;
   /// Optional: stage "stuffing", done of total = #vertices (signs) + 2 #tets (cuts, stencils),
   /// called from the calling thread only.
   ProgressFn progress;
@@ -65,6 +76,11 @@ struct StuffingStats {
   std::size_t cut_points = 0, warped = 0;
   std::size_t kept_whole = 0, stencil_tets = 0, quadruple_zero_discarded = 0;
   std::size_t inverted_bcc = 0;  ///< unsafe presets: BCC tets of non-positive volume after warping
+  // graded_surface only:
+  std::size_t graded_cut_tets = 0;  ///< lattice tets not finest BCC that the surface crosses
+  std::size_t steiner_points = 0;   ///< prisms split at a centroid
+  std::size_t warps_refused = 0;    ///< vertices whose warp would have inverted a tet
+  int warp_rounds = 0;              ///< stencil passes (1 when no warp was refused)
 };
 
 /// Stuffs the lattice of an octree. `unit` = half the finest leaf side, `origin` = the root's
@@ -72,7 +88,8 @@ struct StuffingStats {
 /// cell_lattice_tet (optional): per output cell, the lattice tet whose stencil made it (the
 /// distributed mesher keeps the cells of its own leaves' lattice tets).
 /// @throws InputError for a non-finite field value (naming the point) or a surface that crosses
-/// a graded tet; Error if an internal post-condition fails (a bug).
+/// a graded tet (without graded_surface); Error if an internal post-condition fails (a bug), or
+/// with graded_surface when refusing warps cannot make every tet positive (naming its place).
 TREEMESH_API mesh::TetMesh stuff(const lattice::BccLattice& lattice, const Vec<3>& origin,
                                  double unit, const Field& field, const StuffingParams& params = {},
                                  StuffingStats* stats = nullptr,
