@@ -334,6 +334,11 @@ std::function<int()> add_mesh_command(CLI::App& app) {
   c->add_option("--min-size", o->min_size,
                 "3D: finest cell side near the surface, model units (0: bounding box / 32)")
       ->capture_default_str()->check(number_in(0.0, HUGE_VAL));
+  c->add_option("--thin-levels", o->thin_levels,
+                "3D: refine up to this many levels below the finest where the surface comes "
+                "closer to itself than two cells (thin walls, narrow gaps), to two cells across")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 8));
   c->add_option("--preset", o->preset, "3D: stuffing parameters (docs/mesh3d.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"min_dihedral_safe", "max_dihedral_safe", "min_dihedral_unsafe",

@@ -92,6 +92,7 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   mesh::Mesh3dParams& params = r.params;
   params.min_size = o.min_size;
   params.max_size = o.max_size;
+  params.thin_levels = o.thin_levels;
   params.stuffing.preset = preset_named(o.preset);
   params.progress = progress.callback();
   params.smooth = o.smooth;
@@ -120,9 +121,12 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
 }
 
 /// Exact mode: the vertices the matching moved; the tets around them are the feature band.
+/// With local refinement also the refined band's vertices (Mesh3dStats::refined_vertices).
 std::vector<char> moved_vertices(const mesh::TetMesh& m, const Mesh3dRun& r) {
-  std::vector<char> moved(r.exact ? m.vertices.size() : 0, 0);
+  const bool bands = r.exact || !r.ms.refined_vertices.empty();
+  std::vector<char> moved(bands ? m.vertices.size() : 0, 0);
   for (auto v : r.ms.matching.moved) moved[v] = 1;
+  for (auto v : r.ms.refined_vertices) moved[v] = 1;
   return moved;
 }
 
@@ -163,7 +167,7 @@ void evaluate_mesh(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
   r.q = mesh::quality_report(m, {}, [&](std::size_t c, const mesh::CellQuality& q) {
     if (keep) r.cell_quality[c] = {q.min_angle, q.max_angle, q.radius_ratio};
     (c < n_template ? r.tmpl : r.cavity).add(q.min_angle, q.max_angle);
-    if (!r.exact) return;
+    if (moved.empty()) return;
     bool in_band = false;
     for (auto v : m.cells[c]) in_band = in_band || moved[v];
     (in_band ? r.band : r.far).add(q.min_angle, q.max_angle);
@@ -174,7 +178,7 @@ void evaluate_mesh(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
   Stopwatch sw_fid;
   r.fid = mesh::boundary_distance(m, r.s);
   r.fidelity_s = sw_fid.seconds();
-  const AngleRange& proven = r.exact ? r.far : r.tmpl;
+  const AngleRange& proven = moved.empty() ? r.tmpl : r.far;
   r.in_range = proven.min >= pre.min_dihedral - 1e-9 && proven.max <= pre.max_dihedral + 1e-9;
   if (r.exact && !o.no_check) check_contract(progress, r);
 }
@@ -222,7 +226,11 @@ Json stuffing_json(const Mesh3dRun& r) {
       .add("kept_whole", ss.kept_whole)
       .add("stencil_tets", ss.stencil_tets)
       .add("quadruple_zero_discarded", ss.quadruple_zero_discarded)
-      .add("inverted_bcc", ss.inverted_bcc);
+      .add("inverted_bcc", ss.inverted_bcc)
+      .add("graded_cut_tets", ss.graded_cut_tets)
+      .add("steiner_points", ss.steiner_points)
+      .add("warps_refused", ss.warps_refused)
+      .add("warp_rounds", ss.warp_rounds);
   return stuff;
 }
 
@@ -353,6 +361,21 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
       .add("leaves", ms.leaves)
       .add("depth", ms.depth)
       .add("refinements", ms.refinements)
+      .add("thin", Json()
+                       .add("levels", o.thin_levels)
+                       .add("triangles", ms.thin_triangles)
+                       .add("pieces", ms.thin_pieces)
+                       .add("thinnest", ms.thin_triangles + ms.thin_pieces ? ms.thinnest : 0.0)
+                       .add("thinnest_at", to_string<3>(ms.thinnest_at))
+                       .add("splits", ms.thin_splits)
+                       .add("smallest_side", ms.smallest_side)
+                       .add("refined_vertices", ms.refined_vertices.size())
+                       .add("refined_smooth_moved", ms.refined_smooth.moved)
+                       .add("band_tets", r.band.cells)
+                       .add("band_min_dihedral", r.band.min_or_zero())
+                       .add("band_max_dihedral", r.band.max)
+                       .add("far_min_dihedral", r.far.min_or_zero())
+                       .add("far_max_dihedral", r.far.max))
       .add("estimate", Json()
                            .add("tetrahedra", std::round(ms.estimate.tets))
                            .add("lattice_tets", std::round(ms.estimate.lattice_tets))
@@ -410,6 +433,14 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
               ms.leaves, ms.depth, ms.finest_side);
   if (points) std::printf(", %zu splits around the points", ms.point_splits);
   std::printf("\n");
+  if (o.thin_levels > 0)
+    std::printf(
+        "  %-8s %8s    %zu triangles (%zu pieces) closer than 2 cells to another "
+        "part of the surface (thinnest %g at %s): %zu cells split below the finest, "
+        "smallest side %g\n",
+        "thin", "", ms.thin_triangles, ms.thin_pieces,
+        ms.thin_triangles + ms.thin_pieces ? ms.thinnest : 0.0,
+        to_string<3>(ms.thinnest_at).c_str(), ms.thin_splits, ms.smallest_side);
   std::printf("  %-8s %8.3f s  %zu vertices, %zu tets (graded BCC)\n", "lattice", ms.lattice_s,
               ss.lattice_vertices, ss.lattice_tets);
   std::printf("  %-8s %8.3f s  %zu cut points, %zu warped, %zu whole + %zu stencil tets (%s)\n",
@@ -466,6 +497,7 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
 /// The summary's lines on the CLI's stages (checks to output).
 void print_check_summary(const MeshOptions& o, const Mesh3dRun& r) {
   const auto& pv = r.ps.vertices;
+  const bool refined = !r.ms.refined_vertices.empty();
   const auto& pre = r.params.stuffing.preset;
   const auto& fid = r.fid;
   const auto& curved = r.curved;
@@ -480,11 +512,22 @@ void print_check_summary(const MeshOptions& o, const Mesh3dRun& r) {
       fid.input_to_mesh);
   std::printf("  proven range of %s: [%.4f, %.4f] deg: %s%s\n", pre.name, pre.min_dihedral,
               pre.max_dihedral, r.in_range ? "held" : "NOT HELD",
-              pv.strip_tets ? " by the template tets" : r.exact ? " away from the feature band" : "");
+              pv.strip_tets        ? " by the template tets"
+              : r.exact && refined ? " away from the feature and refined bands"
+              : r.exact            ? " away from the feature band"
+              : refined            ? " away from the refined band"
+                                   : "");
+  if (refined && !r.exact)
+    std::printf(
+        "  refined band: %zu tets, dihedral angles [%.2f, %.2f] deg (no proven bound: "
+        "the surface crosses level changes there)\n",
+        r.band.cells, r.band.min_or_zero(), r.band.max);
   if (r.exact) {
-    std::printf("  feature band: %zu tets, dihedral angles [%.2f, %.2f] deg (no proven bound; >= "
-                "%g, the angle floor, by construction)\n",
-                r.band.cells, r.band.min_or_zero(), r.band.max, r.params.matching.angle_floor);
+    std::printf(
+        "  %s: %zu tets, dihedral angles [%.2f, %.2f] deg (no proven bound; >= "
+        "%g, the angle floor, by construction)\n",
+        refined ? "feature and refined bands" : "feature band", r.band.cells, r.band.min_or_zero(),
+        r.band.max, r.params.matching.angle_floor);
     if (!o.no_check)
       std::printf("  contract %s: %zu of %zu corners missing, %zu of %zu curves broken, %zu boundary "
                   "vertices off the surface, %zu triangles off their group%s%s\n",

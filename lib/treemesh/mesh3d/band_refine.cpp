@@ -49,12 +49,23 @@ BandSplit band_split(const SurfaceIndex& index, const BandRefineParams& p, const
   return BandSplit::none;
 }
 
+namespace {
+/// The local refinement rule (band_refine.h) for a cell at or below the finest level.
+bool thin_split(const SurfaceIndex& index, const BandRefineParams& p, const Box<3>& b) {
+  const double h = b.hi[0] - b.lo[0];
+  Box<3> g = b;
+  for (int a = 0; a < 3; ++a) g.lo[a] -= h, g.hi[a] += h;  // 2 children's sides
+  return index.meets(g) && p.thickness(g) < 2 * h;
+}
+}  // namespace
+
 tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
-                         std::size_t* point_splits) {
+                         std::size_t* point_splits, std::size_t* thin_splits) {
   const double hf = std::ldexp(p.side, -p.depth);
-  std::size_t splits = 0;
+  const int extra = p.thickness ? std::max(0, p.extra_depth) : 0;
+  std::size_t splits = 0, thin = 0;
   auto t = tree::Octree::build(std::vector<Vec<3>>{}, p.origin, p.side,
-                               {.capacity = 1, .max_depth = p.depth});
+                               {.capacity = 1, .max_depth = p.depth + extra});
   if (p.progress) p.progress({"tree", 0, 0});
   // Refinement, depth first; each stack entry carries the range of its cell's refine points in
   // `pts` (partitioned by octant on every split, as the point octree does).
@@ -84,7 +95,14 @@ tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
                               : std::string()) +
                          "; raise min_size or max_memory");
     }
-    if (t.node(e.node).level >= p.depth) continue;
+    const int level = t.node(e.node).level;
+    if (level >= p.depth) {
+      if (level >= p.depth + extra || !thin_split(index, p, t.cell(e.node))) continue;
+      ++thin;
+      const auto first = t.split(e.node);
+      for (int k = 0; k < 8; ++k) stack.push_back({first + k, e.begin, e.begin});
+      continue;
+    }
     const BandSplit why = band_split(index, p, t.cell(e.node), e.end - e.begin);
     if (why == BandSplit::points) ++splits;
     if (why == BandSplit::none) continue;
@@ -107,6 +125,7 @@ tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
     for (int k = 0; k < 8; ++k) stack.push_back({first + k, bound[k], bound[k + 1]});
   }
   if (point_splits) *point_splits = splits;
+  if (thin_splits) *thin_splits = thin;
   return t;
 }
 

@@ -13,6 +13,12 @@
 ///     or the cell is in the band.
 /// The finest side is side / 2^depth; with the band rule every cell within 2 finest sides of the
 /// surface is a finest leaf, which is what stuffing needs (docs/mesh3d.md).
+///
+/// Local refinement (extra_depth > 0 and a thickness function, e.g. ThinParts): a cell at the
+/// finest level or below it, above depth + extra_depth, is split further when its box grown by
+/// 2 of its children's sides meets the surface and the thickness there is below 2 of its own
+/// sides (walls and gaps get at least two cells across). The surface then crosses the level
+/// changes, which stuffing allows with StuffingParams::graded_surface only.
 
 #include <cstddef>
 #include <functional>
@@ -33,6 +39,11 @@ struct BandRefineParams {
   double max_size = 0;
   std::function<double(const Vec<3>&)> size_function;
   std::span<const Vec<3>> refine_points;  ///< points outside the root are ignored
+  /// Local refinement below the finest level (file comment): at most extra_depth more levels,
+  /// where thickness(box) (the surface's smallest wall or gap in the box, +infinity for none)
+  /// is below twice the cell's side.
+  int extra_depth = 0;
+  std::function<double(const Box<3>&)> thickness;
   ProgressFn progress;                    ///< stage "tree", done = leaves so far
   /// Stop with a LimitError once the tree has more leaves than this (mesh_limits.h derives it
   /// from max_memory), checked as the refinement goes.
@@ -62,9 +73,11 @@ enum class BandSplit { none, max_size, band, points, size_function };
 TREEMESH_API BandSplit band_split(const SurfaceIndex& index, const BandRefineParams& p,
                                   const Box<3>& b, std::size_t points_in_cell);
 
-/// The refined octree (not balanced). point_splits: cells split for the refine_points only.
+/// The refined octree (not balanced). point_splits: cells split for the refine_points only;
+/// thin_splits: cells split below the finest level (local refinement).
 /// @throws LimitError when the leaves pass max_leaves.
 TREEMESH_API tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
-                                      std::size_t* point_splits = nullptr);
+                                      std::size_t* point_splits = nullptr,
+                                      std::size_t* thin_splits = nullptr);
 
 }  // namespace treemesh::mesh

@@ -5,7 +5,9 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <iterator>
+#include <memory>
 #include <optional>
 
 #include "treemesh/core/error.h"
@@ -21,6 +23,7 @@
 #include "treemesh/mesh3d/tet_regions.h"
 #include "treemesh/surface/surface_features.h"
 #include "treemesh/surface/surface_index.h"
+#include "treemesh/surface/thin_parts.h"
 #include "treemesh/tree/balance.h"
 
 namespace treemesh::mesh {
@@ -30,14 +33,26 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 /// One run at finest side bound h_req.
-TetMesh mesh_once(const SurfaceIndex& index, std::size_t input_triangles, const Box<3>& bb,
-                  double h_req, const Mesh3dParams& params, Mesh3dStats& st) {
+/// refined_at: the positions of the refined band's vertices (Mesh3dStats::refined_vertices)
+/// after their smoothing; the repair and the exact mode renumber vertices, positions stay.
+TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, const Box<3>& bb,
+                  double h_req, const Mesh3dParams& params, Mesh3dStats& st,
+                  std::vector<Vec<3>>& refined_at) {
+  const std::size_t input_triangles = surface.triangles.size();
   const auto t0 = std::chrono::steady_clock::now();
   // The root: hf * 2^depth covering the box with a margin of 3 finest cells (band_refine.h).
   const BandRoot root = band_root(bb, h_req);
   const double hf = root.finest_side, side = root.side;
   const int depth = root.depth;
   const Vec<3> origin = root.origin;
+  if (!(params.thin_levels >= 0 && params.thin_levels <= 8))
+    throw ParameterError("thin_levels must be in [0, 8], not " +
+                         std::to_string(params.thin_levels));
+  if (depth + params.thin_levels > params.max_depth && params.thin_levels > 0)
+    throw ParameterError("min_size " + std::to_string(h_req) + " with thin_levels " +
+                         std::to_string(params.thin_levels) + " needs an octree of depth " +
+                         std::to_string(depth + params.thin_levels) + " for this surface (limit " +
+                         std::to_string(params.max_depth) + ")");
   if (depth > params.max_depth)
     throw ParameterError("min_size " + std::to_string(h_req) + " needs an octree of depth " +
                          std::to_string(depth) + " for this surface (limit " +
@@ -45,7 +60,17 @@ TetMesh mesh_once(const SurfaceIndex& index, std::size_t input_triangles, const 
   // The octree lives only until its lattice is built (about 10 bytes per output tet less at
   // the peak, which is at the end of stuffing).
   lattice::BccLattice lat;
+  double unit = 0.5 * hf;
   {
+    std::unique_ptr<ThinParts> thin;
+    if (params.thin_levels > 0) {
+      if (params.progress) params.progress({"thin parts", 0, 0});
+      thin = std::make_unique<ThinParts>(surface, index, 2 * hf);
+      st.thin_triangles = thin->thin_triangles();
+      st.thin_pieces = thin->thin_pieces();
+      st.thinnest = thin->thinnest();
+      st.thinnest_at = thin->thinnest_at();
+    }
     BandRefineParams rp;
     rp.origin = origin;
     rp.side = side;
@@ -56,7 +81,11 @@ TetMesh mesh_once(const SurfaceIndex& index, std::size_t input_triangles, const 
     rp.progress = params.progress;
     rp.max_leaves = refinement_leaf_cap(params.limits, input_triangles);
     rp.max_memory = memory_limit(params.limits);
-    auto t = refine_band(index, rp, &st.point_splits);
+    if (thin && (thin->thin_triangles() > 0 || thin->thin_pieces() > 0)) {
+      rp.extra_depth = params.thin_levels;
+      rp.thickness = [&](const Box<3>& b) { return thin->thickness_in(b); };
+    }
+    auto t = refine_band(index, rp, &st.point_splits, &st.thin_splits);
     if (params.progress) params.progress({"balance", 0, 0});
     tree::balance(t, {.kind = tree::BalanceKind::face_edge, .progress = params.progress});
     st.estimate = estimate_mesh(t, index, input_triangles);
@@ -64,6 +93,8 @@ TetMesh mesh_once(const SurfaceIndex& index, std::size_t input_triangles, const 
     st.leaves = t.leaf_count();
     st.depth = t.depth();
     st.finest_side = hf;
+    unit = 0.5 * std::ldexp(side, -std::max(depth, t.depth()));
+    st.smallest_side = 2 * unit;
     st.refine_s = seconds_since(t0);
 
     const auto t1 = std::chrono::steady_clock::now();
@@ -81,8 +112,24 @@ TetMesh mesh_once(const SurfaceIndex& index, std::size_t input_triangles, const 
   field.cut = [&](const Vec<3>& in, const Vec<3>& out) { return index.first_crossing(in, out); };
   stuffing::StuffingParams sp = params.stuffing;
   if (!sp.progress) sp.progress = params.progress;
-  TetMesh m = stuffing::stuff(lat, origin, 0.5 * hf, field, sp, &st.stuffing);
+  if (st.thin_splits > 0) sp.graded_surface = true;
+  std::vector<char> graded;
+  TetMesh m = stuffing::stuff(lat, origin, unit, field, sp, &st.stuffing, nullptr, &graded);
   st.stuffing_s = seconds_since(t2);
+  refined_at.clear();
+  st.refined_smooth = {};
+  if (std::find(graded.begin(), graded.end(), 1) != graded.end()) {
+    // The refined band: smooth its vertices only (the rest keeps the proven range).
+    TetSmoothParams rs = params.smoothing;
+    if (!rs.progress) rs.progress = params.progress;
+    rs.move_boundary = true;
+    rs.fixed.clear();
+    for (std::uint32_t v = 0; v < graded.size(); ++v)
+      if (!graded[v]) rs.fixed.push_back(v);
+    smooth_tets(m, &surface, &index, rs, &st.refined_smooth);
+    for (std::uint32_t v = 0; v < graded.size(); ++v)
+      if (graded[v]) refined_at.push_back(m.vertices[v]);
+  }
 
   if (m.cells.empty())
     throw InputError("the surface encloses no lattice tet at cell size " + std::to_string(hf) +
@@ -241,16 +288,17 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
   // (manifold_repair.h: material thinner than a cell, within a cell of the surface).
   double h_req = params.min_size > 0 ? params.min_size : extent / kDefaultCellsAcross;
   TetMesh m;
+  std::vector<Vec<3>> refined_at;
   for (int attempt = 0;; ++attempt) {
     m = TetMesh{};  // the previous attempt's mesh is not kept alive during the next
     try {
-      m = mesh_once(index, s.triangles.size(), bb, h_req, params, st);
+      m = mesh_once(s, index, bb, h_req, params, st, refined_at);
     } catch (const LimitError&) {
       if (attempt == 0) throw;
       // The halved size would exceed a limit: mesh at the last size again and repair it.
       h_req *= 2;
       --st.refinements;
-      m = mesh_once(index, s.triangles.size(), bb, h_req, params, st);
+      m = mesh_once(s, index, bb, h_req, params, st, refined_at);
       st.non_manifold_edges = non_manifold_boundary_edges(m).size();
       break;
     }
@@ -299,6 +347,22 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
     smooth_and_flip(m, s, index, sp, 2, flips, st, nullptr);
   }
   enforce_tet_limit(m.cells.size(), params.limits);  // flips may add a few
+  if (!refined_at.empty()) {
+    // The refined band's vertices in the output's numbering: by position (stages after the
+    // stuffing renumber vertices; the exact mode moves some, which are then in its own band).
+    auto key = [](const Vec<3>& p) {
+      std::array<std::uint64_t, 3> k;
+      std::memcpy(k.data(), p.data(), sizeof k);
+      return k;
+    };
+    std::vector<std::array<std::uint64_t, 3>> keys;
+    keys.reserve(refined_at.size());
+    for (const auto& p : refined_at) keys.push_back(key(p));
+    std::sort(keys.begin(), keys.end());
+    for (std::uint32_t v = 0; v < m.vertices.size(); ++v)
+      if (std::binary_search(keys.begin(), keys.end(), key(m.vertices[v])))
+        st.refined_vertices.push_back(v);
+  }
   if (stats_out) *stats_out = st;
   return m;
 }

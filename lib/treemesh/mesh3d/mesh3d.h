@@ -57,6 +57,12 @@ struct Mesh3dParams {
   std::vector<Vec<3>> refine_points;
   /// Stuffing parameters (preset). Default: min dihedral, safe: [9.3171, 161.6432] degrees.
   stuffing::StuffingParams stuffing;
+  /// Local refinement (docs/mesh3d.md, "Local refinement"): up to this many levels below the
+  /// finest, the octree is refined where the surface comes closer to itself than two cells
+  /// (thin walls, narrow gaps; surface/thin_parts.h), until they are two cells across. The
+  /// surface then crosses level changes (StuffingParams::graded_surface): no proven angle bound
+  /// for the tets there. Default 0 (off).
+  int thin_levels = 0;
   /// Depth limit of the octree. Default 20; a min_size needing more is a ParameterError.
   int max_depth = 20;
   /// Where the boundary is still non-manifold after the default size's halvings (or at a given
@@ -96,8 +102,20 @@ struct Mesh3dStats {
   MeshEstimate estimate;  ///< made after balancing (mesh_limits.h)
   int depth = 0;
   double finest_side = 0;
-  int refinements = 0;
-  std::size_t point_splits = 0;  ///< cells split because they held two or more refine_points  ///< default size halved because the boundary came out non-manifold
+  int refinements = 0;           ///< default size halved because the boundary came out non-manifold
+  std::size_t point_splits = 0;  ///< cells split because they held two or more refine_points
+  /// thin_levels: the input triangles with parts closer than two cells to another part of the
+  /// surface and those parts (thin_parts.h), the smallest such distance and a point where it was
+  /// found, cells split below the finest level, and the smallest leaf side.
+  std::size_t thin_triangles = 0, thin_pieces = 0, thin_splits = 0;
+  double thinnest = 0;
+  Vec<3> thinnest_at{0, 0, 0};
+  double smallest_side = 0;
+  /// The refined band: the vertices where stuffing's proof does not reach (graded tets cut by
+  /// the surface, stuffing.h graded_vertex) as the output numbers them, and the smoothing that
+  /// moved only them after stuffing (the tets around them have no proven bound).
+  std::vector<std::uint32_t> refined_vertices;
+  TetSmoothStats refined_smooth;
   std::size_t non_manifold_edges = 0;  ///< bad boundary edges of the final stuffing, before repair
   ManifoldRepairStats repair;          ///< tets removed to make the boundary manifold
   std::size_t regions = 0;             ///< face-connected components (region ids 0..regions-1)

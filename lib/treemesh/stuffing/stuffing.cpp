@@ -29,7 +29,7 @@ using mesh::edge_key;
 struct Cut {
   std::uint32_t a, b;  // a < b
   double t = 0;        // fraction of the edge from its inside end to the cut point
-  bool is_long;
+  bool is_long;        // the warp threshold's class: alpha_long (also for graded tets' edges)
   bool alive = true;
   bool a_inside;                                       // a is the inside end
   double t_a() const { return a_inside ? t : 1 - t; }  // fraction from a
@@ -115,6 +115,25 @@ class Stuffer {
     }
   }
 
+  /// stuff()'s graded_vertex for the last stencils (stuffing.h).
+  void graded_vertices(std::size_t n, std::vector<char>& out) const {
+    out.assign(n, 0);
+    if (st_.graded_cut_tets == 0) return;
+    std::vector<char> near(lat_.vertices.size(), 0), cut_end(lat_.vertices.size(), 0);
+    for (std::size_t t = 0; t < lat_.tets.size(); ++t)
+      if (!is_bcc(t))
+        for (auto v : lat_.tets[t]) near[v] = 1;
+    for (std::size_t c = 0; c < cuts_.size(); ++c) {
+      const Cut& e = cuts_[c];
+      cut_end[e.a] = cut_end[e.b] = 1;
+      if (cut_out_[c] != kNone && (near[e.a] || near[e.b])) out[cut_out_[c]] = 1;
+    }
+    for (std::uint32_t v = 0; v < lat_.vertices.size(); ++v)
+      if (lattice_out_[v] != kNone && near[v] && (cut_end[v] || warp_cut_[v] != kNone))
+        out[lattice_out_[v]] = 1;
+    for (auto v : steiner_out_) out[v] = 1;
+  }
+
  private:
   /// Integer lattice coordinates of vertex v (units of `unit`; black all even, red all odd).
   I3 L(std::uint32_t v) const {
@@ -138,6 +157,12 @@ class Stuffer {
     int differ = 0;
     for (int k = 0; k < 3; ++k) differ += la[k] != lb[k];
     return differ == 1;
+  }
+  /// A BCC tet's short edge: all three coordinates change by the same amount.
+  bool is_short(std::uint32_t a, std::uint32_t b) const {
+    const I3 la = L(a), lb = L(b);
+    const std::int64_t d = std::abs(la[0] - lb[0]);
+    return d != 0 && std::abs(la[1] - lb[1]) == d && std::abs(la[2] - lb[2]) == d;
   }
   bool is_bcc(std::size_t t) const { return lat_.tet_kind[t] == lattice::TetKind::bcc; }
   /// The position of a cut point, recomputed (the same expression each time: the same bits).
@@ -227,7 +252,9 @@ class Stuffer {
           Cut e;
           e.a = std::min(v[i], v[j]);
           e.b = std::max(v[i], v[j]);
-          e.is_long = is_long(e.a, e.b);
+          // A graded tet's other edges (face diagonals, centre to edge midpoint) warp with the
+          // smaller threshold: alpha_short moved vertices far enough to invert tets there.
+          e.is_long = is_long(e.a, e.b) || !is_short(e.a, e.b);
           e.a_inside = sign_[e.a] > 0;
           cuts_.push_back(e);
         }
@@ -562,6 +589,7 @@ class Stuffer {
   mesh::TetMesh stencils() {
     lattice_out_.assign(lat_.vertices.size(), kNone);
     cut_out_.assign(cuts_.size(), kNone);
+    steiner_out_.clear();
     parallel::ordered<StencilChunk>(
         lat_.tets.size(), 8192,
         [&](std::size_t begin, std::size_t end) {
@@ -576,6 +604,7 @@ class Stuffer {
           std::vector<std::uint32_t> steiner_ids;
           for (const auto& sp : c.steiner) {
             steiner_ids.push_back(static_cast<std::uint32_t>(m_.vertices.size()));
+            steiner_out_.push_back(steiner_ids.back());
             m_.vertices.push_back(sp.p);
             inner_.push_back(0);
           }
@@ -618,6 +647,7 @@ class Stuffer {
   std::vector<std::uint32_t> warp_cut_;  ///< per lattice vertex: the cut it warped to, or kNone
   mesh::TetMesh m_;
   std::vector<std::uint32_t> lattice_out_, cut_out_;  ///< output vertex ids, kNone unused
+  std::vector<std::uint32_t> steiner_out_;            ///< output ids of the Steiner vertices
   std::vector<char> inner_;  ///< per output vertex: an inside lattice vertex off the boundary
   std::uint64_t done_ = 0;   ///< progress units
   parallel::CallerThread caller_;
@@ -627,14 +657,18 @@ class Stuffer {
 
 mesh::TetMesh stuff(const lattice::BccLattice& lattice, const Vec<3>& origin, double unit,
                     const Field& field, const StuffingParams& params, StuffingStats* stats,
-                    std::vector<std::uint32_t>* cell_lattice_tet) {
+                    std::vector<std::uint32_t>* cell_lattice_tet,
+                    std::vector<char>* graded_vertex) {
   if (!field.value) throw ParameterError("stuffing: no inside/outside function given");
   if (!(unit > 0)) throw ParameterError("stuffing: the lattice unit must be positive");
   StuffingStats local;
   StuffingStats& st = stats ? *stats : local;
   st = {};
   if (cell_lattice_tet) cell_lattice_tet->clear();
-  return Stuffer(lattice, origin, unit, field, params, st, cell_lattice_tet).run();
+  Stuffer stuffer(lattice, origin, unit, field, params, st, cell_lattice_tet);
+  mesh::TetMesh m = stuffer.run();
+  if (graded_vertex) stuffer.graded_vertices(m.vertices.size(), *graded_vertex);
+  return m;
 }
 
 }  // namespace treemesh::stuffing

@@ -87,12 +87,17 @@ struct StuffingStats {
 /// lower corner. Returns the inside mesh (region 0) with its boundary faces (marker 0).
 /// cell_lattice_tet (optional): per output cell, the lattice tet whose stencil made it (the
 /// distributed mesher keeps the cells of its own leaves' lattice tets).
+/// graded_vertex (optional, graded_surface): per output vertex, 1 where the preset's proof does
+/// not reach: a Steiner vertex, a cut point on an edge with an end at a graded lattice tet, or
+/// such an end itself when it was warped or is an end of a cut edge. Tets without such a
+/// vertex come from BCC tets in a uniform neighbourhood and keep the proven range.
 /// @throws InputError for a non-finite field value (naming the point) or a surface that crosses
 /// a graded tet (without graded_surface); Error if an internal post-condition fails (a bug), or
 /// with graded_surface when refusing warps cannot make every tet positive (naming its place).
 TREEMESH_API mesh::TetMesh stuff(const lattice::BccLattice& lattice, const Vec<3>& origin,
                                  double unit, const Field& field, const StuffingParams& params = {},
                                  StuffingStats* stats = nullptr,
-                                 std::vector<std::uint32_t>* cell_lattice_tet = nullptr);
+                                 std::vector<std::uint32_t>* cell_lattice_tet = nullptr,
+                                 std::vector<char>* graded_vertex = nullptr);
 
 }  // namespace treemesh::stuffing

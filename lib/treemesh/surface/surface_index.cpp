@@ -10,6 +10,8 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -88,6 +90,23 @@ double SurfaceIndex::first_crossing(const Vec<3>& in, const Vec<3>& out) const {
     best = std::min(best, std::sqrt(CGAL::to_double(CGAL::squared_distance(pt(in), q)) / len2));
   }
   return std::isfinite(best) ? best : 0.5;
+}
+
+double SurfaceIndex::nearest_hit(const Vec<3>& from, const Vec<3>& to) const {
+  const K::Segment_3 seg(pt(from), pt(to));
+  if (!impl_->tree.do_intersect(seg)) return std::numeric_limits<double>::infinity();
+  std::vector<Tree::Intersection_and_primitive_id<K::Segment_3>::Type> hits;
+  impl_->tree.all_intersections(seg, std::back_inserter(hits));
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& h : hits) {
+    if (const auto* p = boost::get<K::Point_3>(&h.first)) {
+      best = std::min(best, CGAL::to_double(CGAL::squared_distance(pt(from), *p)));
+    } else if (const auto* s2 = boost::get<K::Segment_3>(&h.first)) {
+      best = std::min({best, CGAL::to_double(CGAL::squared_distance(pt(from), s2->source())),
+                       CGAL::to_double(CGAL::squared_distance(pt(from), s2->target()))});
+    }
+  }
+  return std::sqrt(best);
 }
 
 std::size_t SurfaceIndex::nearest_triangle(const Vec<3>& p) const {

@@ -29,6 +29,10 @@ class TREEMESH_API SurfaceIndex {
   /// Fraction t in [0, 1] of the first crossing of segment in -> out (in inside, out outside)
   /// with the surface, measured from `in`; 0.5 if none is found (round-off at a tangency).
   double first_crossing(const Vec<3>& in, const Vec<3>& out) const;
+  /// The distance from `from` to the nearest point where segment from -> to meets the surface;
+  /// +infinity when it does not. O(log T + k); a segment that meets nothing's box costs one
+  /// box test at the root.
+  double nearest_hit(const Vec<3>& from, const Vec<3>& to) const;
   /// The triangle nearest to p (index into TriangleSurface::triangles).
   std::size_t nearest_triangle(const Vec<3>& p) const;
   /// The surface's bounding box.

@@ -1,0 +1,173 @@
+// Thin walls and narrow gaps of the input surface (thin_parts.h): rays along each triangle's
+// normal line from seven samples, sub-triangles where only some are thin, then an AABB tree
+// over the thin (sub-)triangles for box queries.
+#include "treemesh/surface/thin_parts.h"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "treemesh/core/parallel.h"
+
+namespace treemesh::mesh {
+
+namespace {
+using K = CGAL::Simple_cartesian<double>;
+using Triangles = std::vector<K::Triangle_3>;
+using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+K::Point_3 pt(const Vec<3>& p) { return {p[0], p[1], p[2]}; }
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kSamples = 7;
+constexpr int kMaxSubdivision = 8;  // 4^8 sub-triangles at most per input triangle
+
+Vec<3> mix(const Vec<3>& a, const Vec<3>& b, double t) {
+  return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+}
+double dist(const Vec<3>& a, const Vec<3>& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/// A thin piece: a triangle (or part of one) and its thickness.
+struct Piece {
+  Vec<3> a, b, c;
+  double thickness;
+  Vec<3> thinnest_at;
+};
+
+/// The pieces of one input triangle (normal n, unit) thinner than D.
+class Analyser {
+ public:
+  Analyser(const SurfaceIndex& index, double D) : index_(index), D_(D) {}
+
+  void triangle(const Vec<3>& a, const Vec<3>& b, const Vec<3>& c, const Vec<3>& n, int depth,
+                std::vector<Piece>& out) const {
+    const Vec<3> g{(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3};
+    // The centroid, and the points 1/2 and 7/8 of the way from it to each corner (a needle's
+    // tip or a wedge's edge is thin only near its corners).
+    const Vec<3> samples[kSamples] = {g,
+                                      mix(g, a, 0.5),
+                                      mix(g, b, 0.5),
+                                      mix(g, c, 0.5),
+                                      mix(g, a, 0.875),
+                                      mix(g, b, 0.875),
+                                      mix(g, c, 0.875)};
+    double lo = kInf, hi = 0;
+    Vec<3> at = g;
+    int thin = 0;
+    for (const auto& p : samples) {
+      const double t = thickness(p, n);
+      if (t < D_) ++thin;
+      if (t < lo) lo = t, at = p;
+      hi = std::max(hi, t);
+    }
+    if (thin == 0) return;
+    const double size = std::max({dist(a, b), dist(b, c), dist(c, a)});
+    if (thin == kSamples) {
+      out.push_back({a, b, c, hi, at});  // a wall: thin all over
+      return;
+    }
+    if (size <= D_ || depth >= kMaxSubdivision) {
+      out.push_back({a, b, c, lo, at});  // small and partly thin: its thinnest sample
+      return;
+    }
+    const Vec<3> ab = mix(a, b, 0.5), bc = mix(b, c, 0.5), ca = mix(c, a, 0.5);
+    triangle(a, ab, ca, n, depth + 1, out);
+    triangle(ab, b, bc, n, depth + 1, out);
+    triangle(ca, bc, c, n, depth + 1, out);
+    triangle(ab, bc, ca, n, depth + 1, out);
+  }
+
+ private:
+  /// The distance from p along its normal line, both ways, to the surface (+inf beyond D).
+  double thickness(const Vec<3>& p, const Vec<3>& n) const {
+    // Start a little off the triangle, so that it does not meet itself.
+    const double eps = 1e-6 * D_;
+    double best = kInf;
+    for (double dir : {1.0, -1.0}) {
+      Vec<3> from, to;
+      for (int k = 0; k < 3; ++k) from[k] = p[k] + dir * eps * n[k], to[k] = p[k] + dir * D_ * n[k];
+      best = std::min(best, index_.nearest_hit(from, to) + eps);
+    }
+    return best;
+  }
+  const SurfaceIndex& index_;
+  double D_;
+};
+}  // namespace
+
+struct ThinParts::Impl {
+  Triangles triangles;            ///< the thin pieces
+  std::vector<double> thickness;  ///< per piece
+  Tree tree;
+  std::size_t input_triangles = 0;  ///< input triangles with a thin piece
+  double thinnest = kInf;
+  Vec<3> thinnest_at{0, 0, 0};
+};
+
+ThinParts::~ThinParts() = default;
+
+ThinParts::ThinParts(const TriangleSurface& s, const SurfaceIndex& index, double max_distance)
+    : impl_(std::make_unique<Impl>()) {
+  const Analyser analyser(index, max_distance);
+  const std::size_t n = s.triangles.size();
+  constexpr std::size_t kGrain = 256;
+  std::vector<std::vector<Piece>> chunks(parallel::chunk_count(n, kGrain));
+  std::vector<std::size_t> touched(chunks.size(), 0);
+  parallel::for_chunks(n, kGrain, [&](std::size_t begin, std::size_t end) {
+    auto& out = chunks[begin / kGrain];
+    for (std::size_t t = begin; t < end; ++t) {
+      const auto& tri = s.triangles[t];
+      const Vec<3>&a = s.vertices[tri[0]], &b = s.vertices[tri[1]], &c = s.vertices[tri[2]];
+      Vec<3> nrm{(b[1] - a[1]) * (c[2] - a[2]) - (b[2] - a[2]) * (c[1] - a[1]),
+                 (b[2] - a[2]) * (c[0] - a[0]) - (b[0] - a[0]) * (c[2] - a[2]),
+                 (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])};
+      const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+      if (!(len > 0)) continue;  // a degenerate triangle has no normal line
+      for (auto& x : nrm) x /= len;
+      const std::size_t before = out.size();
+      analyser.triangle(a, b, c, nrm, 0, out);
+      touched[begin / kGrain] += out.size() > before;
+    }
+  });
+  for (std::size_t k = 0; k < chunks.size(); ++k) {
+    impl_->input_triangles += touched[k];
+    for (const auto& p : chunks[k]) {
+      impl_->triangles.emplace_back(pt(p.a), pt(p.b), pt(p.c));
+      impl_->thickness.push_back(p.thickness);
+      if (p.thickness < impl_->thinnest)
+        impl_->thinnest = p.thickness, impl_->thinnest_at = p.thinnest_at;
+    }
+  }
+  if (!impl_->triangles.empty()) {
+    impl_->tree.insert(impl_->triangles.begin(), impl_->triangles.end());
+    impl_->tree.build();
+  }
+}
+
+double ThinParts::thickness_in(const Box<3>& b) const {
+  if (impl_->triangles.empty()) return kInf;
+  std::vector<Tree::Primitive_id> hit;
+  impl_->tree.all_intersected_primitives(K::Iso_cuboid_3(pt(b.lo), pt(b.hi)),
+                                         std::back_inserter(hit));
+  double best = kInf;
+  for (const auto& id : hit)
+    best =
+        std::min(best, impl_->thickness[static_cast<std::size_t>(id - impl_->triangles.begin())]);
+  return best;
+}
+
+std::size_t ThinParts::thin_triangles() const { return impl_->input_triangles; }
+std::size_t ThinParts::thin_pieces() const { return impl_->triangles.size(); }
+double ThinParts::thinnest() const { return impl_->thinnest; }
+Vec<3> ThinParts::thinnest_at() const { return impl_->thinnest_at; }
+
+}  // namespace treemesh::mesh
