@@ -839,7 +839,8 @@ void Matcher::match_patches() {
       Vec<3> g{0, 0, 0};
       for (auto v : m_.boundary[t])
         for (int a = 0; a < 3; ++a) g[a] += m_.vertices[v][a] / 3;
-      ++votes[s_.triangle_tag[index_.nearest_triangle(g)]];
+      const std::size_t tri = index_.nearest_triangle(g);
+      ++votes[tri < s_.triangle_tag.size() ? s_.triangle_tag[tri] : 0];
       for (int k = 0; k < 3; ++k) {
         const std::uint64_t e = edge_key(m_.boundary[t][k], m_.boundary[t][(k + 1) % 3]);
         if (curve_edges_.count(e)) continue;

@@ -34,6 +34,8 @@ struct GroupIndex::Tree {
 
 GroupIndex::GroupIndex(const TriangleSurface& s)
     : s_(s), tags_(s.triangle_tag.begin(), s.triangle_tag.end()) {
+  // Triangles past the end of triangle_tag (all of them when it is empty) have tag 0.
+  if (s.triangle_tag.size() < s.triangles.size()) tags_.push_back(0);
   std::sort(tags_.begin(), tags_.end());
   tags_.erase(std::unique(tags_.begin(), tags_.end()), tags_.end());
 }
@@ -50,7 +52,7 @@ const GroupIndex::Tree* GroupIndex::tree(int tag) const {
   if (!slot) {
     slot = std::make_unique<Tree>();
     for (std::size_t t = 0; t < s_.triangles.size(); ++t) {
-      if (s_.triangle_tag[t] != tag) continue;
+      if ((t < s_.triangle_tag.size() ? s_.triangle_tag[t] : 0) != tag) continue;
       const auto& c = s_.triangles[t];
       slot->triangles.emplace_back(pt(s_.vertices[c[0]]), pt(s_.vertices[c[1]]),
                                    pt(s_.vertices[c[2]]));

@@ -1,6 +1,7 @@
 #pragma once
 /// @file group_index.h
-/// Nearest points on the triangles of one boundary group (one triangle_tag value) of a surface:
+/// Nearest points on the triangles of one boundary group (one triangle_tag value; tag 0 for the
+/// triangles past the end of triangle_tag, all of them when it is empty) of a surface:
 /// where the exact-boundary mode puts a boundary vertex of that group (mesh3d/feature_match.h)
 /// and how its validator checks it (check/exact_boundary.h). One CGAL AABB tree per tag, built
 /// on first use. The closest point is computed on the nearest triangle itself (its plane, edge
