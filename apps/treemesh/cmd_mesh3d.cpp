@@ -371,6 +371,8 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
                        .add("smallest_side", ms.smallest_side)
                        .add("refined_vertices", ms.refined_vertices.size())
                        .add("refined_smooth_moved", ms.refined_smooth.moved)
+                       .add("find_seconds", ms.thin_s)
+                       .add("smooth_seconds", ms.refined_smooth.seconds)
                        .add("band_tets", r.band.cells)
                        .add("band_min_dihedral", r.band.min_or_zero())
                        .add("band_max_dihedral", r.band.max)
@@ -437,10 +439,11 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
     std::printf(
         "  %-8s %8s    %zu triangles (%zu pieces) closer than 2 cells to another "
         "part of the surface (thinnest %g at %s): %zu cells split below the finest, "
-        "smallest side %g\n",
+        "smallest side %g; %.3f s to find them, %.3f s to smooth the refined band\n",
         "thin", "", ms.thin_triangles, ms.thin_pieces,
         ms.thin_triangles + ms.thin_pieces ? ms.thinnest : 0.0,
-        to_string<3>(ms.thinnest_at).c_str(), ms.thin_splits, ms.smallest_side);
+        to_string<3>(ms.thinnest_at).c_str(), ms.thin_splits, ms.smallest_side, ms.thin_s,
+        ms.refined_smooth.seconds);
   std::printf("  %-8s %8.3f s  %zu vertices, %zu tets (graded BCC)\n", "lattice", ms.lattice_s,
               ss.lattice_vertices, ss.lattice_tets);
   std::printf("  %-8s %8.3f s  %zu cut points, %zu warped, %zu whole + %zu stencil tets (%s)\n",

@@ -871,7 +871,15 @@ TEST_F(CliMesh, bad_surfaces_and_3d_options) {
   EXPECT_EQ(r.code, 2) << r.err;
   r = run("mesh " + good + " -o " + path("o.vtu") + " --min-size 1e-9");
   EXPECT_EQ(r.code, 2) << r.err;
+  r = run("mesh " + good + " -o " + path("o.vtu") + " --thin-levels 9");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--thin-levels"), std::string::npos) << r.err;
   EXPECT_EQ(files_in_dir(), 2u);  // the inputs only: nothing half-written
+  // The octahedron has no thin part: the summary says so, the mesh is the same.
+  r = run("mesh " + good + " -o " + path("t.vtu") + " --thin-levels 2 --stats " + path("t.json"));
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("0 triangles (0 pieces) closer than 2 cells"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(path("t.json")).find("\"thin\": {\"levels\": 2"), std::string::npos);
 }
 
 TEST_F(CliMesh, exact_boundary_on_the_duct_names_its_groups_and_reports_the_contract) {

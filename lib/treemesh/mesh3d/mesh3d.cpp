@@ -65,7 +65,9 @@ TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, con
     std::unique_ptr<ThinParts> thin;
     if (params.thin_levels > 0) {
       if (params.progress) params.progress({"thin parts", 0, 0});
+      const auto tt = std::chrono::steady_clock::now();
       thin = std::make_unique<ThinParts>(surface, index, 2 * hf);
+      st.thin_s = seconds_since(tt);
       st.thin_triangles = thin->thin_triangles();
       st.thin_pieces = thin->thin_pieces();
       st.thinnest = thin->thinnest();
@@ -123,6 +125,9 @@ TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, con
     TetSmoothParams rs = params.smoothing;
     if (!rs.progress) rs.progress = params.progress;
     rs.move_boundary = true;
+    // As in the exact mode's band: vertices above 25 degrees need no visit.
+    rs.target_angle = std::min(rs.target_angle, 25.0);
+    rs.passes = std::min(rs.passes, 6);
     rs.fixed.clear();
     for (std::uint32_t v = 0; v < graded.size(); ++v)
       if (!graded[v]) rs.fixed.push_back(v);
@@ -303,7 +308,9 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
       break;
     }
     st.non_manifold_edges = non_manifold_boundary_edges(m).size();
-    if (st.non_manifold_edges == 0 || params.min_size > 0 || attempt == 2) break;
+    // With local refinement the thin parts have their cells already: no halving everywhere.
+    if (st.non_manifold_edges == 0 || params.min_size > 0 || params.thin_levels > 0 || attempt == 2)
+      break;
     h_req = 0.5 * st.finest_side;
     ++st.refinements;
   }

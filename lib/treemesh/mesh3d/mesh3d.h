@@ -41,7 +41,8 @@ struct Mesh3dParams {
   /// Bound on the side of the finest cells (the band around the surface), model units; the
   /// side used is the largest power of two not above it. <= 0 (default): the larger
   /// bounding-box extent / 32, halved (at most twice) while the mesh boundary comes out
-  /// non-manifold (parts of the surface closer than a cell).
+  /// non-manifold (parts of the surface closer than a cell), except with thin_levels > 0,
+  /// which refines there instead.
   double min_size = 0;
   /// Largest cell side anywhere, model units. <= 0: no bound (default).
   double max_size = 0;
@@ -128,6 +129,7 @@ struct Mesh3dStats {
   CurveChordStats chords;
   TetFlipStats flips;                   ///< exact only: the band's 2-3 / 3-2 flips
   double refine_s = 0, lattice_s = 0, stuffing_s = 0, repair_s = 0, tags_s = 0;
+  double thin_s = 0;  ///< thin_levels: finding the thin parts (part of refine_s)
 };
 
 /// The default finest side is the larger bounding-box extent over this.
