@@ -31,6 +31,12 @@ results. Skips (exit 0, with a message) when the corpus is absent.
                  and ../shared/tools/check_exact.py, independent, skipped above 1000 feature
                  edges where it takes minutes) is reported per model, and asserted on the models
                  where it is met today (EXACT3D_HELD, EXACT3D_CHECK_HELD).
+          thin3d every closed surface in corpus/surfaces with --thin-levels 2 (local refinement
+                 near thin parts): exit 0, is_conforming, the proven range away from the refined
+                 band (stats), check_mesh.py with the proven range on the whole mesh (refined band
+                 included: met on every model today), the mesh boundary within a cell of the
+                 input, and the input -> mesh Hausdorff distance under THIN3D_HAUSDORFF on the
+                 models with parts thinner than a cell.
           smooth3d bunny, fandisk, knot2 and anchor with --smooth: exit 0, is_conforming, the
                  minimum dihedral not lower and the maximum not higher than before the pass,
                  the proven range, check_mesh.py with the proven range, the Hausdorff distance
@@ -212,6 +218,56 @@ def stage_mesh3d(cli, corpus, out):
     return len(surfaces) + len(bad), failures
 
 
+# Hausdorff ceilings (finest sides) with --thin-levels 2, where the plain run is a cell or more
+# off (measured at this stop: 0.35, 0.28, 0.41, 1.69; plain 3.30, 1.03, 1.33, 3.08).
+THIN3D_HAUSDORFF = {"screwdriver.ply": 0.5, "bunny.off": 0.5, "couplingdown.off": 0.6,
+                    "step.off": 2.0}
+
+
+def stage_thin3d(cli, corpus, out):
+    checker = corpus.parent / "tools" / "check_mesh.py"
+    surfaces = sorted(p for p in (corpus / "surfaces").iterdir() if p.is_file())
+    failures = 0
+    for f in surfaces:
+        vtu = out / (f.stem + "_thin.vtu")
+        stats = out / (f.stem + "_thin.json")
+        try:
+            p, secs = run([str(cli), "mesh", str(f), "-o", str(vtu), "--thin-levels", "2",
+                           "--stats", str(stats), "--quiet"], timeout=300)
+        except subprocess.TimeoutExpired:
+            print(f"  FAIL {f.name}: no result within 300 s")
+            failures += 1
+            continue
+        s = json.loads(stats.read_text()) if stats.exists() else {}
+        q, fid, thin = s.get("quality", {}), s.get("fidelity", {}), s.get("thin", {})
+        side = s.get("finest_side", 0)
+        why = []
+        if p.returncode != 0:
+            why.append(f"exit {p.returncode}")
+        if s.get("is_conforming") is not True:
+            why.append("is_conforming")
+        if s.get("within_proven_range") is not True:
+            why.append("dihedral angles outside the proven range away from the refined band")
+        if p.returncode == 0 and not (side > 0 and fid.get("mesh_to_input", 1e300) <= side):
+            why.append(f"mesh boundary farther than a cell from the input ({fid.get('mesh_to_input')})")
+        cap = THIN3D_HAUSDORFF.get(f.name)
+        if cap is not None and not fid.get("hausdorff_cells", 1e300) <= cap:
+            why.append(f"Hausdorff {fid.get('hausdorff_cells')} cells above {cap}")
+        check_tet_mesh(checker, vtu, why, need_output=p.returncode == 0)
+        ok = not why
+        print(f"  {'ok  ' if ok else 'FAIL'} {f.name}: {s.get('tetrahedra', '?')} tets,"
+              f" {thin.get('splits', 0)} cells split below the finest,"
+              f" dihedral [{q.get('min_angle', 0):.2f}, {q.get('max_angle', 0):.2f}]"
+              f" (refined band [{thin.get('band_min_dihedral', 0):.2f}, {thin.get('band_max_dihedral', 0):.2f}]),"
+              f" Hausdorff {fid.get('hausdorff_cells', -1):.2f} cells"
+              + (f" (cap {cap})" if cap is not None else "") + f", {secs:.1f} s"
+              + ("" if ok else "  <- " + "; ".join(why)))
+        if not ok:
+            failures += 1
+            sys.stdout.write(p.stderr[-1000:])
+    return len(surfaces), failures
+
+
 def stage_points3d(cli, corpus, out):
     checker = corpus.parent / "tools" / "check_mesh.py"
     files = sorted(p for p in (corpus / "points3d").iterdir() if p.is_file())
@@ -363,7 +419,8 @@ def stage_exact3d(cli, corpus, out):
 
 
 STAGES = {"tree": stage_tree, "mesh2d": stage_mesh2d, "mesh3d": stage_mesh3d,
-          "points3d": stage_points3d, "smooth3d": stage_smooth3d, "exact3d": stage_exact3d}
+          "points3d": stage_points3d, "smooth3d": stage_smooth3d, "exact3d": stage_exact3d,
+          "thin3d": stage_thin3d}
 
 
 def main():
