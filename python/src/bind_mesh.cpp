@@ -93,6 +93,7 @@ stuffing::Preset preset_named(const std::string& name) {
 
 struct Mesh3dOptions {
   double min_size = 0, max_size = 0;
+  int thin_levels = 0;  // local refinement near thin parts (Mesh3dParams::thin_levels)
   std::string preset = "min_dihedral_safe";
   std::string boundary = "smooth";
   double feature_angle = 30;
@@ -106,6 +107,7 @@ mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv) {
   mesh::Mesh3dParams p;
   p.min_size = o.min_size;
   p.max_size = o.max_size;
+  p.thin_levels = o.thin_levels;
   p.stuffing.preset = preset_named(o.preset);
   p.smooth = o.smooth;
   p.threads = o.threads;
@@ -134,6 +136,9 @@ nb::dict stats3d(const mesh::Mesh3dStats& s, const stuffing::Preset& preset) {
   d["proven_max_dihedral"] = preset.max_dihedral;
   d["feature_corners"] = s.feature_corners;
   d["feature_curves"] = s.feature_curves;
+  d["thin_splits"] = s.thin_splits;
+  d["smallest_side"] = s.smallest_side;
+  d["refined_vertices"] = s.refined_vertices.size();
   return d;
 }
 
@@ -413,6 +418,7 @@ void bind_mesh(nb::module_& m) {
       .def(nb::init<>())
       .def_rw("min_size", &Mesh3dOptions::min_size)
       .def_rw("max_size", &Mesh3dOptions::max_size)
+      .def_rw("thin_levels", &Mesh3dOptions::thin_levels)
       .def_rw("preset", &Mesh3dOptions::preset)
       .def_rw("boundary", &Mesh3dOptions::boundary)
       .def_rw("feature_angle", &Mesh3dOptions::feature_angle)

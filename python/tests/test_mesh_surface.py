@@ -41,6 +41,24 @@ def test_exact_boundary_keeps_the_cube_and_its_named_groups():
         assert np.allclose(m.points[tri][:, :, axis], value, atol=1e-12)
 
 
+def test_thin_levels_refine_a_slab_thinner_than_a_cell():
+    # A slab 0.8 cells thick: the unit cube squeezed to 0.05 in z.
+    v, f, _ = cube_surface()
+    v = np.asarray(v, dtype=float) * np.array([1.0, 1.0, 0.05])
+    plain = treemesh.mesh_surface(v, f, min_size=0.0625)
+    m = treemesh.mesh_surface(v, f, min_size=0.0625, thin_levels=3)
+    assert m.stats["thin_splits"] > 0 and plain.stats["thin_splits"] == 0
+    assert m.stats["smallest_side"] == 0.0625 / 4
+    assert m.is_conforming() == ""
+    vol = tet_volumes(m.points, m.cells)
+    assert np.all(vol > 0)
+    assert abs(vol.sum() - 0.05) < 0.03 * 0.05
+    with pytest.raises(treemesh.ParameterError):
+        treemesh.mesh_surface(v, f, thin_levels=9)
+    with pytest.raises(treemesh.ParameterError):
+        treemesh.mesh_surface(v, f, thin_levels=1.5)
+
+
 def test_a_surface_read_from_a_file_meshes_as_the_cli_meshes_it(tmp_path):
     s = treemesh.read(MESHES / "duct.obj")
     assert isinstance(s, treemesh.Surface)

@@ -44,8 +44,11 @@ def _threads(threads):
 
 
 def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth, check,
-               nv, threads=None):
+               nv, threads=None, thin_levels=0):
     o = _core._Mesh3dOptions()
+    if isinstance(thin_levels, bool) or int(thin_levels) != thin_levels:
+        raise _core.ParameterError(f"thin_levels must be an integer in [0, 8], not {thin_levels!r}")
+    o.thin_levels = int(thin_levels)
     o.min_size = 0.0 if min_size is None else float(min_size)
     o.max_size = 0.0 if max_size is None else float(max_size)
     o.preset = preset
@@ -61,7 +64,7 @@ def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edge
 def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
                  preset="min_dihedral_safe", groups=None, group_names=None, boundary="smooth",
                  feature_angle=30.0, feature_edges=None, smooth=False, size_function=None,
-                 progress=None, check=True, threads=None):
+                 progress=None, check=True, threads=None, thin_levels=0):
     """Tetrahedral mesh of the inside of a closed triangle surface (the CLI's `treemesh mesh
     SURFACE`; docs/mesh3d.md).
 
@@ -87,6 +90,9 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     check          run the validator is_conforming (a failure raises CheckError)
     threads        threads of the parallel stages (None or 0: all cores); the mesh is the same,
                    bit for bit, for every count
+    thin_levels    local refinement: up to this many levels (0-8) below the finest side where
+                   the surface comes closer to itself than two cells (the CLI's --thin-levels;
+                   docs/mesh3d.md#local-refinement-near-thin-parts---thin-levels-n)
     Raises InputError for a surface that is not closed (the defect and where), ParameterError
     for bad parameters."""
     source = ""
@@ -103,7 +109,7 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     g = _arrays.optional(groups, _arrays.ints, "groups", len(f))
     names = _group_name_list(group_names)
     o = _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth,
-                   check, len(v), threads)
+                   check, len(v), threads, thin_levels)
     return Mesh._from_core(_core.mesh_surface(v, f, g, names, source, o, size_function, progress))
 
 
