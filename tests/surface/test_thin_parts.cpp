@@ -63,6 +63,36 @@ TEST(ThinParts, a_narrow_gap_between_two_boxes_is_thin_by_its_width) {
   EXPECT_LE(thin.thinnest_at()[0], 1.03 + 1e-12);
 }
 
+/// A prism along z whose cross-section is the triangle (0,0), (L,0), (L, L tan(angle)): a wedge
+/// of `angle` degrees at x = 0.
+TriangleSurface wedge(double angle) {
+  TriangleSurface s;
+  const double L = 1, w = L * std::tan(angle * M_PI / 180);
+  s.vertices = {{0, 0, 0}, {L, 0, 0}, {L, w, 0}, {0, 0, 1}, {L, 0, 1}, {L, w, 1}};
+  s.triangles = {{0, 2, 1}, {3, 4, 5}, {0, 1, 4}, {0, 4, 3},
+                 {1, 2, 5}, {1, 5, 4}, {2, 0, 3}, {2, 3, 5}};
+  return s;
+}
+
+TEST(ThinParts, a_wedge_of_80_degrees_is_not_thin_one_of_50_is) {
+  // The other face of a wedge counts only when it faces the sample (normals more than 120
+  // degrees apart): an 80-degree crease is a crease, not a thin part; 50 degrees is thin near
+  // its edge.
+  for (double angle : {80.0, 50.0}) {
+    const TriangleSurface s = wedge(angle);
+    check_closed_surface(s);
+    const SurfaceIndex index(s);
+    const ThinParts thin(s, index, 0.05);
+    // Near the wedge's edge at x = 0 (the prism's other corners, 90 and 10 or 40 degrees, are
+    // far away).
+    const double t = thin.thickness_in(around({0.01, 0.005, 0.5}, 0.02));
+    if (angle == 80.0)
+      EXPECT_EQ(t, kInf);
+    else
+      EXPECT_LT(t, 0.05);
+  }
+}
+
 TEST(ThinParts, a_wedge_is_thin_only_near_its_sharp_edge) {
   // A prism with a 10-degree wedge along z: thickness grows from the edge, so only pieces near
   // the edge are thin, along all of it, and only boxes near it see them.

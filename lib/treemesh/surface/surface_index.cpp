@@ -92,13 +92,15 @@ double SurfaceIndex::first_crossing(const Vec<3>& in, const Vec<3>& out) const {
   return std::isfinite(best) ? best : 0.5;
 }
 
-double SurfaceIndex::nearest_hit(const Vec<3>& from, const Vec<3>& to) const {
+double SurfaceIndex::nearest_hit(const Vec<3>& from, const Vec<3>& to,
+                                 const std::function<bool(std::size_t)>& accept) const {
   const K::Segment_3 seg(pt(from), pt(to));
   if (!impl_->tree.do_intersect(seg)) return std::numeric_limits<double>::infinity();
   std::vector<Tree::Intersection_and_primitive_id<K::Segment_3>::Type> hits;
   impl_->tree.all_intersections(seg, std::back_inserter(hits));
   double best = std::numeric_limits<double>::infinity();
   for (const auto& h : hits) {
+    if (accept && !accept(static_cast<std::size_t>(h.second.idx()))) continue;
     if (const auto* p = boost::get<K::Point_3>(&h.first)) {
       best = std::min(best, CGAL::to_double(CGAL::squared_distance(pt(from), *p)));
     } else if (const auto* s2 = boost::get<K::Segment_3>(&h.first)) {

@@ -6,6 +6,8 @@
 /// another is a cavity: the even-odd rule), box and segment intersection, nearest triangle.
 /// The loose octree of issue 5 is meant to compete with this later.
 
+#include <cstddef>
+#include <functional>
 #include <memory>
 
 #include "treemesh/core/export.h"
@@ -29,10 +31,12 @@ class TREEMESH_API SurfaceIndex {
   /// Fraction t in [0, 1] of the first crossing of segment in -> out (in inside, out outside)
   /// with the surface, measured from `in`; 0.5 if none is found (round-off at a tangency).
   double first_crossing(const Vec<3>& in, const Vec<3>& out) const;
-  /// The distance from `from` to the nearest point where segment from -> to meets the surface;
-  /// +infinity when it does not. O(log T + k); a segment that meets nothing's box costs one
-  /// box test at the root.
-  double nearest_hit(const Vec<3>& from, const Vec<3>& to) const;
+  /// The distance from `from` to the nearest point where segment from -> to meets a triangle
+  /// of the surface that `accept` (given its index into TriangleSurface::triangles; null: all)
+  /// accepts; +infinity when there is none. O(log T + k); a segment that meets nothing's box
+  /// costs one box test at the root.
+  double nearest_hit(const Vec<3>& from, const Vec<3>& to,
+                     const std::function<bool(std::size_t)>& accept = {}) const;
   /// The triangle nearest to p (index into TriangleSurface::triangles).
   std::size_t nearest_triangle(const Vec<3>& p) const;
   /// The surface's bounding box.

@@ -46,7 +46,8 @@ struct Piece {
 /// The pieces of one input triangle (normal n, unit) thinner than D.
 class Analyser {
  public:
-  Analyser(const SurfaceIndex& index, double D) : index_(index), D_(D) {}
+  Analyser(const SurfaceIndex& index, const std::vector<Vec<3>>& normals, double D)
+      : index_(index), normals_(normals), D_(D) {}
 
   void triangle(const Vec<3>& a, const Vec<3>& b, const Vec<3>& c, const Vec<3>& n, int depth,
                 std::vector<Piece>& out) const {
@@ -87,19 +88,29 @@ class Analyser {
   }
 
  private:
-  /// The distance from p along its normal line, both ways, to the surface (+inf beyond D).
+  /// The distance from p along its normal line, both ways, to a part of the surface facing it
+  /// (normal more than kFacing degrees from n: the other side of a wall or gap, or of a wedge
+  /// sharper than 180 - kFacing; the other face of a 90-degree crease is not thin there).
+  /// +inf beyond D.
   double thickness(const Vec<3>& p, const Vec<3>& n) const {
     // Start a little off the triangle, so that it does not meet itself.
     const double eps = 1e-6 * D_;
+    const double facing = std::cos(kFacing * M_PI / 180);
+    const auto faces = [&](std::size_t t) {
+      const Vec<3>& m = normals_[t];
+      return n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < facing;
+    };
     double best = kInf;
     for (double dir : {1.0, -1.0}) {
       Vec<3> from, to;
       for (int k = 0; k < 3; ++k) from[k] = p[k] + dir * eps * n[k], to[k] = p[k] + dir * D_ * n[k];
-      best = std::min(best, index_.nearest_hit(from, to) + eps);
+      best = std::min(best, index_.nearest_hit(from, to, faces) + eps);
     }
     return best;
   }
+  static constexpr double kFacing = 120;
   const SurfaceIndex& index_;
+  const std::vector<Vec<3>>& normals_;
   double D_;
 };
 }  // namespace
@@ -117,8 +128,18 @@ ThinParts::~ThinParts() = default;
 
 ThinParts::ThinParts(const TriangleSurface& s, const SurfaceIndex& index, double max_distance)
     : impl_(std::make_unique<Impl>()) {
-  const Analyser analyser(index, max_distance);
   const std::size_t n = s.triangles.size();
+  // Unit normals (zero for a degenerate triangle: it faces nothing).
+  std::vector<Vec<3>> normals(n, Vec<3>{0, 0, 0});
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto& tri = s.triangles[t];
+    const Vec<3>&a = s.vertices[tri[0]], &b = s.vertices[tri[1]], &c = s.vertices[tri[2]];
+    const Vec<3> u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    Vec<3> x{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double len = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    if (len > 0) normals[t] = {x[0] / len, x[1] / len, x[2] / len};
+  }
+  const Analyser analyser(index, normals, max_distance);
   constexpr std::size_t kGrain = 256;
   std::vector<std::vector<Piece>> chunks(parallel::chunk_count(n, kGrain));
   std::vector<std::size_t> touched(chunks.size(), 0);
@@ -127,12 +148,8 @@ ThinParts::ThinParts(const TriangleSurface& s, const SurfaceIndex& index, double
     for (std::size_t t = begin; t < end; ++t) {
       const auto& tri = s.triangles[t];
       const Vec<3>&a = s.vertices[tri[0]], &b = s.vertices[tri[1]], &c = s.vertices[tri[2]];
-      Vec<3> nrm{(b[1] - a[1]) * (c[2] - a[2]) - (b[2] - a[2]) * (c[1] - a[1]),
-                 (b[2] - a[2]) * (c[0] - a[0]) - (b[0] - a[0]) * (c[2] - a[2]),
-                 (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])};
-      const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-      if (!(len > 0)) continue;  // a degenerate triangle has no normal line
-      for (auto& x : nrm) x /= len;
+      const Vec<3>& nrm = normals[t];
+      if (nrm[0] == 0 && nrm[1] == 0 && nrm[2] == 0) continue;  // degenerate: no normal line
       const std::size_t before = out.size();
       analyser.triangle(a, b, c, nrm, 0, out);
       touched[begin / kGrain] += out.size() > before;

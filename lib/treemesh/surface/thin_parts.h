@@ -7,13 +7,15 @@
 /// instead of being lost or joined along an edge.
 ///
 /// Thickness at a point of a triangle: the distance along the triangle's normal line, either
-/// way, to another part of the surface (only distances below max_distance are looked for),
+/// way, to another part of the surface that faces it (a triangle whose normal is more than 120
+/// degrees from this one's, with the surface's orientation: the other side of a wall or a gap,
+/// the other face of a wedge sharper than 60 degrees; a 90-degree crease is not thin), only
+/// distances below max_distance looked for,
 /// taken at seven samples: the centroid and the points 1/2 and 7/8 of the way from it to each
 /// corner. A triangle thin at all seven is thin as a whole (a wall; its thickness is its
 /// largest sample's); one thin at some is split in four, recursively, down to pieces no larger
 /// than max_distance (those keep their thinnest sample's thickness): a wedge's sharp edge or a
-/// needle's tip is thin only near it. A crease of interior angle below 90 degrees is such a
-/// wedge, as it is for the lattice. Cost: 14 segment queries on the surface's AABB tree per
+/// needle's tip is thin only near it. Cost: 14 segment queries on the surface's AABB tree per
 /// triangle and piece (in parallel), most of them a single box test that fails.
 
 #include <cstddef>
