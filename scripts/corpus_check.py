@@ -219,9 +219,9 @@ def stage_mesh3d(cli, corpus, out):
 
 
 # Hausdorff ceilings (finest sides) with --thin-levels 2, where the plain run is a cell or more
-# off (measured at this stop: 0.35, 0.28, 0.41, 1.69; plain 3.30, 1.03, 1.33, 3.08).
+# off (measured at this stop: 0.35, 0.29, 0.41, 0.77; plain 3.30, 1.03, 1.33, 3.08).
 THIN3D_HAUSDORFF = {"screwdriver.ply": 0.5, "bunny.off": 0.5, "couplingdown.off": 0.6,
-                    "step.off": 2.0}
+                    "step.off": 1.0}
 
 
 def stage_thin3d(cli, corpus, out):
