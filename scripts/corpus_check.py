@@ -72,6 +72,31 @@ def check_tet_mesh(checker, vtu, why, lo="9.3171", hi="161.6432", need_output=Tr
         why.append("check_mesh.py failed: " + chk.stdout[-300:].replace("\n", " "))
 
 
+def mesh_model(cli, f, output, stats, args=(), timeout=300):
+    """`treemesh mesh f -o output --stats stats --quiet ARGS`: (process, seconds, stats dict), or
+    None when it did not finish within `timeout` (reported as a failure by the caller)."""
+    try:
+        p, secs = run([str(cli), "mesh", str(f), "-o", str(output), *args, "--stats", str(stats),
+                       "--quiet"], timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None
+    return p, secs, json.loads(stats.read_text()) if stats.exists() else {}
+
+
+def mesh3d_checks(p, s, why, proven_what="dihedral angles outside the proven range"):
+    """The 3D stages' common checks: exit 0, is_conforming, the proven range (stats), and every
+    point of the mesh boundary within one finest side of the input (issue 4)."""
+    if p.returncode != 0:
+        why.append(f"exit {p.returncode}")
+    if s.get("is_conforming") is not True:
+        why.append("is_conforming")
+    if s.get("within_proven_range") is not True:
+        why.append(proven_what)
+    fid, side = s.get("fidelity", {}), s.get("finest_side", 0)
+    if p.returncode == 0 and not (side > 0 and fid.get("mesh_to_input", 1e300) <= side):
+        why.append(f"mesh boundary farther than a cell from the input ({fid.get('mesh_to_input')})")
+
+
 def stage_tree(cli, corpus, out):
     files = sorted(p for d in ("points2d", "points3d") for p in (corpus / d).glob("*") if p.is_file())
     failures = 0
@@ -172,15 +197,12 @@ def stage_mesh3d(cli, corpus, out):
     for f in surfaces + bad:
         is_bad = f in bad
         vtu = out / (f.stem + "_3d.vtu")
-        stats = out / (f.stem + "_3d.json")
-        try:
-            p, secs = run([str(cli), "mesh", str(f), "-o", str(vtu), "--stats", str(stats), "--quiet"],
-                          timeout=300)
-        except subprocess.TimeoutExpired:
+        r = mesh_model(cli, f, vtu, out / (f.stem + "_3d.json"))
+        if r is None:
             print(f"  FAIL {f.parent.name}/{f.name}: no result within 300 s")
             failures += 1
             continue
-        s = json.loads(stats.read_text()) if stats.exists() else {}
+        p, secs, s = r
         q = s.get("quality", {})
         why = []
         if (is_bad or f.name in MESH3D_REFUSED) and p.returncode == 3:
@@ -190,18 +212,10 @@ def stage_mesh3d(cli, corpus, out):
             print(f"  {'ok  ' if ok else 'FAIL'} {f.parent.name}/{f.name}: refused (exit 3){known}: {msg[:150]}")
             failures += 0 if ok else 1
             continue
-        if p.returncode != 0:
-            why.append(f"exit {p.returncode}")
-        if s.get("is_conforming") is not True:
-            why.append("is_conforming")
-        if s.get("within_proven_range") is not True:
-            why.append("dihedral angles outside the proven range")
-        # Fidelity (issue 4): every point of the mesh boundary within one finest cell side of the
-        # input (asserted); the other direction (input to mesh) is reported: it exceeds a cell
-        # where the input has features thinner than a cell, which the lattice drops.
-        fid, side = s.get("fidelity", {}), s.get("finest_side", 0)
-        if p.returncode == 0 and not (side > 0 and fid.get("mesh_to_input", 1e300) <= side):
-            why.append(f"mesh boundary farther than a cell from the input ({fid.get('mesh_to_input')})")
+        # Fidelity (issue 4): mesh -> input within a cell (asserted); the other direction is
+        # reported: it exceeds a cell where the input has features thinner than a cell, which
+        # the lattice drops.
+        mesh3d_checks(p, s, why)
         check_tet_mesh(checker, vtu, why, need_output=p.returncode == 0)
         ok = not why
         print(f"  {'ok  ' if ok else 'FAIL'} {f.parent.name}/{f.name}: {s.get('tetrahedra', '?')} tets,"
@@ -230,26 +244,15 @@ def stage_thin3d(cli, corpus, out):
     failures = 0
     for f in surfaces:
         vtu = out / (f.stem + "_thin.vtu")
-        stats = out / (f.stem + "_thin.json")
-        try:
-            p, secs = run([str(cli), "mesh", str(f), "-o", str(vtu), "--thin-levels", "2",
-                           "--stats", str(stats), "--quiet"], timeout=300)
-        except subprocess.TimeoutExpired:
+        r = mesh_model(cli, f, vtu, out / (f.stem + "_thin.json"), ["--thin-levels", "2"])
+        if r is None:
             print(f"  FAIL {f.name}: no result within 300 s")
             failures += 1
             continue
-        s = json.loads(stats.read_text()) if stats.exists() else {}
+        p, secs, s = r
         q, fid, thin = s.get("quality", {}), s.get("fidelity", {}), s.get("thin", {})
-        side = s.get("finest_side", 0)
         why = []
-        if p.returncode != 0:
-            why.append(f"exit {p.returncode}")
-        if s.get("is_conforming") is not True:
-            why.append("is_conforming")
-        if s.get("within_proven_range") is not True:
-            why.append("dihedral angles outside the proven range away from the refined band")
-        if p.returncode == 0 and not (side > 0 and fid.get("mesh_to_input", 1e300) <= side):
-            why.append(f"mesh boundary farther than a cell from the input ({fid.get('mesh_to_input')})")
+        mesh3d_checks(p, s, why, "dihedral angles outside the proven range away from the refined band")
         cap = THIN3D_HAUSDORFF.get(f.name)
         if cap is not None and not fid.get("hausdorff_cells", 1e300) <= cap:
             why.append(f"Hausdorff {fid.get('hausdorff_cells')} cells above {cap}")
@@ -367,15 +370,12 @@ def stage_exact3d(cli, corpus, out):
     failures = 0
     for f in models:
         msh = out / (f.stem + "_exact.msh")
-        stats = out / (f.stem + "_exact.json")
-        try:
-            p, secs = run([str(cli), "mesh", str(f), "-o", str(msh), "--boundary", "exact",
-                           "--stats", str(stats), "--quiet"], timeout=300)
-        except subprocess.TimeoutExpired:
+        r = mesh_model(cli, f, msh, out / (f.stem + "_exact.json"), ["--boundary", "exact"])
+        if r is None:
             print(f"  FAIL {f.name}: no result within 300 s")
             failures += 1
             continue
-        s = json.loads(stats.read_text()) if stats.exists() else {}
+        p, secs, s = r
         e = s.get("exact_boundary", {})
         why = []
         if p.returncode != 0:

@@ -33,6 +33,18 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 /// One run at finest side bound h_req.
+/// The smoothing of a band (the exact mode's feature band, the refined band): boundary vertices
+/// along the surface; vertices whose tets are above 25 degrees need no visit (measured on
+/// fandisk: band minimum 16.3 against 12.6 with the default 35 and 8 passes, in half the time).
+TetSmoothParams band_smoothing(const Mesh3dParams& params) {
+  TetSmoothParams sp = params.smoothing;
+  if (!sp.progress) sp.progress = params.progress;
+  sp.move_boundary = true;
+  sp.target_angle = std::min(sp.target_angle, 25.0);
+  sp.passes = std::min(sp.passes, 6);
+  return sp;
+}
+
 /// refined_at: the positions of the refined band's vertices (Mesh3dStats::refined_vertices)
 /// after their smoothing; the repair and the exact mode renumber vertices, positions stay.
 TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, const Box<3>& bb,
@@ -122,12 +134,7 @@ TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, con
   st.refined_smooth = {};
   if (std::find(graded.begin(), graded.end(), 1) != graded.end()) {
     // The refined band: smooth its vertices only (the rest keeps the proven range).
-    TetSmoothParams rs = params.smoothing;
-    if (!rs.progress) rs.progress = params.progress;
-    rs.move_boundary = true;
-    // As in the exact mode's band: vertices above 25 degrees need no visit.
-    rs.target_angle = std::min(rs.target_angle, 25.0);
-    rs.passes = std::min(rs.passes, 6);
+    TetSmoothParams rs = band_smoothing(params);
     rs.fixed.clear();
     for (std::uint32_t v = 0; v < graded.size(); ++v)
       if (!graded[v]) rs.fixed.push_back(v);
@@ -217,10 +224,8 @@ void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
   if (!sp.progress) sp.progress = params.progress;
   sp.move_boundary = true;
   if (!params.smooth) {
-    // The band aims at 18 degrees: vertices whose tets are above 25 need no visit (measured on
-    // fandisk: band minimum 16.3 against 12.6 with the default 35 and 8 passes, in half the time).
-    sp.target_angle = std::min(sp.target_angle, 25.0);
-    sp.passes = std::min(sp.passes, 6);
+    // The band aims at 18 degrees (band_smoothing's visits and passes).
+    sp = band_smoothing(params);
     // The second round's max phase must not trade the band's smallest angles below 18.
     sp.max_phase_floor = std::max(sp.max_phase_floor, params.matching.band_min_target);
   }
