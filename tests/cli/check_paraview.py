@@ -4,8 +4,10 @@ ParaView picks for the file name): the tree and its points, a 2D mesh and its bo
 with named groups and its boundary, and the .pvd collections. Checks the reader (the XML
 unstructured-grid reader, not Enzo's for "*.boundary.*"), the cell counts against --stats and
 the array names (CellData region / marker, the FieldData names of the groups).
-Skips (exit 77) unless ParaView is installed: scripts/install-deps installs it (without the
-python3-paraview that would remove libvtk9-dev; ../shared/tools/pvbatch.sh), this script does not.
+Skips (exit 77) unless ParaView is installed and usable: scripts/install-deps installs it
+(without the python3-paraview that would remove libvtk9-dev; ../shared/tools/pvbatch.sh adds its
+Python modules), this script does not; without ../shared a pvbatch that cannot import
+paraview.simple is a skip, not a failure.
 usage: check_paraview.py TREEMESH_CLI SOURCE_DIR WORK_DIR"""
 import json
 import os
@@ -17,23 +19,33 @@ from pathlib import Path
 SKIP = 77
 
 
-def pvbatch_command(source):
-    """The command that runs a pvbatch script headless, or None when ParaView is not installed."""
+def pvbatch_command(source, work):
+    """The command that runs a pvbatch script headless, or None when ParaView is not usable:
+    not installed, or (without ../shared/tools/pvbatch.sh, which adds ParaView's Python path)
+    a pvbatch whose Python cannot import paraview.simple."""
     if not shutil.which("pvbatch"):
         return None
     shared = Path(source).parent / "shared" / "tools" / "pvbatch.sh"
     if shared.exists() and shutil.which("xvfb-run"):
         return [str(shared)]  # it finds pvbatch installed and only adds ParaView's Python path
-    if shutil.which("xvfb-run"):
-        return ["xvfb-run", "-a", "pvbatch"]
-    return ["pvbatch", "--force-offscreen-rendering"]
+    pv = (["xvfb-run", "-a", "pvbatch"] if shutil.which("xvfb-run")
+          else ["pvbatch", "--force-offscreen-rendering"])
+    work.mkdir(parents=True, exist_ok=True)
+    probe = work / "probe.py"
+    probe.write_text("import paraview.simple\n")
+    try:
+        ok = subprocess.run(pv + [str(probe)], capture_output=True, timeout=120).returncode == 0
+    except subprocess.TimeoutExpired:
+        ok = False
+    return pv if ok else None
 
 
 def main():
     cli, source, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
-    pv = pvbatch_command(source)
+    pv = pvbatch_command(source, work)
     if pv is None:
-        print("skipped: ParaView (pvbatch) is not installed")
+        print("skipped: ParaView (pvbatch) is not installed, or its Python modules are not on "
+              "the path (../shared/tools/pvbatch.sh adds them)")
         return SKIP
     work.mkdir(parents=True, exist_ok=True)
     stats = {}
