@@ -339,6 +339,12 @@ std::function<int()> add_mesh_command(CLI::App& app) {
                 "closer to itself than two cells (thin walls, narrow gaps), to two cells across")
       ->capture_default_str()
       ->check(CLI::Range(0, 8));
+  c->add_option("--max-deviation", o->max_deviation,
+                "3D, with --thin-levels: also refine where the surface near a cell deviates from "
+                "flat by more than this fraction of the cell's side (fillets, soft creases; "
+                "0: off; 0.3 is measured in docs/mesh3d.md)")
+      ->capture_default_str()
+      ->check(number_in(0.0, 100.0));
   c->add_option("--preset", o->preset, "3D: stuffing parameters (docs/mesh3d.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"min_dihedral_safe", "max_dihedral_safe", "min_dihedral_unsafe",

@@ -93,6 +93,7 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   params.min_size = o.min_size;
   params.max_size = o.max_size;
   params.thin_levels = o.thin_levels;
+  params.max_deviation = o.max_deviation;
   params.stuffing.preset = preset_named(o.preset);
   params.progress = progress.callback();
   params.smooth = o.smooth;
@@ -368,6 +369,8 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
                        .add("thinnest", ms.thin_triangles + ms.thin_pieces ? ms.thinnest : 0.0)
                        .add("thinnest_at", to_string<3>(ms.thinnest_at))
                        .add("splits", ms.thin_splits)
+                       .add("max_deviation", o.max_deviation)
+                       .add("deviation_splits", ms.deviation_splits)
                        .add("smallest_side", ms.smallest_side)
                        .add("refined_vertices", ms.refined_vertices.size())
                        .add("refined_smooth_moved", ms.refined_smooth.moved)
@@ -438,12 +441,13 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
   if (o.thin_levels > 0)
     std::printf(
         "  %-8s %8s    %zu triangles (%zu pieces) closer than 2 cells to another "
-        "part of the surface (thinnest %g at %s): %zu cells split below the finest, "
-        "smallest side %g; %.3f s to find them, %.3f s to smooth the refined band\n",
+        "part of the surface (thinnest %g at %s): %zu cells split below the finest (%zu where "
+        "the surface bends), smallest side %g; %.3f s to find them, %.3f s to smooth the "
+        "refined band\n",
         "thin", "", ms.thin_triangles, ms.thin_pieces,
         ms.thin_triangles + ms.thin_pieces ? ms.thinnest : 0.0,
-        to_string<3>(ms.thinnest_at).c_str(), ms.thin_splits, ms.smallest_side, ms.thin_s,
-        ms.refined_smooth.seconds);
+        to_string<3>(ms.thinnest_at).c_str(), ms.thin_splits, ms.deviation_splits, ms.smallest_side,
+        ms.thin_s, ms.refined_smooth.seconds);
   std::printf("  %-8s %8.3f s  %zu vertices, %zu tets (graded BCC)\n", "lattice", ms.lattice_s,
               ss.lattice_vertices, ss.lattice_tets);
   std::printf("  %-8s %8.3f s  %zu cut points, %zu warped, %zu whole + %zu stencil tets (%s)\n",

@@ -94,6 +94,7 @@ stuffing::Preset preset_named(const std::string& name) {
 struct Mesh3dOptions {
   double min_size = 0, max_size = 0;
   int thin_levels = 0;  // local refinement near thin parts (Mesh3dParams::thin_levels)
+  double max_deviation = 0;  // and where the surface bends (Mesh3dParams::max_deviation)
   std::string preset = "min_dihedral_safe";
   std::string boundary = "smooth";
   double feature_angle = 30;
@@ -108,6 +109,7 @@ mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv) {
   p.min_size = o.min_size;
   p.max_size = o.max_size;
   p.thin_levels = o.thin_levels;
+  p.max_deviation = o.max_deviation;
   p.stuffing.preset = preset_named(o.preset);
   p.smooth = o.smooth;
   p.threads = o.threads;
@@ -137,6 +139,7 @@ nb::dict stats3d(const mesh::Mesh3dStats& s, const stuffing::Preset& preset) {
   d["feature_corners"] = s.feature_corners;
   d["feature_curves"] = s.feature_curves;
   d["thin_splits"] = s.thin_splits;
+  d["deviation_splits"] = s.deviation_splits;
   d["smallest_side"] = s.smallest_side;
   d["refined_vertices"] = s.refined_vertices.size();
   return d;
@@ -419,6 +422,7 @@ void bind_mesh(nb::module_& m) {
       .def_rw("min_size", &Mesh3dOptions::min_size)
       .def_rw("max_size", &Mesh3dOptions::max_size)
       .def_rw("thin_levels", &Mesh3dOptions::thin_levels)
+      .def_rw("max_deviation", &Mesh3dOptions::max_deviation)
       .def_rw("preset", &Mesh3dOptions::preset)
       .def_rw("boundary", &Mesh3dOptions::boundary)
       .def_rw("feature_angle", &Mesh3dOptions::feature_angle)

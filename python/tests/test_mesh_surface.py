@@ -59,6 +59,22 @@ def test_thin_levels_refine_a_slab_thinner_than_a_cell():
         treemesh.mesh_surface(v, f, thin_levels=1.5)
 
 
+def test_max_deviation_refines_where_the_surface_bends_within_a_cell():
+    # The cube's 90-degree edges are not creases at a feature angle of 120 degrees: with
+    # max_deviation the cells along them are refined (exact mode), without it nothing is.
+    v, f, _ = cube_surface()
+    kw = dict(min_size=0.125, thin_levels=1, boundary="exact", feature_angle=120.0)
+    plain = treemesh.mesh_surface(v, f, **kw)
+    m = treemesh.mesh_surface(v, f, max_deviation=0.3, **kw)
+    assert plain.stats["deviation_splits"] == 0 and m.stats["deviation_splits"] > 0
+    assert m.stats["deviation_splits"] == m.stats["thin_splits"]
+    assert m.is_conforming() == ""
+    assert np.all(tet_volumes(m.points, m.cells) > 0)
+    for bad in (-0.1, float("nan")):
+        with pytest.raises(treemesh.ParameterError):
+            treemesh.mesh_surface(v, f, max_deviation=bad, **kw)
+
+
 def test_a_surface_read_from_a_file_meshes_as_the_cli_meshes_it(tmp_path):
     s = treemesh.read(MESHES / "duct.obj")
     assert isinstance(s, treemesh.Surface)

@@ -44,8 +44,11 @@ def _threads(threads):
 
 
 def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth, check,
-               nv, threads=None, thin_levels=0):
+               nv, threads=None, thin_levels=0, max_deviation=0.0):
     o = _core._Mesh3dOptions()
+    o.max_deviation = float(max_deviation)
+    if not (o.max_deviation >= 0 and o.max_deviation <= 100):
+        raise _core.ParameterError(f"max_deviation must be in [0, 100], not {max_deviation!r}")
     if isinstance(thin_levels, bool) or int(thin_levels) != thin_levels:
         raise _core.ParameterError(f"thin_levels must be an integer in [0, 8], not {thin_levels!r}")
     o.thin_levels = int(thin_levels)
@@ -64,7 +67,7 @@ def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edge
 def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
                  preset="min_dihedral_safe", groups=None, group_names=None, boundary="smooth",
                  feature_angle=30.0, feature_edges=None, smooth=False, size_function=None,
-                 progress=None, check=True, threads=None, thin_levels=0):
+                 progress=None, check=True, threads=None, thin_levels=0, max_deviation=0.0):
     """Tetrahedral mesh of the inside of a closed triangle surface (the CLI's `treemesh mesh
     SURFACE`; docs/mesh3d.md).
 
@@ -93,6 +96,9 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     thin_levels    local refinement: up to this many levels (0-8) below the finest side where
                    the surface comes closer to itself than two cells (the CLI's --thin-levels;
                    docs/mesh3d.md#local-refinement-near-thin-parts---thin-levels-n)
+    max_deviation  with thin_levels: also refine where the surface near a cell deviates from
+                   flat by more than this fraction of the cell's side (fillets, soft creases;
+                   the CLI's --max-deviation; 0: off)
     Raises InputError for a surface that is not closed (the defect and where), ParameterError
     for bad parameters."""
     source = ""
@@ -109,7 +115,7 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     g = _arrays.optional(groups, _arrays.ints, "groups", len(f))
     names = _group_name_list(group_names)
     o = _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth,
-                   check, len(v), threads, thin_levels)
+                   check, len(v), threads, thin_levels, max_deviation)
     return Mesh._from_core(_core.mesh_surface(v, f, g, names, source, o, size_function, progress))
 
 

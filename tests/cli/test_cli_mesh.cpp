@@ -874,12 +874,26 @@ TEST_F(CliMesh, bad_surfaces_and_3d_options) {
   r = run("mesh " + good + " -o " + path("o.vtu") + " --thin-levels 9");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--thin-levels"), std::string::npos) << r.err;
+  r = run("mesh " + good + " -o " + path("o.vtu") + " --thin-levels 1 --max-deviation -0.5");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--max-deviation"), std::string::npos) << r.err;
   EXPECT_EQ(files_in_dir(), 2u);  // the inputs only: nothing half-written
   // The octahedron has no thin part: the summary says so, the mesh is the same.
   r = run("mesh " + good + " -o " + path("t.vtu") + " --thin-levels 2 --stats " + path("t.json"));
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("0 triangles (0 pieces) closer than 2 cells"), std::string::npos) << r.out;
   EXPECT_NE(slurp(path("t.json")).find("\"thin\": {\"levels\": 2"), std::string::npos);
+  // Its 109.5-degree edges are creases at the default feature angle, not bends; at a feature
+  // angle of 120 degrees and --max-deviation they are, and the cells along them are refined.
+  r = run("mesh " + good + " -o " + path("b.vtu") +
+          " --boundary exact --feature-angle 120 --thin-levels 1 --max-deviation 0.3 --stats " +
+          path("b.json"));
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  const FlatJson b = json("b.json");
+  ASSERT_TRUE(b.ok()) << b.error();
+  EXPECT_GT(b.num("thin.deviation_splits"), 0);
+  EXPECT_EQ(b.num("thin.deviation_splits"), b.num("thin.splits"));
+  EXPECT_EQ(b.num("thin.max_deviation"), 0.3);
 }
 
 TEST_F(CliMesh, exact_boundary_on_the_duct_names_its_groups_and_reports_the_contract) {

@@ -7,15 +7,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
 #include "support/boxes.h"
+#include "support/paths.h"
 #include "treemesh/check/conformity.h"
 #include "treemesh/check/quality.h"
 #include "treemesh/check/surface_distance.h"
 #include "treemesh/core/error.h"
+#include "treemesh/io/surface_reader.h"
+#include "treemesh/mesh3d/band_refine.h"
 #include "treemesh/mesh3d/mesh3d.h"
 #include "treemesh/surface/surface_check.h"
+#include "treemesh/surface/surface_deviation.h"
+#include "treemesh/surface/surface_features.h"
+#include "treemesh/surface/surface_index.h"
 
 namespace treemesh::mesh {
 namespace {
@@ -115,6 +122,93 @@ TEST(ThinRefinement, two_boxes_a_third_of_a_cell_apart_stay_apart) {
   EXPECT_EQ(st.non_manifold_edges, 0u);
   EXPECT_EQ(st.regions, 2u);
   EXPECT_NEAR(volume(m), 2 * 0.5 * 0.5 * (0.5 - gap), 0.02);
+}
+
+/// The deviation rule (band_refine.h, surface_deviation.h): on a rotated box whose edges are not
+/// features (a feature angle above their 90 degrees) the cells along its edges are refined and
+/// nowhere else; with its edges as features no piece bends, and nothing is refined.
+TEST(ThinRefinement, cells_are_refined_where_the_surface_bends_within_them_and_only_there) {
+  const TriangleSurface s = rotated(testing::box_surface({0, 0, 0}, {1, 0.7, 0.5}), 0.4, 0.3);
+  check_closed_surface(s);
+  const SurfaceIndex index(s);
+  FeatureParams soft;
+  soft.feature_angle = 120;
+  const SurfaceFeatures creases = detect_features(s, index), none = detect_features(s, index, soft);
+  ASSERT_EQ(creases.edges.size(), 12u);
+  ASSERT_EQ(none.edges.size(), 0u);
+  const BandRoot root = band_root(index.bbox(), 0.0625);
+  BandRefineParams p;
+  p.origin = root.origin;
+  p.side = root.side;
+  p.depth = root.depth;
+  p.extra_depth = 2;
+  p.max_deviation = 0.3;
+  for (const SurfaceFeatures* f : {&creases, &none}) {
+    const SurfaceDeviation bend(s, f);
+    p.deviation = [&](const Box<3>& b) { return bend.deviation_in(b); };
+    std::size_t thin = 0, bent = 0;
+    const tree::Octree t = refine_band(index, p, nullptr, &thin, &bent);
+    EXPECT_EQ(thin, bent);
+    if (f == &creases) {
+      EXPECT_EQ(bent, 0u);
+      EXPECT_EQ(t.depth(), root.depth);
+      continue;
+    }
+    EXPECT_GT(bent, 0u);
+    EXPECT_EQ(t.depth(), root.depth + 2);
+    // Every leaf below the finest level is near an edge of the box: within 4 finest sides of
+    // one of its 12 edges (the rule's box, the cell grown by two of its children's sides, is 3
+    // finest sides wide at the finest level, and it sees a bend when it holds parts of two
+    // faces, the edge between them inside it or not).
+    const double hf = root.finest_side;
+    std::size_t deep = 0;
+    t.for_each_leaf([&](tree::NodeId n) {
+      if (t.node(n).level <= root.depth) return;
+      ++deep;
+      const Box<3> b = t.cell(n);
+      Vec<3> c;
+      for (int a = 0; a < 3; ++a) c[a] = 0.5 * (b.lo[a] + b.hi[a]);
+      double best = 1e300;
+      for (const auto& e : creases.edges) {
+        const Vec<3>&x = s.vertices[e.a], &y = s.vertices[e.b];
+        double tt = 0, len2 = 0;
+        for (int a = 0; a < 3; ++a)
+          tt += (c[a] - x[a]) * (y[a] - x[a]), len2 += (y[a] - x[a]) * (y[a] - x[a]);
+        tt = std::clamp(tt / len2, 0.0, 1.0);
+        double d2 = 0;
+        for (int a = 0; a < 3; ++a) d2 += std::pow(c[a] - x[a] - tt * (y[a] - x[a]), 2);
+        best = std::min(best, std::sqrt(d2));
+      }
+      EXPECT_LT(best, 4 * hf);
+    });
+    EXPECT_GT(deep, 0u);
+  }
+}
+
+/// fandisk (corpus; skipped without ../shared): its rounded edges narrower than a cell (turns of
+/// 11-23 degrees between facets, below the feature angle, 56 degrees in half a cell) were cut
+/// across by boundary triangles (0.13 finest sides off the input in exact mode, with or without
+/// the thin-part rule); with the deviation rule they get finer cells and the boundary follows
+/// them: measured 0.08.
+TEST(ThinRefinement, the_deviation_rule_takes_fandisk_within_a_tenth_of_a_cell) {
+  const std::filesystem::path file =
+      std::filesystem::path(testing::shared_dir()) / "corpus" / "surfaces" / "fandisk.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no corpus at " << file;
+  const TriangleSurface s = io::read_surface(file.string());
+  Mesh3dParams p;
+  p.boundary = BoundaryMode::exact;
+  p.thin_levels = 2;
+  double dist[2];
+  for (int k = 0; k < 2; ++k) {
+    p.max_deviation = k == 0 ? 0 : 0.3;
+    Mesh3dStats st;
+    const TetMesh m = mesh_surface(s, p, &st);
+    EXPECT_EQ(st.deviation_splits > 0, k == 1);
+    expect_valid(m, st);
+    dist[k] = boundary_distance(m, s).hausdorff() / st.finest_side;
+  }
+  EXPECT_GT(dist[0], 0.1);
+  EXPECT_LT(dist[1], 0.1);
 }
 
 TEST(ThinRefinement, parameters) {

@@ -50,20 +50,25 @@ BandSplit band_split(const SurfaceIndex& index, const BandRefineParams& p, const
 }
 
 namespace {
-/// The local refinement rule (band_refine.h) for a cell at or below the finest level.
-bool thin_split(const SurfaceIndex& index, const BandRefineParams& p, const Box<3>& b) {
+/// The local refinement rules (band_refine.h) for a cell at or below the finest level: 0 no
+/// split, 1 thickness, 2 deviation.
+int local_split(const SurfaceIndex& index, const BandRefineParams& p, const Box<3>& b) {
   const double h = b.hi[0] - b.lo[0];
   Box<3> g = b;
   for (int a = 0; a < 3; ++a) g.lo[a] -= h, g.hi[a] += h;  // 2 children's sides
-  return index.meets(g) && p.thickness(g) < 2 * h;
+  if (!index.meets(g)) return 0;
+  if (p.thickness && p.thickness(g) < 2 * h) return 1;
+  if (p.deviation && p.deviation(g) > p.max_deviation * h) return 2;
+  return 0;
 }
 }  // namespace
 
 tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
-                         std::size_t* point_splits, std::size_t* thin_splits) {
+                         std::size_t* point_splits, std::size_t* thin_splits,
+                         std::size_t* deviation_splits) {
   const double hf = std::ldexp(p.side, -p.depth);
-  const int extra = p.thickness ? std::max(0, p.extra_depth) : 0;
-  std::size_t splits = 0, thin = 0;
+  const int extra = p.thickness || p.deviation ? std::max(0, p.extra_depth) : 0;
+  std::size_t splits = 0, thin = 0, bent = 0;
   auto t = tree::Octree::build(std::vector<Vec<3>>{}, p.origin, p.side,
                                {.capacity = 1, .max_depth = p.depth + extra});
   if (p.progress) p.progress({"tree", 0, 0});
@@ -97,8 +102,11 @@ tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
     }
     const int level = t.node(e.node).level;
     if (level >= p.depth) {
-      if (level >= p.depth + extra || !thin_split(index, p, t.cell(e.node))) continue;
+      if (level >= p.depth + extra) continue;
+      const int why = local_split(index, p, t.cell(e.node));
+      if (why == 0) continue;
       ++thin;
+      bent += why == 2;
       const auto first = t.split(e.node);
       for (int k = 0; k < 8; ++k) stack.push_back({first + k, e.begin, e.begin});
       continue;
@@ -126,6 +134,7 @@ tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
   }
   if (point_splits) *point_splits = splits;
   if (thin_splits) *thin_splits = thin;
+  if (deviation_splits) *deviation_splits = bent;
   return t;
 }
 

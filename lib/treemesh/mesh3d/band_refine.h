@@ -14,11 +14,15 @@
 /// The finest side is side / 2^depth; with the band rule every cell within 2 finest sides of the
 /// surface is a finest leaf, which is what stuffing needs (docs/mesh3d.md).
 ///
-/// Local refinement (extra_depth > 0 and a thickness function, e.g. ThinParts): a cell at the
+/// Local refinement (extra_depth > 0 and a thickness or deviation function): a cell at the
 /// finest level or below it, above depth + extra_depth, is split further when its box grown by
-/// 2 of its children's sides meets the surface and the thickness there is below 2 of its own
-/// sides (walls and gaps get at least two cells across). The surface then crosses the level
-/// changes, which stuffing allows with StuffingParams::graded_surface only.
+/// 2 of its children's sides meets the surface and
+///   - the thickness there (e.g. ThinParts) is below 2 of its own sides (walls and gaps get at
+///     least two cells across), or
+///   - the surface there deviates from flat (e.g. SurfaceDeviation) by more than
+///     max_deviation of its own side (fillets and soft creases narrower than a cell).
+/// The surface then crosses the level changes, which stuffing allows with
+/// StuffingParams::graded_surface only.
 
 #include <cstddef>
 #include <functional>
@@ -44,6 +48,10 @@ struct BandRefineParams {
   /// is below twice the cell's side.
   int extra_depth = 0;
   std::function<double(const Box<3>&)> thickness;
+  /// The surface's deviation from flat in a box (model units, 0 for none), and the largest
+  /// allowed, as a fraction of the cell's side (file comment). Null: no such rule.
+  std::function<double(const Box<3>&)> deviation;
+  double max_deviation = 0.05;
   ProgressFn progress;                    ///< stage "tree", done = leaves so far
   /// Stop with a LimitError once the tree has more leaves than this (mesh_limits.h derives it
   /// from max_memory), checked as the refinement goes.
@@ -74,10 +82,12 @@ TREEMESH_API BandSplit band_split(const SurfaceIndex& index, const BandRefinePar
                                   const Box<3>& b, std::size_t points_in_cell);
 
 /// The refined octree (not balanced). point_splits: cells split for the refine_points only;
-/// thin_splits: cells split below the finest level (local refinement).
+/// thin_splits: cells split below the finest level (local refinement), of them
+/// deviation_splits for the deviation rule only.
 /// @throws LimitError when the leaves pass max_leaves.
 TREEMESH_API tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
                                       std::size_t* point_splits = nullptr,
-                                      std::size_t* thin_splits = nullptr);
+                                      std::size_t* thin_splits = nullptr,
+                                      std::size_t* deviation_splits = nullptr);
 
 }  // namespace treemesh::mesh

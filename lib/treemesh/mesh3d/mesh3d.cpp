@@ -21,6 +21,7 @@
 #include "treemesh/mesh3d/manifold_repair.h"
 #include "treemesh/mesh3d/tet_flips.h"
 #include "treemesh/mesh3d/tet_regions.h"
+#include "treemesh/surface/surface_deviation.h"
 #include "treemesh/surface/surface_features.h"
 #include "treemesh/surface/surface_index.h"
 #include "treemesh/surface/thin_parts.h"
@@ -32,7 +33,6 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-/// One run at finest side bound h_req.
 /// The smoothing of a band (the exact mode's feature band, the refined band): boundary vertices
 /// along the surface; vertices whose tets are above 25 degrees need no visit (measured on
 /// fandisk: band minimum 16.3 against 12.6 with the default 35 and 8 passes, in half the time).
@@ -47,9 +47,10 @@ TetSmoothParams band_smoothing(const Mesh3dParams& params) {
 
 /// refined_at: the positions of the refined band's vertices (Mesh3dStats::refined_vertices)
 /// after their smoothing; the repair and the exact mode renumber vertices, positions stay.
+/// features: the input's features (for the deviation rule's smooth pieces), may be null.
 TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, const Box<3>& bb,
-                  double h_req, const Mesh3dParams& params, Mesh3dStats& st,
-                  std::vector<Vec<3>>& refined_at) {
+                  double h_req, const Mesh3dParams& params, const SurfaceFeatures* features,
+                  Mesh3dStats& st, std::vector<Vec<3>>& refined_at) {
   const std::size_t input_triangles = surface.triangles.size();
   const auto t0 = std::chrono::steady_clock::now();
   // The root: hf * 2^depth covering the box with a margin of 3 finest cells (band_refine.h).
@@ -75,6 +76,7 @@ TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, con
   double unit = 0.5 * hf;
   {
     std::unique_ptr<ThinParts> thin;
+    std::unique_ptr<SurfaceDeviation> bend;
     if (params.thin_levels > 0) {
       if (params.progress) params.progress({"thin parts", 0, 0});
       const auto tt = std::chrono::steady_clock::now();
@@ -99,7 +101,13 @@ TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, con
       rp.extra_depth = params.thin_levels;
       rp.thickness = [&](const Box<3>& b) { return thin->thickness_in(b); };
     }
-    auto t = refine_band(index, rp, &st.point_splits, &st.thin_splits);
+    if (params.thin_levels > 0 && params.max_deviation > 0) {
+      bend = std::make_unique<SurfaceDeviation>(surface, features);
+      rp.extra_depth = params.thin_levels;
+      rp.deviation = [&](const Box<3>& b) { return bend->deviation_in(b); };
+      rp.max_deviation = params.max_deviation;
+    }
+    auto t = refine_band(index, rp, &st.point_splits, &st.thin_splits, &st.deviation_splits);
     if (params.progress) params.progress({"balance", 0, 0});
     tree::balance(t, {.kind = tree::BalanceKind::face_edge, .progress = params.progress});
     st.estimate = estimate_mesh(t, index, input_triangles);
@@ -296,19 +304,29 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
   // only (a non-manifold boundary). With the default size, halve it (at most twice) while that
   // happens; then remove the tets of the smaller fans at the remaining bad edges
   // (manifold_repair.h: material thinner than a cell, within a cell of the surface).
+  const bool exact = params.boundary == BoundaryMode::exact;
+  // The features: matched in exact mode; with local refinement they also bound the deviation
+  // rule's smooth pieces.
+  SurfaceFeatures f;
+  const bool want_features = exact || (params.thin_levels > 0 && params.max_deviation > 0);
+  if (want_features) {
+    if (params.progress) params.progress({"features", 0, 0});
+    f = detect_features(s, index, params.features);
+  }
+  const SurfaceFeatures* features_ptr = want_features ? &f : nullptr;
   double h_req = params.min_size > 0 ? params.min_size : extent / kDefaultCellsAcross;
   TetMesh m;
   std::vector<Vec<3>> refined_at;
   for (int attempt = 0;; ++attempt) {
     m = TetMesh{};  // the previous attempt's mesh is not kept alive during the next
     try {
-      m = mesh_once(s, index, bb, h_req, params, st, refined_at);
+      m = mesh_once(s, index, bb, h_req, params, features_ptr, st, refined_at);
     } catch (const LimitError&) {
       if (attempt == 0) throw;
       // The halved size would exceed a limit: mesh at the last size again and repair it.
       h_req *= 2;
       --st.refinements;
-      m = mesh_once(s, index, bb, h_req, params, st, refined_at);
+      m = mesh_once(s, index, bb, h_req, params, features_ptr, st, refined_at);
       st.non_manifold_edges = non_manifold_boundary_edges(m).size();
       break;
     }
@@ -339,10 +357,7 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
   tag_boundary(m, s, index);
   st.regions = label_tet_regions(m);
   st.tags_s = seconds_since(t3);
-  const bool exact = params.boundary == BoundaryMode::exact;
   if (exact) {
-    if (params.progress) params.progress({"features", 0, 0});
-    const SurfaceFeatures f = detect_features(s, index, params.features);
     st.feature_edges = f.edges.size();
     st.feature_corners = f.corners.size();
     st.feature_curves = f.curves.size();

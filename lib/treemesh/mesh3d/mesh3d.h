@@ -64,6 +64,15 @@ struct Mesh3dParams {
   /// surface then crosses level changes (StuffingParams::graded_surface): no proven angle bound
   /// for the tets there. Default 0 (off).
   int thin_levels = 0;
+  /// With thin_levels > 0, also refine (up to thin_levels below the finest) where the surface in
+  /// a cell's neighbourhood (the cell grown by two of its children's sides) deviates from flat
+  /// by more than this fraction of the cell's side (surface/surface_deviation.h: fillets and
+  /// soft creases narrower than a cell; the feature edges of `features` split the pieces, so
+  /// the creases the exact mode keeps do not count). <= 0 (default): off. Measured in
+  /// docs/mesh3d.md: 0.3 takes fandisk, casting and the screwdriver to within 0.1 cell of the
+  /// input in exact mode, but costs fandisk one curve and anchor four; on scans in the smooth
+  /// mode the refined band leaves the proven range (armadillo [8.71, 177.04]).
+  double max_deviation = 0;
   /// Depth limit of the octree. Default 20; a min_size needing more is a ParameterError.
   int max_depth = 20;
   /// Where the boundary is still non-manifold after the default size's halvings (or at a given
@@ -109,6 +118,7 @@ struct Mesh3dStats {
   /// surface and those parts (thin_parts.h), the smallest such distance and a point where it was
   /// found, cells split below the finest level, and the smallest leaf side.
   std::size_t thin_triangles = 0, thin_pieces = 0, thin_splits = 0;
+  std::size_t deviation_splits = 0;  ///< of thin_splits, for the deviation rule only
   double thinnest = 0;
   Vec<3> thinnest_at{0, 0, 0};
   double smallest_side = 0;

@@ -3,11 +3,6 @@
 // over the thin (sub-)triangles for box queries.
 #include "treemesh/surface/thin_parts.h"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -15,15 +10,15 @@
 #include <vector>
 
 #include "treemesh/core/parallel.h"
+#include "treemesh/surface/detail/plain_triangle_tree.h"
 
 namespace treemesh::mesh {
 
 namespace {
-using K = CGAL::Simple_cartesian<double>;
-using Triangles = std::vector<K::Triangle_3>;
-using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-K::Point_3 pt(const Vec<3>& p) { return {p[0], p[1], p[2]}; }
+using K = detail::PlainKernel;
+using Triangles = detail::PlainTriangles;
+using Tree = detail::PlainTriangleTree;
+const auto pt = detail::plain_point;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kSamples = 7;
 constexpr int kMaxSubdivision = 8;  // 4^8 sub-triangles at most per input triangle
@@ -173,8 +168,7 @@ ThinParts::ThinParts(const TriangleSurface& s, const SurfaceIndex& index, double
 double ThinParts::thickness_in(const Box<3>& b) const {
   if (impl_->triangles.empty()) return kInf;
   std::vector<Tree::Primitive_id> hit;
-  impl_->tree.all_intersected_primitives(K::Iso_cuboid_3(pt(b.lo), pt(b.hi)),
-                                         std::back_inserter(hit));
+  impl_->tree.all_intersected_primitives(detail::plain_box(b), std::back_inserter(hit));
   double best = kInf;
   for (const auto& id : hit)
     best =
