@@ -36,7 +36,9 @@ results. Skips (exit 0, with a message) when the corpus is absent.
                  band (stats), check_mesh.py with the proven range on the whole mesh (refined band
                  included: met on every model today), the mesh boundary within a cell of the
                  input, and the input -> mesh Hausdorff distance under THIN3D_HAUSDORFF on the
-                 models with parts thinner than a cell.
+                 models with parts thinner than a cell; then THIN3D_EXACT: exact mode with
+                 --close-features or --max-deviation, the contract, Hausdorff and angles
+                 measured there.
           smooth3d bunny, fandisk, knot2 and anchor with --smooth: exit 0, is_conforming, the
                  minimum dihedral not lower and the maximum not higher than before the pass,
                  the proven range, check_mesh.py with the proven range, the Hausdorff distance
@@ -236,6 +238,14 @@ def stage_mesh3d(cli, corpus, out):
 # off (measured at this stop: 0.35, 0.29, 0.41, 0.77; plain 3.30, 1.03, 1.33, 3.08).
 THIN3D_HAUSDORFF = {"screwdriver.ply": 0.5, "bunny.off": 0.5, "couplingdown.off": 0.6,
                     "step.off": 1.0}
+# Exact mode with --thin-levels 2 and the optional rules: (model, extra arguments, contract must
+# hold, Hausdorff cap in cells, dihedral range for check_mesh.py). Measured: anchor every curve
+# (32/32, [17.89, 172.84]); bunny00 every feature within [18.07, 149.32]; fandisk 0.08 cells.
+THIN3D_EXACT = [
+    ("anchor.off", ["--close-features"], True, None, ("1", "179.999")),
+    ("bunny00.off", ["--close-features"], True, None, ("18", "150")),
+    ("fandisk.off", ["--max-deviation", "0.3"], False, 0.1, ("18", "150")),
+]
 
 
 def stage_thin3d(cli, corpus, out):
@@ -268,7 +278,46 @@ def stage_thin3d(cli, corpus, out):
         if not ok:
             failures += 1
             sys.stdout.write(p.stderr[-1000:])
-    return len(surfaces), failures
+    # The exact mode with the refinement rules that are not the default (docs/mesh3d.md,
+    # "Bends", "Feature curves close to each other"): what they were measured to reach.
+    extra = 0
+    for name, args, contract, cap, angles in THIN3D_EXACT:
+        f = corpus / "surfaces" / name
+        if not f.exists():
+            continue
+        extra += 1
+        tag = f.stem + "_thin_exact"
+        msh = out / (tag + ".msh")
+        r = mesh_model(cli, f, msh, out / (tag + ".json"),
+                       ["--boundary", "exact", "--thin-levels", "2", *args])
+        if r is None:
+            print(f"  FAIL {name} {' '.join(args)}: no result within 300 s")
+            failures += 1
+            continue
+        p, secs, s = r
+        e, fid = s.get("exact_boundary", {}), s.get("fidelity", {})
+        why = []
+        if p.returncode != 0:
+            why.append(f"exit {p.returncode}")
+        if s.get("is_conforming") is not True:
+            why.append("is_conforming")
+        if contract and e.get("contract_ok") is not True:
+            why.append("the contract no longer holds")
+        if cap is not None and not fid.get("hausdorff_cells", 1e300) <= cap:
+            why.append(f"Hausdorff {fid.get('hausdorff_cells')} cells above {cap}")
+        check_tet_mesh(checker, msh, why, lo=angles[0], hi=angles[1],
+                       need_output=p.returncode == 0)
+        ok = not why
+        print(f"  {'ok  ' if ok else 'FAIL'} {name} exact {' '.join(args)}:"
+              f" {s.get('tetrahedra', '?')} tets,"
+              f" corners {e.get('corners_matched', '?')}/{e.get('corners', '?')},"
+              f" curves {e.get('curves_matched', '?')}/{e.get('curves', '?')},"
+              f" Hausdorff {fid.get('hausdorff_cells', -1):.2f} cells, dihedral within"
+              f" [{angles[0]}, {angles[1]}], {secs:.1f} s" + ("" if ok else "  <- " + "; ".join(why)))
+        if not ok:
+            failures += 1
+            sys.stdout.write(p.stderr[-1000:])
+    return len(surfaces) + extra, failures
 
 
 def stage_points3d(cli, corpus, out):

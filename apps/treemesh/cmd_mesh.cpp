@@ -345,6 +345,9 @@ std::function<int()> add_mesh_command(CLI::App& app) {
                 "0: off; 0.3 is measured in docs/mesh3d.md)")
       ->capture_default_str()
       ->check(number_in(0.0, 100.0));
+  c->add_flag("--close-features", o->close_features,
+              "3D exact, with --thin-levels: also refine where feature curves come closer to "
+              "each other than two cells");
   c->add_option("--preset", o->preset, "3D: stuffing parameters (docs/mesh3d.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"min_dihedral_safe", "max_dihedral_safe", "min_dihedral_unsafe",

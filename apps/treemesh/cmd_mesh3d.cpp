@@ -94,6 +94,7 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   params.max_size = o.max_size;
   params.thin_levels = o.thin_levels;
   params.max_deviation = o.max_deviation;
+  params.close_features = o.close_features;
   params.stuffing.preset = preset_named(o.preset);
   params.progress = progress.callback();
   params.smooth = o.smooth;
@@ -371,6 +372,9 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
                        .add("splits", ms.thin_splits)
                        .add("max_deviation", o.max_deviation)
                        .add("deviation_splits", ms.deviation_splits)
+                       .add("close_feature_pieces", ms.close_feature_pieces)
+                       .add("closest_features", ms.close_feature_pieces ? ms.closest_features : 0.0)
+                       .add("closest_features_at", to_string<3>(ms.closest_features_at))
                        .add("smallest_side", ms.smallest_side)
                        .add("refined_vertices", ms.refined_vertices.size())
                        .add("refined_smooth_moved", ms.refined_smooth.moved)
@@ -448,6 +452,12 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
         ms.thin_triangles + ms.thin_pieces ? ms.thinnest : 0.0,
         to_string<3>(ms.thinnest_at).c_str(), ms.thin_splits, ms.deviation_splits, ms.smallest_side,
         ms.thin_s, ms.refined_smooth.seconds);
+  if (o.thin_levels > 0 && ms.close_feature_pieces > 0)
+    std::printf(
+        "  %-8s %8s    %zu pieces of feature curves closer than 2 cells to another "
+        "curve (closest %g at %s), refined like the thin parts\n",
+        "", "", ms.close_feature_pieces, ms.closest_features,
+        to_string<3>(ms.closest_features_at).c_str());
   std::printf("  %-8s %8.3f s  %zu vertices, %zu tets (graded BCC)\n", "lattice", ms.lattice_s,
               ss.lattice_vertices, ss.lattice_tets);
   std::printf("  %-8s %8.3f s  %zu cut points, %zu warped, %zu whole + %zu stencil tets (%s)\n",

@@ -95,6 +95,7 @@ struct Mesh3dOptions {
   double min_size = 0, max_size = 0;
   int thin_levels = 0;  // local refinement near thin parts (Mesh3dParams::thin_levels)
   double max_deviation = 0;  // and where the surface bends (Mesh3dParams::max_deviation)
+  bool close_features = false;  // and where feature curves come close (exact)
   std::string preset = "min_dihedral_safe";
   std::string boundary = "smooth";
   double feature_angle = 30;
@@ -110,6 +111,7 @@ mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv) {
   p.max_size = o.max_size;
   p.thin_levels = o.thin_levels;
   p.max_deviation = o.max_deviation;
+  p.close_features = o.close_features;
   p.stuffing.preset = preset_named(o.preset);
   p.smooth = o.smooth;
   p.threads = o.threads;
@@ -140,6 +142,7 @@ nb::dict stats3d(const mesh::Mesh3dStats& s, const stuffing::Preset& preset) {
   d["feature_curves"] = s.feature_curves;
   d["thin_splits"] = s.thin_splits;
   d["deviation_splits"] = s.deviation_splits;
+  d["close_feature_pieces"] = s.close_feature_pieces;
   d["smallest_side"] = s.smallest_side;
   d["refined_vertices"] = s.refined_vertices.size();
   return d;
@@ -423,6 +426,7 @@ void bind_mesh(nb::module_& m) {
       .def_rw("max_size", &Mesh3dOptions::max_size)
       .def_rw("thin_levels", &Mesh3dOptions::thin_levels)
       .def_rw("max_deviation", &Mesh3dOptions::max_deviation)
+      .def_rw("close_features", &Mesh3dOptions::close_features)
       .def_rw("preset", &Mesh3dOptions::preset)
       .def_rw("boundary", &Mesh3dOptions::boundary)
       .def_rw("feature_angle", &Mesh3dOptions::feature_angle)

@@ -75,6 +75,17 @@ def test_max_deviation_refines_where_the_surface_bends_within_a_cell():
             treemesh.mesh_surface(v, f, max_deviation=bad, **kw)
 
 
+def test_close_features_refine_where_feature_curves_come_close():
+    # A slab 0.05 thick at cell 0.125: its long edges are 0.4 cells apart.
+    v, f, _ = cube_surface()
+    v = np.asarray(v, dtype=float) * np.array([1.0, 1.0, 0.05])
+    kw = dict(min_size=0.125, thin_levels=1, boundary="exact")
+    m = treemesh.mesh_surface(v, f, close_features=True, **kw)
+    assert m.stats["close_feature_pieces"] > 0
+    assert treemesh.mesh_surface(v, f, **kw).stats["close_feature_pieces"] == 0
+    assert m.is_conforming() == ""
+
+
 def test_a_surface_read_from_a_file_meshes_as_the_cli_meshes_it(tmp_path):
     s = treemesh.read(MESHES / "duct.obj")
     assert isinstance(s, treemesh.Surface)

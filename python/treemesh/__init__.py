@@ -44,8 +44,9 @@ def _threads(threads):
 
 
 def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth, check,
-               nv, threads=None, thin_levels=0, max_deviation=0.0):
+               nv, threads=None, thin_levels=0, max_deviation=0.0, close_features=False):
     o = _core._Mesh3dOptions()
+    o.close_features = bool(close_features)
     o.max_deviation = float(max_deviation)
     if not (o.max_deviation >= 0 and o.max_deviation <= 100):
         raise _core.ParameterError(f"max_deviation must be in [0, 100], not {max_deviation!r}")
@@ -67,7 +68,8 @@ def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edge
 def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
                  preset="min_dihedral_safe", groups=None, group_names=None, boundary="smooth",
                  feature_angle=30.0, feature_edges=None, smooth=False, size_function=None,
-                 progress=None, check=True, threads=None, thin_levels=0, max_deviation=0.0):
+                 progress=None, check=True, threads=None, thin_levels=0, max_deviation=0.0,
+                 close_features=False):
     """Tetrahedral mesh of the inside of a closed triangle surface (the CLI's `treemesh mesh
     SURFACE`; docs/mesh3d.md).
 
@@ -99,6 +101,8 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     max_deviation  with thin_levels: also refine where the surface near a cell deviates from
                    flat by more than this fraction of the cell's side (fillets, soft creases;
                    the CLI's --max-deviation; 0: off)
+    close_features with thin_levels and boundary="exact": also refine where feature curves come
+                   closer to each other than two cells (the CLI's --close-features)
     Raises InputError for a surface that is not closed (the defect and where), ParameterError
     for bad parameters."""
     source = ""
@@ -115,7 +119,7 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     g = _arrays.optional(groups, _arrays.ints, "groups", len(f))
     names = _group_name_list(group_names)
     o = _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth,
-                   check, len(v), threads, thin_levels, max_deviation)
+                   check, len(v), threads, thin_levels, max_deviation, close_features)
     return Mesh._from_core(_core.mesh_surface(v, f, g, names, source, o, size_function, progress))
 
 

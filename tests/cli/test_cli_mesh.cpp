@@ -894,6 +894,13 @@ TEST_F(CliMesh, bad_surfaces_and_3d_options) {
   EXPECT_GT(b.num("thin.deviation_splits"), 0);
   EXPECT_EQ(b.num("thin.deviation_splits"), b.num("thin.splits"));
   EXPECT_EQ(b.num("thin.max_deviation"), 0.3);
+  // Its edges meet at 60 and 90 degrees in its corners only: no curves close to each other.
+  r = run("mesh " + good + " -o " + path("c.vtu") +
+          " --boundary exact --thin-levels 1 --close-features --stats " + path("c.json"));
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  const FlatJson c = json("c.json");
+  ASSERT_TRUE(c.ok()) << c.error();
+  EXPECT_EQ(c.num("thin.close_feature_pieces"), 0);
 }
 
 TEST_F(CliMesh, exact_boundary_on_the_duct_names_its_groups_and_reports_the_contract) {

@@ -211,6 +211,35 @@ TEST(ThinRefinement, the_deviation_rule_takes_fandisk_within_a_tenth_of_a_cell) 
   EXPECT_LT(dist[1], 0.1);
 }
 
+/// anchor (corpus; skipped without ../shared): two edges of its square rod, 1.7 cells wide,
+/// find no boundary path of their own at the band's size (30 of 32 curves, with or without the
+/// thin-part rule); with close_features the cells along the rod's edges are refined and every
+/// corner and curve is matched: the whole exact-boundary contract holds.
+TEST(ThinRefinement, close_features_let_anchor_keep_every_curve) {
+  const std::filesystem::path file =
+      std::filesystem::path(testing::shared_dir()) / "corpus" / "surfaces" / "anchor.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no corpus at " << file;
+  const TriangleSurface s = io::read_surface(file.string());
+  Mesh3dParams p;
+  p.boundary = BoundaryMode::exact;
+  p.thin_levels = 2;
+  for (const bool close : {false, true}) {
+    p.close_features = close;
+    Mesh3dStats st;
+    const TetMesh m = mesh_surface(s, p, &st);
+    // (The proven range away from the feature band is the exact-boundary tests' subject.)
+    const auto conf = is_conforming(m);
+    EXPECT_TRUE(conf.ok) << conf.message;
+    for (const auto& c : m.cells) ASSERT_GT(volume6(m, c), 0);
+    EXPECT_EQ(st.close_feature_pieces > 0, close);
+    EXPECT_EQ(st.matching.corners_matched, st.matching.corners) << close;
+    if (close)
+      EXPECT_EQ(st.matching.curves_matched, st.matching.curves);
+    else
+      EXPECT_LT(st.matching.curves_matched, st.matching.curves);
+  }
+}
+
 TEST(ThinRefinement, parameters) {
   const TriangleSurface s = testing::box_surface({0, 0, 0}, {1, 1, 1});
   Mesh3dParams p;

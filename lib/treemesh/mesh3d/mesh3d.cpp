@@ -21,6 +21,7 @@
 #include "treemesh/mesh3d/manifold_repair.h"
 #include "treemesh/mesh3d/tet_flips.h"
 #include "treemesh/mesh3d/tet_regions.h"
+#include "treemesh/surface/close_features.h"
 #include "treemesh/surface/surface_deviation.h"
 #include "treemesh/surface/surface_features.h"
 #include "treemesh/surface/surface_index.h"
@@ -77,6 +78,7 @@ TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, con
   {
     std::unique_ptr<ThinParts> thin;
     std::unique_ptr<SurfaceDeviation> bend;
+    std::unique_ptr<CloseFeatures> close;
     if (params.thin_levels > 0) {
       if (params.progress) params.progress({"thin parts", 0, 0});
       const auto tt = std::chrono::steady_clock::now();
@@ -97,9 +99,21 @@ TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, con
     rp.progress = params.progress;
     rp.max_leaves = refinement_leaf_cap(params.limits, input_triangles);
     rp.max_memory = memory_limit(params.limits);
-    if (thin && (thin->thin_triangles() > 0 || thin->thin_pieces() > 0)) {
+    if (thin && params.close_features && params.boundary == BoundaryMode::exact && features) {
+      // Exact mode: feature curves closer than two cells are refined too (close_features.h).
+      const auto tc = std::chrono::steady_clock::now();
+      close = std::make_unique<CloseFeatures>(surface, *features, 2 * hf);
+      st.thin_s += seconds_since(tc);
+      st.close_feature_pieces = close->pieces();
+      st.closest_features = close->closest();
+      st.closest_features_at = close->closest_at();
+      if (close->pieces() == 0) close.reset();
+    }
+    if (thin && (thin->thin_triangles() > 0 || thin->thin_pieces() > 0 || close)) {
       rp.extra_depth = params.thin_levels;
-      rp.thickness = [&](const Box<3>& b) { return thin->thickness_in(b); };
+      rp.thickness = [&](const Box<3>& b) {
+        return std::min(thin->thickness_in(b), close ? close->distance_in(b) : HUGE_VAL);
+      };
     }
     if (params.thin_levels > 0 && params.max_deviation > 0) {
       bend = std::make_unique<SurfaceDeviation>(surface, features);

@@ -60,7 +60,8 @@ struct Mesh3dParams {
   stuffing::StuffingParams stuffing;
   /// Local refinement (docs/mesh3d.md, "Local refinement"): up to this many levels below the
   /// finest, the octree is refined where the surface comes closer to itself than two cells
-  /// (thin walls, narrow gaps; surface/thin_parts.h), until they are two cells across. The
+  /// (thin walls, narrow gaps; surface/thin_parts.h), and, with close_features, where feature
+  /// curves come closer to each other than two cells, until they are two cells apart. The
   /// surface then crosses level changes (StuffingParams::graded_surface): no proven angle bound
   /// for the tets there. Default 0 (off).
   int thin_levels = 0;
@@ -73,6 +74,11 @@ struct Mesh3dParams {
   /// input in exact mode, but costs fandisk one curve and anchor four; on scans in the smooth
   /// mode the refined band leaves the proven range (armadillo [8.71, 177.04]).
   double max_deviation = 0;
+  /// With thin_levels > 0 and the exact boundary, also refine where feature curves come closer
+  /// to each other than two cells (surface/close_features.h). Default off. Measured in
+  /// docs/mesh3d.md: every anchor curve matched (32 of 32, Hausdorff 0.18 -> 0.11 cells), but
+  /// fandisk loses three curves (two of its curves are 0.1 cells apart).
+  bool close_features = false;
   /// Depth limit of the octree. Default 20; a min_size needing more is a ParameterError.
   int max_depth = 20;
   /// Where the boundary is still non-manifold after the default size's halvings (or at a given
@@ -119,6 +125,11 @@ struct Mesh3dStats {
   /// found, cells split below the finest level, and the smallest leaf side.
   std::size_t thin_triangles = 0, thin_pieces = 0, thin_splits = 0;
   std::size_t deviation_splits = 0;  ///< of thin_splits, for the deviation rule only
+  /// thin_levels, exact mode: pieces of feature curves closer than two cells to another curve
+  /// (close_features.h; refined like thin parts), the smallest such distance and where.
+  std::size_t close_feature_pieces = 0;
+  double closest_features = 0;
+  Vec<3> closest_features_at{0, 0, 0};
   double thinnest = 0;
   Vec<3> thinnest_at{0, 0, 0};
   double smallest_side = 0;
