@@ -57,6 +57,9 @@ struct Mesh3dRun {
   AngleRange far, band;  // exact: tets away from every moved vertex, and the feature band
   std::vector<std::string> outs;
   std::vector<std::array<double, 3>> cell_quality;  // min, max dihedral, radius ratio (.vtu)
+  // .vtu CellData "proven": 1 where the preset's proof covers the tet (a stuffing tet away from
+  // the feature and refined bands, not a cavity tet), 0 elsewhere.
+  std::vector<std::int32_t> proven;
   double read_s = 0, mesh_s = 0, check_s = 0, quality_s = 0, fidelity_s = 0, write_s = 0;
   double total_s = 0;
 };
@@ -165,14 +168,16 @@ void evaluate_mesh(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
   Stopwatch sw_q;
   const std::vector<char> moved = moved_vertices(m, r);
   const bool keep = o.order == 1 && ends_with(o.output, ".vtu");
-  if (keep) r.cell_quality.resize(m.cells.size());
+  if (keep) r.cell_quality.resize(m.cells.size()), r.proven.assign(m.cells.size(), 0);
   r.q = mesh::quality_report(m, {}, [&](std::size_t c, const mesh::CellQuality& q) {
     if (keep) r.cell_quality[c] = {q.min_angle, q.max_angle, q.radius_ratio};
     (c < n_template ? r.tmpl : r.cavity).add(q.min_angle, q.max_angle);
-    if (moved.empty()) return;
     bool in_band = false;
-    for (auto v : m.cells[c]) in_band = in_band || moved[v];
-    (in_band ? r.band : r.far).add(q.min_angle, q.max_angle);
+    if (!moved.empty()) {
+      for (auto v : m.cells[c]) in_band = in_band || moved[v];
+      (in_band ? r.band : r.far).add(q.min_angle, q.max_angle);
+    }
+    if (keep) r.proven[c] = c < n_template && !in_band;
   });
   r.quality_s = sw_q.seconds();
   const auto& pre = r.params.stuffing.preset;
@@ -190,8 +195,10 @@ void write_outputs(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
   Stopwatch sw_write;
   if (r.conf.ok) {
     progress.stage("output", o.output);
+    std::vector<io::VtuIntArray> arrays;
+    if (!r.proven.empty()) arrays.push_back({"proven", false, &r.proven, nullptr});
     r.outs = write_mesh_output(r.m, o, &r.s, &r.curved,
-                               r.cell_quality.empty() ? nullptr : &r.cell_quality);
+                               r.cell_quality.empty() ? nullptr : &r.cell_quality, &arrays);
   }
   r.write_s = sw_write.seconds();
   progress.done();

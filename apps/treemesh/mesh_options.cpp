@@ -100,7 +100,8 @@ template <int Dim>
 std::vector<std::string> write_mesh_output(const mesh::SimplexMesh<Dim>& m, const MeshOptions& o,
                                            const mesh::TriangleSurface* surface,
                                            fem::CurvedBoundaryStats* curved,
-                                           const std::vector<std::array<double, 3>>* cell_quality) {
+                                           const std::vector<std::array<double, 3>>* cell_quality,
+                                           const std::vector<io::VtuIntArray>* arrays) {
   if (o.order == 2) {
     fem::DofMap<Dim> d = fem::make_dof_map(m, 2);
     if constexpr (Dim == 3) {
@@ -113,6 +114,7 @@ std::vector<std::string> write_mesh_output(const mesh::SimplexMesh<Dim>& m, cons
   } else {
     io::MeshWriteOptions w;
     w.cell_quality = cell_quality;
+    if (arrays) w.vtu_arrays = *arrays;
     w.compress = o.compress;
     w.binary = !o.msh_ascii;
     io::write_mesh(m, o.output, w);
@@ -122,10 +124,12 @@ std::vector<std::string> write_mesh_output(const mesh::SimplexMesh<Dim>& m, cons
 template std::vector<std::string> write_mesh_output<2>(const mesh::TriMesh&, const MeshOptions&,
                                                        const mesh::TriangleSurface*,
                                                        fem::CurvedBoundaryStats*,
-                                                       const std::vector<std::array<double, 3>>*);
+                                                       const std::vector<std::array<double, 3>>*,
+                                                       const std::vector<io::VtuIntArray>*);
 template std::vector<std::string> write_mesh_output<3>(const mesh::TetMesh&, const MeshOptions&,
                                                        const mesh::TriangleSurface*,
                                                        fem::CurvedBoundaryStats*,
-                                                       const std::vector<std::array<double, 3>>*);
+                                                       const std::vector<std::array<double, 3>>*,
+                                                       const std::vector<io::VtuIntArray>*);
 
 }  // namespace treemesh::cli

@@ -9,6 +9,7 @@
 #include "treemesh/fem/curved_boundary.h"
 #include "treemesh/geometry/simplex_mesh.h"
 #include "treemesh/geometry/surface.h"
+#include "treemesh/io/mesh_file.h"
 #include "treemesh/io/point_reader.h"
 
 namespace treemesh::cli {
@@ -63,12 +64,13 @@ void check_outputs(const MeshOptions& o, int dim);
 /// dof map, in 3D with the boundary midpoints on `surface` when given: fem/curved_boundary.h,
 /// reported in `curved`) and returns the files written.
 /// `cell_quality`: the .vtu's min_angle, max_angle and quality per cell when the caller has them
-/// (io::MeshWriteOptions::cell_quality).
+/// (io::MeshWriteOptions::cell_quality); `arrays`: extra .vtu arrays (vtu_arrays).
 template <int Dim>
 std::vector<std::string> write_mesh_output(
     const mesh::SimplexMesh<Dim>& m, const MeshOptions& o,
     const mesh::TriangleSurface* surface = nullptr, fem::CurvedBoundaryStats* curved = nullptr,
-    const std::vector<std::array<double, 3>>* cell_quality = nullptr);
+    const std::vector<std::array<double, 3>>* cell_quality = nullptr,
+    const std::vector<io::VtuIntArray>* arrays = nullptr);
 
 /// Runs the 3D mesher (cmd_mesh3d.cpp) on the surface file o.input (points == nullptr) or on a
 /// 3D point set already read from it in read_s seconds; returns the exit code.

@@ -1,5 +1,6 @@
 """treemesh.mesh_surface: the 3D mesher from numpy arrays and from files, its guarantees, its
 errors (the CLI's messages), progress, size functions and the GIL."""
+import json
 import subprocess
 import threading
 import time
@@ -99,6 +100,24 @@ def test_a_surface_read_from_a_file_meshes_as_the_cli_meshes_it(tmp_path):
                         "--min-size", "0.125", "-o", str(out), "-q"], check=True)
         c = treemesh.read(out)
         assert len(c.cells) == len(m.cells) and np.array_equal(c.points, m.points)
+
+
+def test_the_cli_vtu_marks_the_tets_the_proof_covers(tmp_path):
+    # CellData "proven": 1 for the stuffing tets away from the feature band (they keep the
+    # preset's range), 0 for the band; as many 0 as the summary's band tets.
+    meshio = pytest.importorskip("meshio")
+    if not cli():
+        pytest.skip("no treemesh CLI")
+    out, js = tmp_path / "duct.vtu", tmp_path / "duct.json"
+    subprocess.run([cli(), "mesh", str(MESHES / "duct.obj"), "--boundary", "exact",
+                    "--min-size", "0.125", "-o", str(out), "--stats", str(js), "-q"], check=True)
+    cd = {k: v[0] for k, v in meshio.read(out).cell_data.items()}
+    proven = cd["proven"]
+    assert set(np.unique(proven)) == {0, 1}
+    assert (proven == 0).sum() == json.loads(js.read_text())["thin"]["band_tets"]
+    lo, hi = treemesh.PRESETS["min_dihedral_safe"]
+    assert cd["min_angle"][proven == 1].min() >= lo - 1e-9
+    assert cd["max_angle"][proven == 1].max() <= hi + 1e-9
 
 
 def test_presets_set_the_range_and_an_unknown_one_is_a_parameter_error():
