@@ -130,8 +130,12 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
 std::vector<char> moved_vertices(const mesh::TetMesh& m, const Mesh3dRun& r) {
   const bool bands = r.exact || !r.ms.refined_vertices.empty();
   std::vector<char> moved(bands ? m.vertices.size() : 0, 0);
-  for (auto v : r.ms.matching.moved) moved[v] = 1;
-  for (auto v : r.ms.refined_vertices) moved[v] = 1;
+  // (Ids of the mesher's numbering; a stage after it that renumbers, --points-as-vertices,
+  // runs on the box of a point set, which has neither band.)
+  for (auto v : r.ms.matching.moved)
+    if (v < moved.size()) moved[v] = 1;
+  for (auto v : r.ms.refined_vertices)
+    if (v < moved.size()) moved[v] = 1;
   return moved;
 }
 

@@ -51,7 +51,7 @@ struct BandRefineParams {
   /// The surface's deviation from flat in a box (model units, 0 for none), and the largest
   /// allowed, as a fraction of the cell's side (file comment). Null: no such rule.
   std::function<double(const Box<3>&)> deviation;
-  double max_deviation = 0.05;
+  double max_deviation = 0.3;
   ProgressFn progress;                    ///< stage "tree", done = leaves so far
   /// Stop with a LimitError once the tree has more leaves than this (mesh_limits.h derives it
   /// from max_memory), checked as the refinement goes.

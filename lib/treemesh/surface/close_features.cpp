@@ -139,8 +139,11 @@ CloseFeatures::CloseFeatures(const TriangleSurface& s, const SurfaceFeatures& f,
         if (!(d < D) || d >= best) continue;
         if (o.curve == sg.curve) {
           // Its own neighbourhood along the curve (both ways round a loop) does not count.
+          // (A curve from a corner back to the same corner wraps round like a loop.)
           double along = std::abs(o.arc + w * dist(o.a, o.b) - t);
-          if (f.curves[sg.curve].closed) along = std::min(along, length[sg.curve] - along);
+          const auto& cv = f.curves[sg.curve].vertices;
+          if (f.curves[sg.curve].closed || cv.front() == cv.back())
+            along = std::min(along, length[sg.curve] - along);
           if (along < 1.5 * d + 1e-12 * D) continue;
         } else {
           std::uint32_t theirs[2];

@@ -13,9 +13,11 @@
 namespace treemesh::mesh {
 
 namespace {
-/// A triangle clipped by a box: at most 3 + 6 corners.
+/// A triangle clipped by a box: at most 3 + 6 corners in exact arithmetic; room for round-off
+/// near the planes (a clip that would pass the room stops adding corners).
 struct Polygon {
-  std::array<Vec<3>, 10> p;
+  static constexpr int kRoom = 16;
+  std::array<Vec<3>, kRoom> p;
   int n = 0;
 };
 
@@ -27,6 +29,7 @@ void clip(Polygon& poly, int axis, double v, bool up) {
     const Vec<3>& b = poly.p[(i + 1) % poly.n];
     const double da = up ? a[axis] - v : v - a[axis];
     const double db = up ? b[axis] - v : v - b[axis];
+    if (out.n + 2 > Polygon::kRoom) break;
     if (da >= 0) out.p[out.n++] = a;
     if ((da >= 0) != (db >= 0)) {
       const double t = da / (da - db);

@@ -13,8 +13,9 @@
 /// corners from that plane (the surface inside b is the union of those polygons, so this is
 /// the largest distance of any of its points). The box's deviation is the largest over its
 /// pieces. A flat piece, however it is triangulated, has deviation 0; a fillet of radius R
-/// across a box of side L has about L^2 / (8 R) once R > L, and about L * tan(turn / 2) / 2
-/// while it is narrower than the box. Scan noise deviates by its amplitude only.
+/// across a box of side L has about 2/3 of its sag L^2 / (8 R) once R > L, and about
+/// L * tan(turn / 2) / 4 while it is narrower than the box. Scan noise deviates by its
+/// amplitude only.
 /// Cost: one box query on an AABB tree of the triangles, and a clip per triangle found.
 
 #include <array>
