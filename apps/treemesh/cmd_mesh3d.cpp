@@ -74,6 +74,11 @@ void check_mesh3d_options(const MeshOptions& o, const io::PointSet* points) {
     throw ParameterError("--boundary exact needs a surface (a point set's box is already exact)");
   if (!o.feature_edges.empty() && o.boundary != "exact")
     throw ParameterError("--feature-edges needs --boundary exact");
+  if (o.max_deviation > 0 && o.thin_levels == 0)
+    throw ParameterError(
+        "--max-deviation refines below the finest level: it needs --thin-levels N");
+  if (o.close_features && (o.thin_levels == 0 || o.boundary != "exact"))
+    throw ParameterError("--close-features needs --thin-levels N and --boundary exact");
   check_outputs(o, 3);
 }
 

@@ -877,6 +877,14 @@ TEST_F(CliMesh, bad_surfaces_and_3d_options) {
   r = run("mesh " + good + " -o " + path("o.vtu") + " --thin-levels 1 --max-deviation -0.5");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--max-deviation"), std::string::npos) << r.err;
+  // The two optional rules work through the refinement levels (and the features): without
+  // them, a clear error rather than an option that silently does nothing.
+  r = run("mesh " + good + " -o " + path("o.vtu") + " --max-deviation 0.3");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("needs --thin-levels"), std::string::npos) << r.err;
+  r = run("mesh " + good + " -o " + path("o.vtu") + " --thin-levels 1 --close-features");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--boundary exact"), std::string::npos) << r.err;
   EXPECT_EQ(files_in_dir(), 2u);  // the inputs only: nothing half-written
   // The octahedron has no thin part: the summary says so, the mesh is the same.
   r = run("mesh " + good + " -o " + path("t.vtu") + " --thin-levels 2 --stats " + path("t.json"));
