@@ -157,20 +157,33 @@ void check_contract(Progress& progress, Mesh3dRun& r) {
   r.check_s += sw.seconds();
 }
 
-/// The CLI's stages on the mesh: is_conforming (unless --no-check), quality, fidelity, and the
-/// dihedral ranges of the template and cavity tets.
+/// The CLI's stages on the mesh: is_conforming (unless --no-check) beside the fidelity (both only
+/// read the mesh: concurrently when there is a thread to spare, so their seconds overlap), then
+/// the quality report with the dihedral ranges of the template and cavity tets, then the exact
+/// contract.
 void evaluate_mesh(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
   const mesh::TetMesh& m = r.m;
   // With --points-as-vertices TetGen's cavity tets come last (point_vertices.h): the template
   // tets keep the proven range, the cavity tets are reported apart.
   const std::size_t n_template = m.cells.size() - r.ps.vertices.strip_tets;
   const std::string tets_text = std::to_string(m.cells.size()) + " tets";
-  if (!o.no_check) {
-    progress.stage("checks", "is_conforming on " + tets_text);
+  progress.stage(o.no_check ? "fidelity" : "checks",
+                 (o.no_check ? std::string() : "is_conforming on " + tets_text + ", ") +
+                     "fidelity on " + std::to_string(m.boundary.size()) + " boundary triangles");
+  auto check = [&] {
+    if (o.no_check) return;
     Stopwatch sw;
     r.conf = mesh::is_conforming(m);
     r.check_s = sw.seconds();
-  }
+  };
+  // Fidelity beside the check (quality after it: its per-cell arrays would add to the check's
+  // facet table in the peak memory).
+  auto fidelity = [&] {
+    Stopwatch sw_fid;
+    r.fid = mesh::boundary_distance(m, r.s);
+    r.fidelity_s = sw_fid.seconds();
+  };
+  treemesh::concurrently(check, fidelity);
   progress.stage("quality", tets_text);
   // One pass: the report, the dihedral ranges of the populations (template / cavity; exact:
   // feature band / far) and the per-cell values the .vtu writes.
@@ -190,10 +203,6 @@ void evaluate_mesh(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
   });
   r.quality_s = sw_q.seconds();
   const auto& pre = r.params.stuffing.preset;
-  progress.stage("fidelity", std::to_string(m.boundary.size()) + " boundary triangles");
-  Stopwatch sw_fid;
-  r.fid = mesh::boundary_distance(m, r.s);
-  r.fidelity_s = sw_fid.seconds();
   const AngleRange& proven = moved.empty() ? r.tmpl : r.far;
   r.in_range = proven.min >= pre.min_dihedral - 1e-9 && proven.max <= pre.max_dihedral + 1e-9;
   if (r.exact && !o.no_check) check_contract(progress, r);
@@ -211,7 +220,6 @@ void write_outputs(const MeshOptions& o, Progress& progress, Mesh3dRun& r) {
   }
   r.write_s = sw_write.seconds();
   progress.done();
-  r.total_s = r.read_s + r.mesh_s + r.check_s + r.quality_s + r.fidelity_s + r.write_s;
 }
 
 /// The "seconds" object of the stats: each stage's time.
@@ -592,12 +600,13 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
   check_mesh3d_options(o, points);
   Progress progress(o.quiet);
   Mesh3dRun r;
-  Stopwatch sw_read;
+  Stopwatch sw_read;  // also the wall clock of everything after reading the point set
   r.s = domain_surface(o, points);
   r.read_s = read_s + sw_read.seconds();
   mesh_domain(o, points, progress, r);
   evaluate_mesh(o, progress, r);
   write_outputs(o, progress, r);
+  r.total_s = read_s + sw_read.seconds();  // wall: check, quality and fidelity overlap
   if (!o.stats.empty()) write_stats(o, points, r);
   if (!o.quiet) {
     print_mesher_summary(o, points, r);

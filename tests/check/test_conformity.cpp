@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "treemesh/check/conformity.h"
+#include "treemesh/core/threads.h"
 
 namespace treemesh::mesh {
 namespace {
@@ -355,6 +356,24 @@ TEST(Conformity3D, interior_faces_may_be_listed_unless_forbidden) {
   expect_ok(is_conforming(m));
   expect_fail(is_conforming(m, {.allow_interior_facets = false}),
               {"boundary facet 12", "is interior", "tetrahedra 0 and 1"});
+}
+
+TEST(Conformity3D, the_first_bad_tetrahedron_is_reported_whatever_the_thread_count) {
+  // 18^3 cubes = 34992 tets: the orientation check runs in chunks of 16384 (in parallel); the
+  // first bad tet in cell order is the one named, also when a later chunk finds its own first.
+  Tet m = kuhn_cubes(18);
+  ASSERT_GT(m.cells.size(), 2 * 16384u);
+  std::swap(m.cells[30000][2], m.cells[30000][3]);
+  std::swap(m.cells[20000][2], m.cells[20000][3]);
+  for (int threads : {1, 2}) {
+    treemesh::with_threads(threads, [&] {
+      expect_fail(is_conforming(m), {"tetrahedron 20000", "negatively oriented"});
+    });
+  }
+  std::swap(m.cells[20000][2], m.cells[20000][3]);
+  std::swap(m.cells[5][2], m.cells[5][3]);
+  for (int threads : {1, 2})
+    treemesh::with_threads(threads, [&] { expect_fail(is_conforming(m), {"tetrahedron 5 ("}); });
 }
 
 TEST(Conformity3D, flipped_and_flat_tetrahedra_fail) {

@@ -113,4 +113,48 @@ TEST(Parallel, WithThreadsLimitsTheWorkers) {
   EXPECT_THROW(with_threads(-2, [] {}), ParameterError);
 }
 
+TEST(Parallel, ConcurrentlyRunsBothAndRethrowsTheFirstsException) {
+  // One thread: a, then b, on the calling thread; a's exception skips b.
+  with_threads(1, [] {
+    std::vector<int> order;
+    concurrently([&] { order.push_back(1); }, [&] { order.push_back(2); });
+    EXPECT_EQ(order, (std::vector<int>{1, 2}));
+    bool b_ran = false;
+    EXPECT_THROW(concurrently([] { throw std::runtime_error("a"); }, [&] { b_ran = true; }),
+                 std::runtime_error);
+    EXPECT_FALSE(b_ran);
+  });
+  // Two threads (where the machine has them): both run, and when both throw, a's error wins
+  // whichever finishes first; each may run parallel loops of its own.
+  with_threads(2, [] {
+    std::atomic<int> sum{0};
+    concurrently(
+        [&] { parallel::for_chunks(100, 7, [&](std::size_t b, std::size_t e) { sum += e - b; }); },
+        [&] { parallel::for_chunks(50, 3, [&](std::size_t b, std::size_t e) { sum += e - b; }); });
+    EXPECT_EQ(sum.load(), 150);
+    for (int slow : {0, 1}) {
+      try {
+        concurrently(
+            [&] {
+              if (slow == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+              throw std::runtime_error("a");
+            },
+            [&] {
+              if (slow == 1) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+              throw std::logic_error("b");
+            });
+        ADD_FAILURE() << "nothing thrown";
+      } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "a");
+      } catch (...) {
+        ADD_FAILURE() << "b's exception instead of a's";
+      }
+    }
+    bool a_ran = false;
+    EXPECT_THROW(concurrently([&] { a_ran = true; }, [] { throw std::logic_error("b"); }),
+                 std::logic_error);
+    EXPECT_TRUE(a_ran);
+  });
+}
+
 }  // namespace

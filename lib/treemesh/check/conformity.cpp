@@ -12,6 +12,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <array>
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "treemesh/core/format.h"
+#include "treemesh/core/parallel.h"
 
 namespace treemesh::mesh {
 
@@ -246,7 +248,10 @@ class FacetTable {
     }
     for (std::size_t v = start_.size() - 1; v > 0; --v) start_[v] = start_[v - 1];
     start_[0] = 0;
-    for (std::size_t v = 0; v + 1 < start_.size(); ++v) sort_bucket(start_[v], start_[v + 1]);
+    // The buckets are disjoint: sorted in parallel chunks of vertices (the same result).
+    parallel::for_chunks(start_.size() - 1, 8192, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v) sort_bucket(start_[v], start_[v + 1]);
+    });
   }
 
   std::size_t size() const { return size_; }
@@ -377,24 +382,36 @@ Validation check_indices(const SimplexMesh<Dim>& m, const Describe<Dim>& d,
   return {};
 }
 
-/// Check 4: every cell is non-degenerate and positively oriented.
+/// Check 4: every cell is non-degenerate and positively oriented (in parallel chunks; the first
+/// bad cell in cell order is reported).
 template <int Dim>
 Validation check_orientation(const SimplexMesh<Dim>& m, const Describe<Dim>& d) {
-  for (std::size_t c = 0; c < m.cells.size(); ++c) {
+  auto orient = [&](std::size_t c) {
     const auto& t = m.cells[c];
-    CGAL::Orientation o;
     if constexpr (Dim == 2)
-      o = CGAL::orientation(point<2>(m.vertices[t[0]]), point<2>(m.vertices[t[1]]),
-                            point<2>(m.vertices[t[2]]));
+      return CGAL::orientation(point<2>(m.vertices[t[0]]), point<2>(m.vertices[t[1]]),
+                               point<2>(m.vertices[t[2]]));
     else
-      o = CGAL::orientation(point<3>(m.vertices[t[0]]), point<3>(m.vertices[t[1]]),
-                            point<3>(m.vertices[t[2]]), point<3>(m.vertices[t[3]]));
-    if (o == CGAL::ZERO)
+      return CGAL::orientation(point<3>(m.vertices[t[0]]), point<3>(m.vertices[t[1]]),
+                               point<3>(m.vertices[t[2]]), point<3>(m.vertices[t[3]]));
+  };
+  const std::size_t nc = m.cells.size();
+  constexpr std::size_t kGrain = 16384;
+  std::vector<std::size_t> first_bad(parallel::chunk_count(nc, kGrain), nc);
+  parallel::for_chunks(nc, kGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c)
+      if (orient(c) != CGAL::POSITIVE) {
+        first_bad[begin / kGrain] = c;
+        return;
+      }
+  });
+  for (const std::size_t c : first_bad) {
+    if (c == nc) continue;
+    if (orient(c) == CGAL::ZERO)
       return fail(d.cell(c) + " is degenerate: zero " + (Dim == 2 ? "area" : "volume") +
                   (Dim == 2 ? " (collinear corners)" : " (coplanar corners)"));
-    if (o == CGAL::NEGATIVE)
-      return fail(d.cell(c) + " is negatively oriented (" +
-                  (Dim == 2 ? "clockwise" : "det[b - a, c - a, d - a] < 0") + ")");
+    return fail(d.cell(c) + " is negatively oriented (" +
+                (Dim == 2 ? "clockwise" : "det[b - a, c - a, d - a] < 0") + ")");
   }
   return {};
 }
@@ -593,7 +610,8 @@ struct BoundaryTable {
         ridges.push_back({a < b ? std::uint64_t(a) << 32 | b : std::uint64_t(b) << 32 | a, a > b,
                           cells[k], static_cast<std::uint32_t>(k)});
       }
-    std::sort(ridges.begin(), ridges.end());
+    // A total order without ties (the face is unique): the parallel sort gives the same order.
+    tbb::parallel_sort(ridges.begin(), ridges.end());
   }
 };
 
@@ -931,13 +949,30 @@ bool boundary_rules_out_hanging(const SimplexMesh<3>& m, const BoundaryTable& bt
     }
     boxes.emplace_back(lo, hi, k);
   }
+  // The candidate pairs are tested in parallel batches (only whether any pair meets matters).
   bool meet = false;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> batch;
+  constexpr std::size_t kBatch = 1 << 16;
+  batch.reserve(kBatch);
+  auto test_batch = [&] {
+    std::vector<char> hit(parallel::chunk_count(batch.size(), 2048), 0);
+    parallel::for_chunks(batch.size(), 2048, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end && !hit[begin / 2048]; ++i)
+        hit[begin / 2048] =
+            boundary_faces_meet(m, bt.faces[batch[i].first], bt.faces[batch[i].second]);
+    });
+    meet = meet || std::find(hit.begin(), hit.end(), 1) != hit.end();
+    batch.clear();
+  };
   CGAL::box_self_intersection_d(
       boxes.begin(), boxes.end(),
       [&](const Box& x, const Box& y) {
-        if (!meet) meet = boundary_faces_meet(m, bt.faces[x.info()], bt.faces[y.info()]);
+        if (meet) return;
+        batch.emplace_back(x.info(), y.info());
+        if (batch.size() == kBatch) test_batch();
       },
       std::ptrdiff_t{1000});
+  if (!meet) test_batch();
   if (meet) return false;
   // Several components (embedded, so they meet at most in vertices): nested ones must alternate
   // body / cavity (conformity.h). A few are the case to speed up (separate or linked bodies,

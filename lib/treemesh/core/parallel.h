@@ -12,9 +12,12 @@
 ///   for_chunks(n, g, f)  f(begin, end) on the chunks [k g, min(n, (k + 1) g)) in parallel
 ///   ordered(n, g, p, c)  p(begin, end) -> T in parallel, c(T&&, begin, end) on one thread at a
 ///                        time in chunk order (a TBB pipeline; a bounded window of chunks alive)
+///   both(a, b)           a() and b() concurrently when the arena has a thread to spare (each
+///                        may run parallel loops itself); a's exception first
 
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
@@ -67,6 +70,36 @@ void for_chunks(std::size_t n, std::size_t grain, F&& f) {
       tbb::simple_partitioner());
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
+}
+
+/// a() and b(), concurrently when the arena allows; both finish, and if either throws, a's
+/// exception is rethrown if it threw, else b's. With one thread: a(), then b() (not run when a
+/// throws).
+template <class A, class B>
+void both(A&& a, B&& b) {
+  std::exception_ptr ea, eb;
+  if (tbb::this_task_arena::max_concurrency() < 2) {
+    a();  // an exception from a: b is not needed
+    b();
+    return;
+  }
+  tbb::parallel_invoke(
+      [&] {
+        try {
+          a();
+        } catch (...) {
+          ea = std::current_exception();
+        }
+      },
+      [&] {
+        try {
+          b();
+        } catch (...) {
+          eb = std::current_exception();
+        }
+      });
+  if (ea) std::rethrow_exception(ea);
+  if (eb) std::rethrow_exception(eb);
 }
 
 /// produce(begin, end) -> T for the chunks of `grain` items of [0, n) in parallel (at most

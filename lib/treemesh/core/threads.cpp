@@ -15,4 +15,8 @@ void with_threads(int threads, const std::function<void()>& f) {
   parallel::with_threads(thread_count(threads), f);
 }
 
+void concurrently(const std::function<void()>& a, const std::function<void()>& b) {
+  parallel::both(a, b);
+}
+
 }  // namespace treemesh

@@ -85,13 +85,13 @@ tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
     std::size_t begin, end;
   };
   std::vector<Entry> stack{{t.root(), 0, pts.size()}};
-  std::size_t done = 0;
+  std::size_t done = 0, leaves = 1;  // each split turns one leaf into eight
   while (!stack.empty()) {
     const Entry e = stack.back();
     stack.pop_back();
     if ((++done & 0xfff) == 0) {
-      if (p.progress && (done & 0xffff) == 0) p.progress({"tree", t.leaf_count(), 0});
-      if (t.leaf_count() > p.max_leaves)
+      if (p.progress && (done & 0xffff) == 0) p.progress({"tree", leaves, 0});
+      if (leaves > p.max_leaves)
         throw LimitError("the octree refinement passed " + std::to_string(p.max_leaves) +
                          " leaves at finest side " + number_string(hf) +
                          ", where their lattice alone would exceed max_memory" +
@@ -108,6 +108,7 @@ tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
       ++thin;
       bent += why == 2;
       const auto first = t.split(e.node);
+      leaves += 7;
       for (int k = 0; k < 8; ++k) stack.push_back({first + k, e.begin, e.begin});
       continue;
     }
@@ -116,6 +117,7 @@ tree::Octree refine_band(const SurfaceIndex& index, const BandRefineParams& p,
     if (why == BandSplit::none) continue;
     const Box<3> b = t.cell(e.node);
     const auto first = t.split(e.node);
+    leaves += 7;
     // Partition the points by slot (bit a set: the high side of axis a; the tie p[a] == mid
     // goes low, as in orthtree.h): by z into halves, by y into quarters, by x into eighths.
     std::array<std::size_t, 9> bound{};

@@ -411,16 +411,32 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
 
 void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index) {
   m.boundary_marker.resize(m.boundary.size());
-  // Each face on its own: in parallel.
-  parallel::for_chunks(m.boundary.size(), 1024, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t k = begin; k < end; ++k) {
-      Vec<3> g{0, 0, 0};
-      for (auto v : m.boundary[k])
-        for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
-      const std::size_t tri = index.nearest_triangle(g);
-      m.boundary_marker[k] = tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
-    }
-  });
+  // One tag on every triangle (or none): every face has it, no query needed.
+  const bool one_tag =
+      s.triangle_tag.size() < s.triangles.size()
+          ? std::all_of(s.triangle_tag.begin(), s.triangle_tag.end(), [](int t) { return t == 0; })
+          : std::all_of(s.triangle_tag.begin(), s.triangle_tag.end(),
+                        [&](int t) { return t == s.triangle_tag.front(); });
+  if (one_tag) {
+    const int tag = s.triangle_tag.size() >= s.triangles.size() && !s.triangle_tag.empty()
+                        ? s.triangle_tag.front()
+                        : 0;
+    std::fill(m.boundary_marker.begin(), m.boundary_marker.end(), tag);
+  } else {
+    // Each face on its own, in parallel; within a chunk the search starts from the previous
+    // face's triangle (consecutive faces are near each other). Fixed chunks: the same answer
+    // for every thread count.
+    parallel::for_chunks(m.boundary.size(), 1024, [&](std::size_t begin, std::size_t end) {
+      std::size_t tri = 0;
+      for (std::size_t k = begin; k < end; ++k) {
+        Vec<3> g{0, 0, 0};
+        for (auto v : m.boundary[k])
+          for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
+        tri = k == begin ? index.nearest_triangle(g) : index.nearest_triangle(g, tri);
+        m.boundary_marker[k] = tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
+      }
+    });
+  }
   for (std::size_t t = 0; t < s.tag_names.size(); ++t)
     if (!s.tag_names[t].empty()) m.marker_names[static_cast<int>(t)] = s.tag_names[t];
 }
