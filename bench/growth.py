@@ -4,7 +4,7 @@
 
   bench/growth.py [--cli build/apps/treemesh] [--surface ../shared/corpus/surfaces/fandisk.off]
                   [--sizes 0.03125,0.015625,...] [--tetgen-max-tets 7e6] [--threads 1]
-                  [--json OUT.jsonl] [--plot docs/img/bench-growth.png]
+                  [--json OUT.jsonl [--append]] [--plot docs/img/bench-growth.png]
 
 For each --min-size H: ours = `treemesh mesh SURFACE --min-size H -o OUT.vtu --threads T
 --stats` with its default checks and output; TetGen = `tetgen -pq1.414 -a<V> -Q` on a copy of
@@ -12,7 +12,8 @@ SURFACE, with V = 2.2 x (enclosed volume) / (our tet count), the first guess of 
 whole` (TetGen's count lands within about 25 % of ours; both counts are reported, and seconds
 per tet divide each program's own time by its own count). TetGen runs only while our count is
 below --tetgen-max-tets. Both are child processes; wall time and peak RSS from wait4. One JSON
-line per size; the plot shows microseconds per tet against tets for both.
+line per size; the plot shows microseconds per tet against tets for both, for every model in
+the JSON file (--append adds this run's lines to it, e.g. one run per model).
 """
 import argparse
 import json
@@ -69,6 +70,7 @@ def main():
     ap.add_argument("--tetgen-max-tets", type=float, default=7e6)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--json", default="")
+    ap.add_argument("--append", action="store_true", help="add to --json instead of replacing it")
     ap.add_argument("--plot", default="")
     a = ap.parse_args()
     vol = enclosed_volume(a.surface)
@@ -106,29 +108,44 @@ def main():
             rows.append(row)
             print(json.dumps(row), flush=True)
     if a.json:
-        Path(a.json).write_text("".join(json.dumps(r) + "\n" for r in rows))
+        with open(a.json, "a" if a.append else "w") as out:
+            out.write("".join(json.dumps(r) + "\n" for r in rows))
+        rows = [json.loads(line) for line in Path(a.json).read_text().splitlines() if line]
     if a.plot:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
-        ax.plot([r["ours_tets"] for r in rows], [r["ours_us_per_tet"] for r in rows], "o-",
-                label=f"treemesh mesh (--threads {a.threads}, default checks, .vtu)")
-        peer = [r for r in rows if "peer_tets" in r]
-        if peer:
-            ax.plot([r["peer_tets"] for r in peer], [r["peer_us_per_tet"] for r in peer], "s-",
-                    label="tetgen -pq1.414 -a<V>")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("tetrahedra")
-        ax.set_ylabel("microseconds per tetrahedron (whole command)")
-        ax.set_title(f"{Path(a.surface).name}: time per tet against mesh size")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(a.plot)
-        print(f"wrote {a.plot}")
+        plot(rows, a.plot)
 
+
+def plot(rows, path):
+    """Microseconds per tet against tets, ours and TetGen's, one colour per model."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import ScalarFormatter
+    fig, ax = plt.subplots(figsize=(6.8, 4.2), dpi=110)
+    models = sorted({r["case"].split("/")[1].split("@")[0] for r in rows})
+    for i, model in enumerate(models):
+        mine = sorted((r for r in rows if r["case"].startswith(f"growth/{model}@")),
+                      key=lambda r: r["ours_tets"])
+        colour = f"C{i}"
+        threads = mine[0]["threads"]
+        ax.plot([r["ours_tets"] for r in mine], [r["ours_us_per_tet"] for r in mine], "o-",
+                color=colour, label=f"{model}: treemesh mesh --threads {threads}")
+        peer = [r for r in mine if "peer_tets" in r]
+        if peer:
+            ax.plot([r["peer_tets"] for r in peer], [r["peer_us_per_tet"] for r in peer], "s--",
+                    color=colour, label=f"{model}: tetgen -pq1.414 -a<V>")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.yaxis.set_major_formatter(ScalarFormatter())
+    ax.yaxis.set_minor_formatter(ScalarFormatter())
+    ax.set_xlabel("tetrahedra")
+    ax.set_ylabel("microseconds per tet (whole command)")
+    ax.set_title("Whole command: time per tet against mesh size")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    print(f"wrote {path}")
 
 if __name__ == "__main__":
     main()

@@ -279,12 +279,16 @@ void check_self_intersections(const TriangleSurface& s) {
     boxes.emplace_back(lo, hi, static_cast<std::uint32_t>(t));
   }
   std::optional<std::pair<std::uint32_t, std::uint32_t>> first;
-  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const TriBox& x, const TriBox& y) {
-    const std::uint32_t i = std::min(x.info(), y.info()), j = std::max(x.info(), y.info());
-    const auto pair = std::make_pair(i, j);
-    if (first && !(pair < *first)) return;
-    if (triangles_intersect(s, i, j)) first = pair;
-  });
+  // Cutoff 1000 (CGAL's default 10): fewer, longer scans, as in check/conformity.cpp.
+  CGAL::box_self_intersection_d(
+      boxes.begin(), boxes.end(),
+      [&](const TriBox& x, const TriBox& y) {
+        const std::uint32_t i = std::min(x.info(), y.info()), j = std::max(x.info(), y.info());
+        const auto pair = std::make_pair(i, j);
+        if (first && !(pair < *first)) return;
+        if (triangles_intersect(s, i, j)) first = pair;
+      },
+      std::ptrdiff_t{1000});
   if (!first) return;
   fail(s, "self-intersection: triangles " + num(first->first) + " and " + num(first->second) +
               " intersect (" + tri_full(s, first->first) + "; " + tri_full(s, first->second) +
