@@ -88,11 +88,20 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-/// The number after "key": in `json`, from `from` on (no nesting needed for our stats).
+/// The number after the first "key": in `json` from `from` on (keys that occur once).
 double json_number(const std::string& json, const std::string& key, std::size_t from = 0) {
   const auto at = json.find("\"" + key + "\":", from);
   if (at == std::string::npos) return NAN;
   return std::strtod(json.c_str() + at + key.size() + 3, nullptr);
+}
+
+/// The mesh's tet count in the CLI's --stats: the top-level "tetrahedra", which follows the
+/// nested ones ("estimate", "stuffing").
+double stats_tets(const std::string& json) {
+  const std::string key = "\"tetrahedra\":";
+  const auto at = json.rfind(key);
+  if (at == std::string::npos) return NAN;
+  return std::strtod(json.c_str() + at + key.size(), nullptr);
 }
 
 /// TetGen's tet count: the first number of its .ele file.
@@ -146,7 +155,7 @@ Ours run_ours(const fs::path& cli, const std::string& input, const std::string& 
   };
   o.run = run_child(with("ours.vtu"), dir / "ours.log");
   o.stats = slurp(dir / "ours.vtu.json");
-  o.tets = json_number(o.stats, "tetrahedra");
+  o.tets = stats_tets(o.stats);
   o.msh = run_child(with("ours.msh"), dir / "ours_msh.log");
   if (one_thread) {  // not for a baseline CLI, which may not know --threads
     auto one = with("ours1.vtu");

@@ -4,6 +4,7 @@
 
   bench/growth.py [--cli build/apps/treemesh] [--surface ../shared/corpus/surfaces/fandisk.off]
                   [--sizes 0.03125,0.015625,...] [--tetgen-max-tets 7e6] [--threads 1]
+                  [--repeat R]
                   [--json OUT.jsonl [--append]] [--plot docs/img/bench-growth.png]
 
 For each --min-size H: ours = `treemesh mesh SURFACE --min-size H -o OUT.vtu --threads T
@@ -11,7 +12,8 @@ For each --min-size H: ours = `treemesh mesh SURFACE --min-size H -o OUT.vtu --t
 SURFACE, with V = 2.2 x (enclosed volume) / (our tet count), the first guess of `treemesh-bench
 whole` (TetGen's count lands within about 25 % of ours; both counts are reported, and seconds
 per tet divide each program's own time by its own count). TetGen runs only while our count is
-below --tetgen-max-tets. Both are child processes; wall time and peak RSS from wait4. One JSON
+below --tetgen-max-tets. Both are child processes; wall time and peak RSS from wait4, best of R
+runs each for meshes below 1e7 tets, one run above. One JSON
 line per size; the plot shows microseconds per tet against tets for both, for every model in
 the JSON file (--append adds this run's lines to it, e.g. one run per model).
 """
@@ -69,6 +71,7 @@ def main():
     ap.add_argument("--tetgen", default="tetgen")
     ap.add_argument("--tetgen-max-tets", type=float, default=7e6)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--repeat", type=int, default=1, help="best of R below 1e7 tets")
     ap.add_argument("--json", default="")
     ap.add_argument("--append", action="store_true", help="add to --json instead of replacing it")
     ap.add_argument("--plot", default="")
@@ -81,30 +84,42 @@ def main():
         shutil.copy(a.surface, surf)
         for h in [float(x) for x in a.sizes.split(",")]:
             stats = tmp / "stats.json"
-            s, peak = run([a.cli, "mesh", a.surface, "--min-size", repr(h), "-o",
-                           str(tmp / "out.vtu"), "--threads", str(a.threads), "--stats",
-                           str(stats), "--quiet"], tmp / "ours.log")
-            st = json.loads(stats.read_text())
-            n = st["tetrahedra"]
+            best = None
+            for rep in range(max(1, a.repeat)):
+                s, peak = run([a.cli, "mesh", a.surface, "--min-size", repr(h), "-o",
+                               str(tmp / "out.vtu"), "--threads", str(a.threads), "--stats",
+                               str(stats), "--quiet"], tmp / "ours.log")
+                st = json.loads(stats.read_text())
+                n = st["tetrahedra"]
+                for f in tmp.glob("out*"):
+                    f.unlink()
+                if best is None or s < best[0]:
+                    best = (s, peak, st)
+                if n > 1e7:
+                    break
+            s, peak, st = best
             row = {"case": f"growth/{Path(a.surface).stem}@{h}", "min_size": h,
                    "threads": a.threads, "ours_tets": n, "ours_s": round(s, 3),
                    "ours_us_per_tet": round(1e6 * s / n, 4), "ours_peak_bytes": peak,
                    "ours_bytes_per_tet": round(peak / n, 1),
                    "ours_stage_s": {k: round(v, 3) for k, v in st["seconds"].items()}}
-            for f in tmp.glob("out*"):
-                f.unlink()
             if n <= a.tetgen_max_tets and shutil.which(a.tetgen):
                 vmax = 2.2 * vol / n
-                ts, tpeak = run([a.tetgen, "-pq1.414", f"-a{vmax:.4g}", "-Q", str(surf)],
-                                tmp / "tetgen.log")
-                ele = surf.with_suffix(".1.ele")
-                tn = int(ele.open().readline().split()[0])
+                tbest = None
+                for rep in range(max(1, a.repeat) if n <= 1e7 else 1):
+                    ts, tpeak = run([a.tetgen, "-pq1.414", f"-a{vmax:.4g}", "-Q", str(surf)],
+                                    tmp / "tetgen.log")
+                    ele = surf.with_suffix(".1.ele")
+                    tn = int(ele.open().readline().split()[0])
+                    for f in tmp.glob(surf.stem + ".1.*"):
+                        f.unlink()
+                    if tbest is None or ts < tbest[0]:
+                        tbest = (ts, tpeak)
+                ts, tpeak = tbest
                 row.update({"peer": f"tetgen -pq1.414 -a{vmax:.4g}", "peer_tets": tn,
                             "peer_s": round(ts, 3), "peer_us_per_tet": round(1e6 * ts / tn, 4),
                             "peer_peak_bytes": tpeak, "peer_bytes_per_tet": round(tpeak / tn, 1),
                             "ratio": round((n / s) / (tn / ts), 2)})
-                for f in tmp.glob(surf.stem + ".1.*"):
-                    f.unlink()
             rows.append(row)
             print(json.dumps(row), flush=True)
     if a.json:

@@ -266,6 +266,41 @@ TEST(Quality, dihedral_angles_agree_with_the_acos_of_the_face_normals) {
   }
 }
 
+TEST(Quality, dihedral_extremes_are_the_same_doubles_as_the_min_and_max_of_the_six) {
+  // Random tets, tets with tied angles (regular, lattice corners and BCC tets, scaled and
+  // translated off the integers), slivers and needles: bit for bit the min and max of
+  // dihedral_angles.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<std::array<Vec<3>, 4>> tets;
+  for (int i = 0; i < 20000; ++i)
+    tets.push_back({{{u(rng), u(rng), u(rng)},
+                     {u(rng), u(rng), u(rng)},
+                     {u(rng), u(rng), u(rng)},
+                     {u(rng), u(rng), u(rng)}}});
+  const double s = 0.1234567, o = 3.7;
+  for (int i = 0; i < 200; ++i) {
+    const double k = s * (1 + i), t = o * i;
+    tets.push_back({{{t, t, t}, {t + k, t, t}, {t, t + k, t}, {t, t, t + k}}});  // a corner
+    tets.push_back({{{t + k, t + k, t + k},
+                     {t - k, t - k, t + k},
+                     {t - k, t + k, t - k},
+                     {t + k, t - k, t - k}}});  // regular
+    tets.push_back(
+        {{{t, t, t}, {t + 2 * k, t, t}, {t + k, t + k, t + k}, {t + k, t + k, t - k}}});  // BCC
+    tets.push_back(
+        {{{t, t, t}, {t + k, t, t}, {t, t + k, t}, {t + k, t + k, t + 1e-9 * k}}});  // sliver
+    tets.push_back(
+        {{{t, t, t}, {t + k, 0, t}, {t, t + 1e-8 * k, t}, {t, t, t + 1e-8 * k}}});  // needle
+  }
+  for (const auto& p : tets) {
+    const auto a = dihedral_angles(p[0], p[1], p[2], p[3]);
+    const auto [lo, hi] = dihedral_extremes(p[0], p[1], p[2], p[3]);
+    EXPECT_EQ(lo, *std::min_element(a.begin(), a.end()));
+    EXPECT_EQ(hi, *std::max_element(a.begin(), a.end()));
+  }
+}
+
 TEST(Quality, a_sliver_has_good_edges_but_a_tiny_radius_ratio) {
   // Four points near the corners of a square, alternately lifted by h: the classic sliver.
   const double h = 1e-3;

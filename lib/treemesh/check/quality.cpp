@@ -75,9 +75,9 @@ CellQuality tet_quality(const std::array<Vec<3>, 4>& p) {
   const double det = dot(a, cross(b, c));  // 6 V
   q.measure = det / 6.0;
   if (q.degenerate()) return q;
-  const auto ang = dihedral_angles(p[0], p[1], p[2], p[3]);
-  q.min_angle = std::min(*std::min_element(ang.begin(), ang.end()), kBestMinAngle<3>);
-  q.max_angle = *std::max_element(ang.begin(), ang.end());
+  const auto [lo, hi] = dihedral_extremes(p[0], p[1], p[2], p[3]);
+  q.min_angle = std::min(lo, kBestMinAngle<3>);
+  q.max_angle = hi;
   // Face areas (sum S), r = 3V / S; circumcentre offset from p0 is
   // (|a|^2 (b x c) + |b|^2 (c x a) + |c|^2 (a x b)) / (2 det), so R = |num| / (2 |det|).
   const double s = 0.5 * (norm(cross(sub(p[2], p[1]), sub(p[3], p[1]))) + norm(cross(b, c)) +
@@ -136,6 +136,39 @@ std::array<double, 6> dihedral_angles(const Vec<3>& p0, const Vec<3>& p1, const 
     out[e] = 180.0 - angle_between(n[other[0]], n[other[1]]);
   }
   return out;
+}
+
+std::pair<double, double> dihedral_extremes(const Vec<3>& p0, const Vec<3>& p1, const Vec<3>& p2,
+                                            const Vec<3>& p3) {
+  const std::array<Vec<3>, 4> n{cross(sub(p2, p1), sub(p3, p1)), cross(sub(p3, p0), sub(p2, p0)),
+                                cross(sub(p1, p0), sub(p3, p0)), cross(sub(p2, p0), sub(p1, p0))};
+  // The faces of edge e (dihedral_angles' order): those opposite the two other vertices.
+  static constexpr int kFaces[6][2] = {{2, 3}, {1, 3}, {1, 2}, {0, 3}, {0, 2}, {0, 1}};
+  const std::array<double, 4> len{norm(n[0]), norm(n[1]), norm(n[2]), norm(n[3])};
+  std::array<double, 6> cosine;
+  for (int e = 0; e < 6; ++e) {
+    const double r = len[kFaces[e][0]] * len[kFaces[e][1]];
+    cosine[e] = dot(n[kFaces[e][0]], n[kFaces[e][1]]) / r;
+    if (!(r > 0) || !std::isfinite(cosine[e])) {  // a degenerate face: every angle, as they are
+      const auto a = dihedral_angles(p0, p1, p2, p3);
+      const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+      return {*lo, *hi};
+    }
+  }
+  // The dihedral angle at e is 180 - atan2(|n x m|, n . m) * kDeg, decreasing in the normals'
+  // cosine. A cosine more than 1e-12 from the extreme one is at least 1e-12 radians from its
+  // angle, far beyond the round-off of both formulas (about 1e-15): it cannot be the extreme.
+  // The others (ties, near-ties) get the exact formula, so the result is dihedral_angles'.
+  const auto [cmin, cmax] = std::minmax_element(cosine.begin(), cosine.end());
+  double lo = 180, hi = 0;
+  for (int e = 0; e < 6; ++e) {
+    const bool low = cosine[e] <= *cmin + 1e-12, high = cosine[e] >= *cmax - 1e-12;
+    if (!low && !high) continue;
+    const double a = 180.0 - angle_between(n[kFaces[e][0]], n[kFaces[e][1]]);
+    if (low) lo = std::min(lo, a);  // the largest normal angle: the smallest dihedral
+    if (high) hi = std::max(hi, a);
+  }
+  return {lo, hi};
 }
 
 template <int Dim>

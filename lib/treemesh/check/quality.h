@@ -31,6 +31,7 @@
 #include <functional>
 #include <limits>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "treemesh/core/export.h"
@@ -59,6 +60,11 @@ TREEMESH_API std::array<double, 3> triangle_angles(const Vec<2>& a, const Vec<2>
 /// of zero area gives angles that mean nothing: callers use `cell_quality`, which flags it. O(1).
 TREEMESH_API std::array<double, 6> dihedral_angles(const Vec<3>& p0, const Vec<3>& p1,
                                                    const Vec<3>& p2, const Vec<3>& p3);
+
+/// The smallest and the largest of dihedral_angles(p0, p1, p2, p3), the same doubles, with the
+/// arc tangent taken only where the cosines leave a doubt (usually two of the six). O(1).
+TREEMESH_API std::pair<double, double> dihedral_extremes(const Vec<3>& p0, const Vec<3>& p1,
+                                                         const Vec<3>& p2, const Vec<3>& p3);
 
 /// Quality measures of one simplex (see the table in the file comment).
 struct CellQuality {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <numeric>
 #include <optional>
+#include <tuple>
 #include <vector>
 
 #include "treemesh/check/quality.h"
@@ -34,9 +35,7 @@ double signed_volume(const std::array<Vec<3>, 4>& p) {
 /// Smallest and largest dihedral angle of a tet (degrees); false when it is not positive.
 bool extremes(const std::array<Vec<3>, 4>& p, double& lo, double& hi) {
   if (!(signed_volume(p) > 0)) return false;
-  const auto a = dihedral_angles(p[0], p[1], p[2], p[3]);
-  lo = *std::min_element(a.begin(), a.end());
-  hi = *std::max_element(a.begin(), a.end());
+  std::tie(lo, hi) = dihedral_extremes(p[0], p[1], p[2], p[3]);
   return std::isfinite(lo) && std::isfinite(hi);
 }
 

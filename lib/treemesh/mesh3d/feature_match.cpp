@@ -275,8 +275,7 @@ void Matcher::for_near(const Vec<3>& lo, const Vec<3>& hi, double r, F&& f) cons
 /// The smallest dihedral angle of tet (a, b, c, d), degrees; -1 when not positively oriented.
 double min_dihedral(const Vec<3>& a, const Vec<3>& b, const Vec<3>& c, const Vec<3>& d) {
   if (!(volume6(a, b, c, d) > 0)) return -1;
-  const auto ang = dihedral_angles(a, b, c, d);
-  return *std::min_element(ang.begin(), ang.end());
+  return dihedral_extremes(a, b, c, d).first;
 }
 
 bool Matcher::valid_at(std::uint32_t v, const Vec<3>& p,
@@ -992,9 +991,8 @@ std::vector<char> Matcher::band() const {
         !(on_boundary_[c[0]] || on_boundary_[c[1]] || on_boundary_[c[2]] || on_boundary_[c[3]]))
       continue;
     const auto& x = m_.vertices;
-    const auto ang = dihedral_angles(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
-    const auto [lo, hi] = std::minmax_element(ang.begin(), ang.end());
-    if (*lo < band_min_ || *hi > band_max_)
+    const auto [lo, hi] = dihedral_extremes(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
+    if (lo < band_min_ || hi > band_max_)
       for (auto u : c) band[u] = 1;
   }
   return band;

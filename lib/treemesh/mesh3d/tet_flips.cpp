@@ -28,10 +28,7 @@ int sign(double x) { return x > 0 ? 1 : x < 0 ? -1 : 0; }
 
 /// The smallest and largest dihedral angle of tet t of m.
 std::pair<double, double> dihedral_range(const TetMesh& m, const Tet& t) {
-  const auto d =
-      dihedral_angles(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]);
-  const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
-  return {*lo, *hi};
+  return dihedral_extremes(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]);
 }
 
 /// q = min(min dihedral / min_target, (180 - max dihedral) / (180 - max_target)).
