@@ -23,7 +23,8 @@
 // in every repeat, on a line "whole-baseline/..." of its own ("ratio" against the same TetGen
 // runs, "speedup" = base_s / ours_s). Threads: ours runs with the CLI's default (all cores;
 // "ours_threads" says how many) and once more with --threads 1 ("ours_1thread_s",
-// "ours_1thread_peak_bytes"); "thread_speedup" = ours_1thread_s / ours_s.
+// "ours_1thread_peak_bytes"); "thread_speedup" = ours_1thread_s / ours_s, "ratio_1thread" the
+// ratio of that single-thread run (TetGen is single-threaded; the issue's 20x is single thread).
 // Targets of issue 12: ratio >= 20, ours_bytes_per_tet <= 100, check <= 10 % of ours_s.
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -258,10 +259,11 @@ int run_whole_bench(bool quick, int repeats, const std::vector<std::string>& inp
         ", \"peer\": \"tetgen -pq1.414 -a%.6g\", \"peer_a\": %.6g, \"peer_s\": %.3f, "
         "\"peer_tets\": %.0f, \"peer_peak_bytes\": %.0f, \"peer_bytes_per_tet\": %.1f, "
         "\"peer_tets_per_s\": %.0f, \"count_ratio\": %.3f, \"ratio\": %.3f, "
-        "\"ratio_msh\": %.3f, \"calibrated\": %s}\n",
+        "\"ratio_msh\": %.3f, \"ratio_1thread\": %.3f, \"calibrated\": %s}\n",
         peer_a, peer_a, peer.seconds, peer_tets, peer.peak_bytes, peer.peak_bytes / peer_tets,
         peer_tps, peer_tets / ours.tets, ours_tps / peer_tps,
-        ours.tets / ours.msh.seconds / peer_tps, calibrated ? "true" : "false");
+        ours.tets / ours.msh.seconds / peer_tps, ours.tets / ours.one.seconds / peer_tps,
+        calibrated ? "true" : "false");
     if (baseline) {
       const auto at_b = base.stats.find("\"seconds\"");
       std::printf(

@@ -39,7 +39,8 @@ def run(argv, log):
         secs = time.monotonic() - t0
     p.returncode = os.waitstatus_to_exitcode(status)
     if p.returncode != 0:
-        sys.exit(f"growth.py: {' '.join(map(str, argv))} failed ({p.returncode}); see {log}")
+        sys.exit(f"growth.py: {' '.join(map(str, argv))} failed ({p.returncode}):\n" +
+                 Path(log).read_text(errors="replace")[-2000:])
     return secs, ru.ru_maxrss * 1024
 
 
@@ -80,8 +81,13 @@ def main():
     rows = []
     with tempfile.TemporaryDirectory(prefix="treemesh-growth-") as tmp:
         tmp = Path(tmp)
+        # TetGen's own copy, without comments (its OFF reader aborts on a '#' line).
         surf = tmp / Path(a.surface).name
-        shutil.copy(a.surface, surf)
+        text = Path(a.surface).read_text()
+        if surf.suffix.lower() == ".off":
+            text = "".join(line.split("#")[0].rstrip() + "\n" for line in text.splitlines()
+                           if line.split("#")[0].strip())
+        surf.write_text(text)
         for h in [float(x) for x in a.sizes.split(",")]:
             stats = tmp / "stats.json"
             best = None
