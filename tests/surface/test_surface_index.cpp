@@ -1,7 +1,5 @@
 // SurfaceIndex: its own linear test of an oriented manifold soup decides as CGAL's
-// is_polygon_soup_a_polygon_mesh does (random defects on closed solids), and
-// nearest_triangle with a start hint finds a nearest triangle whatever the hint (its distance
-// equals the brute-force minimum over all triangles).
+// is_polygon_soup_a_polygon_mesh does (random defects on closed solids).
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <gtest/gtest.h>
 
@@ -19,36 +17,6 @@ namespace {
 
 using namespace treemesh;
 using namespace treemesh::mesh;
-
-/// Squared distance from p to triangle abc in closed form (an oracle independent of CGAL):
-/// the minimum over the interior projection (when inside) and the three edges.
-double segment_d2(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b) {
-  Vec<3> ab{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, ap{p[0] - a[0], p[1] - a[1], p[2] - a[2]};
-  const double l2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
-  double t = l2 > 0 ? (ap[0] * ab[0] + ap[1] * ab[1] + ap[2] * ab[2]) / l2 : 0;
-  t = std::clamp(t, 0.0, 1.0);
-  double d2 = 0;
-  for (int k = 0; k < 3; ++k) d2 += (ap[k] - t * ab[k]) * (ap[k] - t * ab[k]);
-  return d2;
-}
-
-double triangle_d2(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b, const Vec<3>& c) {
-  const Vec<3> u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const Vec<3> n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-  const Vec<3> w{p[0] - a[0], p[1] - a[1], p[2] - a[2]};
-  const double h = (w[0] * n[0] + w[1] * n[1] + w[2] * n[2]) / nn;
-  const Vec<3> q{p[0] - h * n[0], p[1] - h * n[1], p[2] - h * n[2]};
-  // q inside abc: the three sub-triangles have the orientation of n.
-  auto side = [&](const Vec<3>& x, const Vec<3>& y) {
-    const Vec<3> e{y[0] - x[0], y[1] - x[1], y[2] - x[2]}, f{q[0] - x[0], q[1] - x[1], q[2] - x[2]};
-    const Vec<3> c2{e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2],
-                    e[0] * f[1] - e[1] * f[0]};
-    return c2[0] * n[0] + c2[1] * n[1] + c2[2] * n[2];
-  };
-  if (side(a, b) >= 0 && side(b, c) >= 0 && side(c, a) >= 0) return h * h * nn;
-  return std::min({segment_d2(p, a, b), segment_d2(p, b, c), segment_d2(p, c, a)});
-}
 
 bool cgal_says_polygon_mesh(const TriangleSurface& s) {
   std::vector<std::vector<std::size_t>> polys;
@@ -114,30 +82,6 @@ TEST(SurfaceIndex, accepts_exactly_the_soups_cgal_calls_polygon_meshes) {
   }
   EXPECT_GT(accepted, 50);
   EXPECT_GT(refused, 50);
-}
-
-TEST(SurfaceIndex, nearest_triangle_from_any_hint_is_a_nearest_triangle) {
-  const TriangleSurface s = treemesh::testing::faceted_cylinder(48);
-  const SurfaceIndex index(s);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1.5, 1.5);
-  std::uniform_int_distribution<std::size_t> pick(0, s.triangles.size() - 1);
-  auto d2 = [&](const Vec<3>& p, std::size_t t) {
-    const auto& tri = s.triangles[t];
-    return triangle_d2(p, s.vertices[tri[0]], s.vertices[tri[1]], s.vertices[tri[2]]);
-  };
-  for (int i = 0; i < 400; ++i) {
-    const Vec<3> p{u(rng), u(rng), u(rng)};
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t t = 0; t < s.triangles.size(); ++t) best = std::min(best, d2(p, t));
-    const double tol = 1e-12 * (1 + best);
-    EXPECT_NEAR(d2(p, index.nearest_triangle(p)), best, tol) << i;
-    for (int h = 0; h < 3; ++h)
-      EXPECT_NEAR(d2(p, index.nearest_triangle(p, pick(rng))), best, tol) << i;
-    // The hint is the answer itself, or a triangle on the far side.
-    const std::size_t self = index.nearest_triangle(p);
-    EXPECT_EQ(index.nearest_triangle(p, self), self);
-  }
 }
 
 }  // namespace

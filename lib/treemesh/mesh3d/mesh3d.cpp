@@ -423,16 +423,15 @@ void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& inde
                         : 0;
     std::fill(m.boundary_marker.begin(), m.boundary_marker.end(), tag);
   } else {
-    // Each face on its own, in parallel; within a chunk the search starts from the previous
-    // face's triangle (consecutive faces are near each other). Fixed chunks: the same answer
-    // for every thread count.
+    // Each face on its own: in parallel. (Starting each search from the previous face's
+    // triangle was slower than CGAL's own k-d tree hint: duct.obj at 2.3M tets 0.66-0.93 s
+    // against 0.46-0.62.)
     parallel::for_chunks(m.boundary.size(), 1024, [&](std::size_t begin, std::size_t end) {
-      std::size_t tri = 0;
       for (std::size_t k = begin; k < end; ++k) {
         Vec<3> g{0, 0, 0};
         for (auto v : m.boundary[k])
           for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
-        tri = k == begin ? index.nearest_triangle(g) : index.nearest_triangle(g, tri);
+        const std::size_t tri = index.nearest_triangle(g);
         m.boundary_marker[k] = tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
       }
     });

@@ -187,18 +187,6 @@ std::size_t SurfaceIndex::nearest_triangle(const Vec<3>& p) const {
   return static_cast<std::size_t>(r.second.idx());
 }
 
-std::size_t SurfaceIndex::nearest_triangle(const Vec<3>& p, std::size_t hint) const {
-  const SM& sm = impl_->mesh;
-  const SM::Face_index f(static_cast<SM::size_type>(hint));
-  auto h = sm.halfedge(f);
-  const K::Triangle_3 t(sm.point(sm.target(h)), sm.point(sm.target(sm.next(h))),
-                        sm.point(sm.source(h)));
-  const K::Point_3 q = pt(p);
-  const auto start = std::make_pair(K().construct_projected_point_3_object()(t, q), f);
-  const auto r = impl_->tree.closest_point_and_primitive(q, start);
-  return static_cast<std::size_t>(r.second.idx());
-}
-
 Box<3> SurfaceIndex::bbox() const {
   const auto b = impl_->tree.bbox();
   return {{b.xmin(), b.ymin(), b.zmin()}, {b.xmax(), b.ymax(), b.zmax()}};

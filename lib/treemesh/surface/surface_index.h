@@ -39,10 +39,6 @@ class TREEMESH_API SurfaceIndex {
                      const std::function<bool(std::size_t)>& accept = {}) const;
   /// The triangle nearest to p (index into TriangleSurface::triangles).
   std::size_t nearest_triangle(const Vec<3>& p) const;
-  /// The same, starting the search from triangle `hint` (e.g. the answer for a nearby point):
-  /// faster when the hint is near, and a nearest triangle either way (among triangles at the
-  /// same distance, which one may depend on the hint).
-  std::size_t nearest_triangle(const Vec<3>& p, std::size_t hint) const;
   /// The surface's bounding box.
   Box<3> bbox() const;
 
