@@ -77,27 +77,20 @@ void for_chunks(std::size_t n, std::size_t grain, F&& f) {
 /// throws).
 template <class A, class B>
 void both(A&& a, B&& b) {
-  std::exception_ptr ea, eb;
   if (tbb::this_task_arena::max_concurrency() < 2) {
     a();  // an exception from a: b is not needed
     b();
     return;
   }
-  tbb::parallel_invoke(
-      [&] {
-        try {
-          a();
-        } catch (...) {
-          ea = std::current_exception();
-        }
-      },
-      [&] {
-        try {
-          b();
-        } catch (...) {
-          eb = std::current_exception();
-        }
-      });
+  std::exception_ptr ea, eb;
+  auto guarded = [](auto& f, std::exception_ptr& e) {
+    try {
+      f();
+    } catch (...) {
+      e = std::current_exception();
+    }
+  };
+  tbb::parallel_invoke([&] { guarded(a, ea); }, [&] { guarded(b, eb); });
   if (ea) std::rethrow_exception(ea);
   if (eb) std::rethrow_exception(eb);
 }

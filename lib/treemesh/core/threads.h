@@ -23,8 +23,8 @@ TREEMESH_API void with_threads(int threads, const std::function<void()>& f);
 /// Runs a() and b(), at the same time when the enclosing with_threads leaves a thread to spare
 /// (with one thread: a, then b, which is skipped when a throws). Their parallel stages share the
 /// threads. Both finish before it returns; if either throws, a's exception propagates if it
-/// threw, else b's. For independent
-/// work only (e.g. a validator and a quality report reading the same mesh).
+/// threw, else b's. For independent work only (e.g. a validator and a quality report reading
+/// the same mesh).
 TREEMESH_API void concurrently(const std::function<void()>& a, const std::function<void()>& b);
 
 }  // namespace treemesh

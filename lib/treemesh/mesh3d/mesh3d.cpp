@@ -411,17 +411,14 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
 
 void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index) {
   m.boundary_marker.resize(m.boundary.size());
-  // One tag on every triangle (or none): every face has it, no query needed.
-  const bool one_tag =
-      s.triangle_tag.size() < s.triangles.size()
-          ? std::all_of(s.triangle_tag.begin(), s.triangle_tag.end(), [](int t) { return t == 0; })
-          : std::all_of(s.triangle_tag.begin(), s.triangle_tag.end(),
-                        [&](int t) { return t == s.triangle_tag.front(); });
+  auto tag_of = [&](std::size_t tri) {
+    return tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
+  };
+  // One tag on every triangle: every face has it, no query needed.
+  bool one_tag = true;
+  for (std::size_t t = 1; t < s.triangles.size() && one_tag; ++t) one_tag = tag_of(t) == tag_of(0);
   if (one_tag) {
-    const int tag = s.triangle_tag.size() >= s.triangles.size() && !s.triangle_tag.empty()
-                        ? s.triangle_tag.front()
-                        : 0;
-    std::fill(m.boundary_marker.begin(), m.boundary_marker.end(), tag);
+    std::fill(m.boundary_marker.begin(), m.boundary_marker.end(), tag_of(0));
   } else {
     // Each face on its own: in parallel. (Starting each search from the previous face's
     // triangle was slower than CGAL's own k-d tree hint: duct.obj at 2.3M tets 0.66-0.93 s
@@ -431,8 +428,7 @@ void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& inde
         Vec<3> g{0, 0, 0};
         for (auto v : m.boundary[k])
           for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
-        const std::size_t tri = index.nearest_triangle(g);
-        m.boundary_marker[k] = tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
+        m.boundary_marker[k] = tag_of(index.nearest_triangle(g));
       }
     });
   }

@@ -31,35 +31,33 @@ using Side = CGAL::Side_of_triangle_mesh<SM, K, CGAL::Default, Tree>;
 K::Point_3 pt(const Vec<3>& p) { return {p[0], p[1], p[2]}; }
 
 /// Whether the triangles form an oriented 2-manifold (with or without boundary), what CGAL's
-/// is_polygon_soup_a_polygon_mesh decides, in linear time: three distinct, existing vertices per
-/// triangle, each directed edge used once, and around each vertex the link edges (b -> c for a
-/// triangle (v, b, c)) form one path or one cycle (no two fans meeting at a vertex).
+/// is_polygon_soup_a_polygon_mesh decides, in linear time (quadratic in the vertex degrees): three
+/// distinct, existing vertices per triangle, each directed edge used once, and around each vertex
+/// the link edges (b -> c for a triangle (v, b, c)) form one path or one cycle (no two fans meeting
+/// at a vertex).
 bool oriented_manifold(const TriangleSurface& s) {
   const std::size_t nv = s.vertices.size(), nt = s.triangles.size();
-  std::vector<std::uint64_t> edges;
-  edges.reserve(3 * nt);
   std::vector<std::uint32_t> start(nv + 1, 0);
-  for (const auto& t : s.triangles) {
+  for (const auto& t : s.triangles)
     for (int i = 0; i < 3; ++i) {
       if (t[i] >= nv || t[i] == t[(i + 1) % 3]) return false;
-      edges.push_back(std::uint64_t(t[i]) << 32 | t[(i + 1) % 3]);
       ++start[t[i] + 1];
     }
-  }
-  std::sort(edges.begin(), edges.end());
-  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
   for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
   // Link edges per vertex (counting sort): at t[i], the edge t[i+1] -> t[i+2].
   std::vector<std::array<std::uint32_t, 2>> link(3 * nt);
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
   for (const auto& t : s.triangles)
     for (int i = 0; i < 3; ++i) link[fill[t[i]]++] = {t[(i + 1) % 3], t[(i + 2) % 3]};
-  std::vector<char> seen;
   for (std::size_t v = 0; v < nv; ++v) {
     const std::uint32_t b = start[v], e = start[v + 1], deg = e - b;
-    if (deg == 0) continue;
-    // Sources and targets are unique (the directed edges are), so the links are disjoint paths
-    // and cycles; one of them must hold all deg edges. Start at a path's first edge if any.
+    // A link source b at v is the directed edge v -> b: each directed edge is used once exactly
+    // when no vertex has a source twice. Then the targets are unique too (a target c at v is the
+    // edge c -> v, a source at c), so the links are disjoint paths and cycles; one of them must
+    // hold all deg edges. Start at a path's first edge if any.
+    for (std::uint32_t i = b; i < e; ++i)
+      for (std::uint32_t j = b; j < i; ++j)
+        if (link[j][0] == link[i][0]) return false;
     std::uint32_t first = b;
     for (std::uint32_t i = b; i < e; ++i) {
       bool has_pred = false;
