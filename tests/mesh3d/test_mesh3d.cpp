@@ -6,14 +6,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <vector>
 
-#include "treemesh/core/error.h"
+#include "support/paths.h"
 #include "treemesh/check/conformity.h"
-#include "treemesh/mesh3d/mesh3d.h"
 #include "treemesh/check/quality.h"
+#include "treemesh/core/error.h"
+#include "treemesh/io/surface_reader.h"
+#include "treemesh/mesh3d/mesh3d.h"
 
 namespace treemesh::mesh {
 namespace {
@@ -145,6 +149,32 @@ TEST(Mesh3d, the_smoothing_option_raises_the_minimum_and_keeps_the_rest) {
       const double r = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
       EXPECT_NEAR(r, 1.0, 0.01);
     }
+}
+
+/// The smoothing pass's largest angle (issue 11 asks for 130 degrees on fandisk): the bundled
+/// torus here, fandisk from the corpus when ../shared is beside the clone.
+TEST(Mesh3d, the_smoothing_option_lowers_the_largest_angle_to_130_degrees) {
+  struct Case {
+    std::filesystem::path file;
+    double min_floor, max_cap;  // measured: torus [28.81, 120.00], fandisk [25.00, 126.51]
+  };
+  const std::filesystem::path corpus =
+      std::filesystem::path(treemesh::testing::shared_dir()) / "corpus" / "surfaces";
+  for (const Case& c :
+       {Case{std::filesystem::path(treemesh::testing::source_dir()) / "meshes" / "torus.off", 25,
+             121},
+        Case{corpus / "fandisk.off", 24.9, 130}}) {
+    if (!std::filesystem::exists(c.file)) {
+      std::printf("skipped: no %s\n", c.file.string().c_str());
+      continue;
+    }
+    Mesh3dParams p;
+    p.smooth = true;
+    const Checked r = mesh_and_check(io::read_surface(c.file.string()), p);
+    EXPECT_GE(r.min_dihedral, c.min_floor) << c.file;
+    EXPECT_LE(r.max_dihedral, c.max_cap) << c.file;
+    EXPECT_GE(r.min_dihedral, r.st.smooth.min_dihedral_before) << c.file;
+  }
 }
 
 TEST(Mesh3d, orientation_does_not_matter) {

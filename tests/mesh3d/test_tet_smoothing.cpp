@@ -311,6 +311,28 @@ TEST(TetSmoothing, the_max_phase_floor_keeps_every_tet_at_min_of_it_and_where_it
   EXPECT_GT(below(0), 0u);
 }
 
+TEST(TetSmoothing, the_max_phase_may_trade_the_minimum_down_to_max_phase_min_angle) {
+  // Tets whose smallest and largest angles are pinned together: without a trade the max phase
+  // cannot lower the largest below where the min phase's minimum holds it; with
+  // max_phase_min_angle T it may give the minimum back down to max(T, the start's minimum).
+  const auto s = torus(1.0, 0.35, 96, 48);
+  const TetMesh m = mesh_of(s, 0.1);
+  TetSmoothParams keep;
+  keep.max_target_angle = 120;
+  const auto r0 = smooth_and_check(m, s, "torus no trade", keep);
+  TetSmoothParams trade = keep;
+  trade.max_phase_min_angle = 25;
+  const auto r1 = smooth_and_check(m, s, "torus trade 25", trade);
+  EXPECT_GE(r1.after.min_angle, std::max(25.0, r1.before.min_angle) - 1e-6);
+  EXPECT_LT(r1.after.min_angle, r0.after.min_angle);      // it did trade
+  EXPECT_LT(r1.after.max_angle, r0.after.max_angle - 3);  // measured: 137.03 -> 120.00
+  // A trade floor below the start's minimum is the start's minimum.
+  TetSmoothParams low = keep;
+  low.max_phase_min_angle = 1;
+  const auto r2 = smooth_and_check(m, s, "torus trade 1", low);
+  EXPECT_GE(r2.after.min_angle, r2.before.min_angle - 1e-9);
+}
+
 TEST(TetSmoothing, refuses_bad_input_and_parameters) {
   TetMesh m;
   m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -328,6 +350,11 @@ TEST(TetSmoothing, refuses_bad_input_and_parameters) {
   EXPECT_THROW(smooth_tets(m, nullptr, nullptr, p), ParameterError);
   p = {};
   p.max_phase_floor = 60;
+  EXPECT_THROW(smooth_tets(m, nullptr, nullptr, p), ParameterError);
+  p = {};
+  p.max_phase_min_angle = 60;
+  EXPECT_THROW(smooth_tets(m, nullptr, nullptr, p), ParameterError);
+  p.max_phase_min_angle = -1;
   EXPECT_THROW(smooth_tets(m, nullptr, nullptr, p), ParameterError);
   p = {};
   p.max_target_angle = 180;

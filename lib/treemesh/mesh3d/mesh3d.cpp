@@ -36,13 +36,17 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 /// The smoothing of a band (the exact mode's feature band, the refined band): boundary vertices
 /// along the surface; vertices whose tets are above 25 degrees need no visit (measured on
-/// fandisk: band minimum 16.3 against 12.6 with the default 35 and 8 passes, in half the time).
+/// fandisk: band minimum 16.3 against 12.6 with the default 35 and 8 passes, in half the time);
+/// the max phase visits only angles above 135 degrees and trades nothing (the band aims at
+/// 18 / 150; the --smooth pass's 120 and its trade to 25 would only cost time there).
 TetSmoothParams band_smoothing(const Mesh3dParams& params) {
   TetSmoothParams sp = params.smoothing;
   if (!sp.progress) sp.progress = params.progress;
   sp.move_boundary = true;
   sp.target_angle = std::min(sp.target_angle, 25.0);
   sp.passes = std::min(sp.passes, 6);
+  sp.max_target_angle = std::max(sp.max_target_angle, 135.0);
+  sp.max_phase_min_angle = 0;
   return sp;
 }
 
@@ -307,6 +311,8 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
   }
   if (!(params.max_depth >= 1 && params.max_depth <= 30))
     throw ParameterError("max_depth must be in [1, 30]");
+  if (!(params.smooth_rounds >= 1 && params.smooth_rounds <= 100))
+    throw ParameterError("smooth_rounds must be in [1, 100]");
   Mesh3dStats st;
   if (params.progress) params.progress({"index", 0, 0});
   const SurfaceIndex index(s);
@@ -385,7 +391,7 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
     if (!sp.progress) sp.progress = params.progress;
     std::function<TetFlipParams()> flips;
     if (params.smooth_flips) flips = [&] { return params.flipping; };
-    smooth_and_flip(m, s, index, sp, 2, flips, st, nullptr);
+    smooth_and_flip(m, s, index, sp, params.smooth_rounds, flips, st, nullptr);
   }
   enforce_tet_limit(m.cells.size(), params.limits);  // flips may add a few
   if (!refined_at.empty()) {

@@ -88,10 +88,17 @@ struct Mesh3dParams {
   /// Run the optional smoothing pass (tet_smoothing.h) at the end: the minimum dihedral only
   /// rises, the maximum never rises, boundary vertices stay on the surface. Default off.
   bool smooth = false;
-  TetSmoothParams smoothing;  ///< its progress defaults to `progress`
-  /// With `smooth` (and the smooth boundary): two rounds of smoothing, each followed by flips
-  /// (tet_flips.h) with `flipping`, which aims at the largest angle.
+  /// The smoothing pass's settings (its progress defaults to `progress`): the max phase visits
+  /// vertices with an angle above 120 degrees and may trade the smallest angle down to 25 for
+  /// it (fandisk [18.31, 145.23] -> [25.00, 126.51] in three rounds; with 135, no trade and two
+  /// rounds [27.66, 134.89]).
+  /// The bands (the exact mode's feature band, the refined band) keep 135 and no trade, and
+  /// aim at 18 / 150 (mesh3d.cpp: band_smoothing).
+  TetSmoothParams smoothing{.max_target_angle = 120, .max_phase_min_angle = 25};
+  /// With `smooth` (and the smooth boundary): `smooth_rounds` rounds of smoothing, each
+  /// followed by flips (tet_flips.h) with `flipping`, which aims at the largest angle.
   bool smooth_flips = true;
+  int smooth_rounds = 3;  ///< in [1, 100] (without flips: one), else a ParameterError
   TetFlipParams flipping{.min_target = 24, .max_target = 120};
   /// Boundary: `smooth` (default) keeps stuffing's boundary, which rounds creases and corners
   /// within a cell and tags each boundary triangle by its nearest input triangle; `exact`

@@ -466,9 +466,13 @@ void Smoother::run(TetSmoothStats& st) {
   std::vector<char> moved(nv, 0);
   phase(st, moved, st.passes_run, st.moves);
   if (params_.reduce_max) {
-    // Lower the largest angles without letting any tet drop below the minimum reached.
+    // Lower the largest angles without letting any tet drop below the minimum reached, or
+    // below what max_phase_min_angle allows to trade (never below the minimum at the start).
     max_phase_ = true;
     floor_ = *std::min_element(tlo_.begin(), tlo_.end()) + 1e-7;
+    if (params_.max_phase_min_angle > 0)
+      floor_ =
+          std::min(floor_, std::max(params_.max_phase_min_angle, st.min_dihedral_before) + 1e-7);
     cos_floor_ = std::cos(floor_ / kRad);
     phase(st, moved, st.max_passes_run, st.max_moves);
   }
@@ -497,6 +501,8 @@ void smooth_tets(TetMesh& m, const TriangleSurface* surface, const SurfaceIndex*
     throw ParameterError("smooth_tets: target_angle must be in (0, 180] degrees");
   if (!(params.max_phase_floor >= 0 && params.max_phase_floor < 60))
     throw ParameterError("smooth_tets: max_phase_floor must be in [0, 60) degrees");
+  if (!(params.max_phase_min_angle >= 0 && params.max_phase_min_angle < 60))
+    throw ParameterError("smooth_tets: max_phase_min_angle must be in [0, 60) degrees");
   if (!(params.max_normal_turn >= 0 && params.max_normal_turn <= 180))
     throw ParameterError("smooth_tets: max_normal_turn must be in [0, 180] degrees");
   if (!(params.max_target_angle >= 0 && params.max_target_angle < 180))

@@ -8,7 +8,8 @@
 ///  - the smallest dihedral angle of the mesh never decreases: in the min phase a move is kept
 ///    only when the smallest dihedral over the vertex's tets strictly rises (by more than 1e-9
 ///    degrees), so every tet it changes ends above the old local minimum, which is >= the
-///    global one; in the max phase no changed tet may go below the minimum the min phase reached;
+///    global one; in the max phase no changed tet may go below the minimum the min phase reached
+///    (or, with `max_phase_min_angle`, below max(that value, the minimum at the start));
 ///  - no tet inverts (every changed tet keeps a positive volume, and its angles are above the
 ///    old minimum, so it is far from degenerate);
 ///  - with `keep_max_dihedral` the largest dihedral angle never exceeds the input's: no changed
@@ -29,7 +30,7 @@
 /// to where the linear model meets the next angle, halved until the local minimum rises.
 /// Then (`reduce_max`) a second phase does the same for 180 minus the largest angle, visiting
 /// the vertices whose largest incident angle exceeds `max_target_angle`, worst first, with no
-/// angle allowed below the minimum the first phase reached.
+/// angle allowed below the minimum the first phase reached (or the `max_phase_min_angle`).
 /// Cost: O(#C) per pass plus the visited vertices' stars; one surface query per boundary
 /// candidate position.
 
@@ -71,6 +72,12 @@ struct TetSmoothParams {
   /// angles never makes a new tet below 18 nor a tet already below it worse, where otherwise
   /// any tet may fall to the minimum the first phase reached (a few pinned poor tets' angle).
   double max_phase_floor = 0;
+  /// Max phase: the smallest angle it may trade down to, in degrees, in [0, 60); 0 (the
+  /// default): none, every tet stays above the minimum the min phase reached. With a value T
+  /// the max phase may lower that minimum to max(T, the mesh's minimum at the start), so the
+  /// tets whose smallest and largest angles are both pinned can give some of the one for the
+  /// other. (--smooth uses T = 25: the torus goes from [33.92, 138.89] to [28.81, 120.00].)
+  double max_phase_min_angle = 0;
   /// Largest turn (degrees) of a boundary triangle's normal from its normal at the start, in
   /// [0, 180]: keeps the boundary close to the surface between its vertices.
   double max_normal_turn = 20;
