@@ -319,8 +319,10 @@ std::function<int()> add_mesh_command(CLI::App& app) {
               "3D: optimise vertex positions afterwards (the smallest dihedral only rises, the "
               "largest never; boundary vertices stay on the surface)");
   c->add_option("--boundary", o->boundary,
-                "3D: smooth (default: creases rounded within a cell, the proven range everywhere) "
-                "or exact (corners, feature curves and boundary groups kept; docs/mesh3d.md)")
+                "3D: exact (corners, feature curves and boundary groups kept; the default when "
+                "the input has boundary groups or --feature-edges; docs/mesh3d.md) or smooth "
+                "(the default otherwise: creases rounded within a cell, the proven range "
+                "everywhere)")
       ->check(CLI::IsMember({"smooth", "exact"}));
   c->add_option("--feature-angle", o->feature_angle,
                 "3D exact: an edge whose normals turn by more than this is a crease, degrees "

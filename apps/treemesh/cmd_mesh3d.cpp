@@ -11,22 +11,23 @@
 #include "cli_support.h"
 #include "mesh_options.h"
 #include "quality_summary.h"
+#include "treemesh/check/conformity.h"
+#include "treemesh/check/exact_boundary.h"
+#include "treemesh/check/quality.h"
+#include "treemesh/check/surface_distance.h"
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
 #include "treemesh/core/threads.h"
+#include "treemesh/geometry/surface_edges.h"
+#include "treemesh/io/feature_edge_reader.h"
 #include "treemesh/io/mesh_file.h"
 #include "treemesh/io/surface_reader.h"
-#include "treemesh/check/conformity.h"
-#include "treemesh/check/exact_boundary.h"
-#include "treemesh/io/feature_edge_reader.h"
-#include "treemesh/surface/surface_features.h"
-#include "treemesh/surface/surface_index.h"
 #include "treemesh/mesh3d/mesh3d.h"
 #include "treemesh/mesh3d/mesh3d_points.h"
 #include "treemesh/peers/tetgen_peer.h"
-#include "treemesh/check/quality.h"
 #include "treemesh/surface/surface_check.h"
-#include "treemesh/check/surface_distance.h"
+#include "treemesh/surface/surface_features.h"
+#include "treemesh/surface/surface_index.h"
 
 namespace treemesh::cli {
 
@@ -52,7 +53,9 @@ struct Mesh3dRun {
   AngleRange tmpl, cavity;  // dihedral angles of the template tets and of the cavity tets
   bool in_range = false;    // the template tets within the preset's proven range
   fem::CurvedBoundaryStats curved;
-  bool exact = false;                 // --boundary exact
+  bool exact = false;                  // --boundary exact, or chosen by default (below)
+  std::size_t group_borders = 0;       // edges between the input's boundary groups
+  bool exact_by_default = false;       // no --boundary: exact because the input has groups
   mesh::ExactBoundaryReport contract;  // exact: the contract's validator (unless --no-check)
   AngleRange far, band;  // exact: tets away from every moved vertex, and the feature band
   std::vector<std::string> outs;
@@ -72,14 +75,34 @@ void check_mesh3d_options(const MeshOptions& o, const io::PointSet* points) {
   if (o.convex_hull) throw ParameterError("--convex-hull is for 2D inputs");
   if (points && o.boundary == "exact" && o.domain.empty())
     throw ParameterError("--boundary exact needs a surface (a point set's box is already exact)");
-  if (!o.feature_edges.empty() && o.boundary != "exact")
-    throw ParameterError("--feature-edges needs --boundary exact");
+  if (!o.feature_edges.empty() && o.boundary == "smooth")
+    throw ParameterError("--feature-edges is for --boundary exact");
+  if (!o.feature_edges.empty() && points && o.domain.empty())
+    throw ParameterError("--feature-edges needs a surface (--domain for a point set)");
   if (o.max_deviation > 0 && o.thin_levels == 0)
     throw ParameterError(
         "--max-deviation refines below the finest level: it needs --thin-levels N");
-  if (o.close_features && (o.thin_levels == 0 || o.boundary != "exact"))
+  if (o.close_features && (o.thin_levels == 0 || o.boundary == "smooth"))
     throw ParameterError("--close-features needs --thin-levels N and --boundary exact");
   check_outputs(o, 3);
+}
+
+/// The boundary mode: --boundary as given; without it exact when the surface has borders
+/// between boundary groups or --feature-edges lists curves (the input asks for them to be
+/// kept), else smooth. A surface's angle creases alone do not choose exact: on scans the
+/// feature angle finds thousands of noise creases (docs/mesh3d.md, "Exact boundaries").
+void choose_boundary(const MeshOptions& o, const io::PointSet* points, Mesh3dRun& r) {
+  const bool surface = !points || !o.domain.empty();
+  if (surface) r.group_borders = mesh::group_border_edges(r.s);
+  if (!o.boundary.empty()) {
+    r.exact = o.boundary == "exact";
+  } else {
+    r.exact = surface && (r.group_borders > 0 || !o.feature_edges.empty());
+    r.exact_by_default = r.exact;
+  }
+  if (o.close_features && !r.exact)
+    throw ParameterError("--close-features needs --boundary exact (" + o.input +
+                         " has no boundary groups, so the default boundary is smooth)");
 }
 
 /// The surface: the input, or the domain of the point set (--domain, or the enlarged box).
@@ -109,7 +132,6 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   params.limits.max_tets = o.max_tets;
   if (!o.max_memory.empty()) params.limits.max_memory = *parse_byte_count(o.max_memory);
   params.threads = o.threads;  // also the enclosing with_threads (run_mesh)
-  r.exact = o.boundary == "exact";
   if (r.exact) {
     params.boundary = mesh::BoundaryMode::exact;
     params.features.feature_angle = o.feature_angle;
@@ -429,7 +451,9 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
       .add("order", o.order)
       .add("threads", thread_count(o.threads));
   if (o.smooth) j.add("smoothing", smoothing_json(r));
-  j.add("boundary", r.exact ? "exact" : "smooth");
+  j.add("boundary", r.exact ? "exact" : "smooth")
+      .add("boundary_by_default", o.boundary.empty())
+      .add("group_border_edges", r.group_borders);
   if (r.exact) j.add("exact_boundary", exact_json(o, r));
   if (points) j.add("point_set", point_set_json(o, *points, r));
   if (o.order == 2) j.add("curved_boundary", curved_json(r));
@@ -514,6 +538,12 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
         "exact", fm.seconds, ms.feature_edges, ms.sharpest_convex_crease, fm.corners_matched,
         fm.corners, fm.curves_matched, fm.curves, fm.patches, fm.refused_moves, fm.curve_detours,
         fm.max_move / ms.finest_side);
+    if (r.exact_by_default)
+      std::printf("  %-8s %8s    the default for this input: %s (--boundary smooth rounds them)\n",
+                  "", "",
+                  r.group_borders > 0
+                      ? (std::to_string(r.group_borders) + " edges between boundary groups").c_str()
+                      : "feature edges listed by --feature-edges");
     if (ms.chords.chords_over > 0)
       std::printf(
           "  %-8s %8s    curve chords off the curve by more than %g of the median edge: "
@@ -603,6 +633,7 @@ int run_mesh3d(const MeshOptions& o, const io::PointSet* points, double read_s) 
   Stopwatch sw_read;  // also the wall clock of everything after reading the point set
   r.s = domain_surface(o, points);
   r.read_s = read_s + sw_read.seconds();
+  choose_boundary(o, points, r);
   mesh_domain(o, points, progress, r);
   evaluate_mesh(o, progress, r);
   write_outputs(o, progress, r);

@@ -97,7 +97,7 @@ struct Mesh3dOptions {
   double max_deviation = 0;  // and where the surface bends (Mesh3dParams::max_deviation)
   bool close_features = false;  // and where feature curves come close (exact)
   std::string preset = "min_dihedral_safe";
-  std::string boundary = "smooth";
+  std::string boundary = "smooth";  // "": exact when the surface has group borders (CLI's rule)
   double feature_angle = 30;
   std::optional<IndexMatrix> feature_edges;
   bool smooth = false;
@@ -105,7 +105,10 @@ struct Mesh3dOptions {
   int threads = 0;  // the parallel stages' threads (0: all cores)
 };
 
-mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv) {
+/// s: the surface, for the default boundary ("" : exact when s has borders between groups or
+/// feature_edges are given, as the CLI chooses); null for a point set's box.
+mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv,
+                                 const mesh::TriangleSurface* s = nullptr) {
   mesh::Mesh3dParams p;
   p.min_size = o.min_size;
   p.max_size = o.max_size;
@@ -115,12 +118,15 @@ mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv) {
   p.stuffing.preset = preset_named(o.preset);
   p.smooth = o.smooth;
   p.threads = o.threads;
-  if (o.boundary == "exact") {
+  const bool exact =
+      o.boundary == "exact" ||
+      (o.boundary.empty() && s && (o.feature_edges || mesh::group_border_edges(*s) > 0));
+  if (exact) {
     p.boundary = mesh::BoundaryMode::exact;
     p.features.feature_angle = o.feature_angle;
     if (o.feature_edges)
       p.features.user_edges = indices_from<2>(*o.feature_edges, nv, "feature_edges");
-  } else if (o.boundary != "smooth") {
+  } else if (o.boundary != "smooth" && !o.boundary.empty()) {
     throw ParameterError("boundary must be 'smooth' or 'exact', not '" + o.boundary + "'");
   } else if (o.feature_edges) {
     throw ParameterError("feature_edges needs boundary='exact'");
@@ -158,7 +164,7 @@ nb::dict mesh_surface_py(const DoubleMatrix& vertices, const IndexMatrix& faces,
   s.triangle_tag = tags ? ints_from(*tags, s.triangles.size(), "groups") : mesh::components(s);
   s.tag_names = std::move(tag_names);
   s.source = source;
-  mesh::Mesh3dParams params = mesh3d_params(o, s.vertices.size());
+  mesh::Mesh3dParams params = mesh3d_params(o, s.vertices.size(), &s);
   params.size_function = size_function_bridge<3>(size_function);
   params.progress = progress_bridge(progress);
   mesh::Mesh3dStats st;
@@ -172,7 +178,9 @@ nb::dict mesh_surface_py(const DoubleMatrix& vertices, const IndexMatrix& faces,
     return r;
   });
   nb::dict d = mesh_dict(std::move(m));
-  d["stats"] = stats3d(st, params.stuffing.preset);
+  nb::dict stats = stats3d(st, params.stuffing.preset);
+  stats["boundary"] = params.boundary == mesh::BoundaryMode::exact ? "exact" : "smooth";
+  d["stats"] = stats;
   return d;
 }
 

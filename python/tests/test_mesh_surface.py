@@ -13,7 +13,8 @@ from conftest import MESHES, cli, cube_surface, tet_volumes
 
 def test_cube_mesh_is_conforming_positive_and_inside_the_proven_range():
     v, f, g = cube_surface()
-    m = treemesh.mesh_surface(v, f, groups=g, min_size=0.125)
+    m = treemesh.mesh_surface(v, f, groups=g, min_size=0.125, boundary="smooth")
+    assert m.stats["boundary"] == "smooth"
     assert m.dim == 3 and m.cells.shape[1] == 4 and m.boundary.shape[1] == 3
     assert m.is_conforming() == ""
     vol = tet_volumes(m.points, m.cells)
@@ -40,6 +41,17 @@ def test_exact_boundary_keeps_the_cube_and_its_named_groups():
         tri = m.boundary_facets(names[tag])
         assert len(tri) > 0
         assert np.allclose(m.points[tri][:, :, axis], value, atol=1e-12)
+
+
+def test_the_boundary_is_exact_by_default_where_groups_meet():
+    # The cube's six groups meet along its edges: exact (the volume is the cube's to round-off);
+    # without groups (one component) smooth, as the CLI chooses.
+    v, f, g = cube_surface()
+    m = treemesh.mesh_surface(v, f, groups=g, min_size=0.25)
+    assert m.stats["boundary"] == "exact"
+    assert abs(tet_volumes(m.points, m.cells).sum() - 1.0) < 1e-9
+    plain = treemesh.mesh_surface(v, f, min_size=0.25)
+    assert plain.stats["boundary"] == "smooth"
 
 
 def test_thin_levels_refine_a_slab_thinner_than_a_cell():

@@ -56,7 +56,7 @@ def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edge
     o.min_size = 0.0 if min_size is None else float(min_size)
     o.max_size = 0.0 if max_size is None else float(max_size)
     o.preset = preset
-    o.boundary = boundary
+    o.boundary = "" if boundary is None else boundary
     o.feature_angle = float(feature_angle)
     o.feature_edges = _arrays.optional(feature_edges, _arrays.indices, "feature_edges", 2)
     o.smooth = bool(smooth)
@@ -66,7 +66,7 @@ def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edge
 
 
 def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
-                 preset="min_dihedral_safe", groups=None, group_names=None, boundary="smooth",
+                 preset="min_dihedral_safe", groups=None, group_names=None, boundary=None,
                  feature_angle=30.0, feature_edges=None, smooth=False, size_function=None,
                  progress=None, check=True, threads=None, thin_levels=0, max_deviation=0.0,
                  close_features=False):
@@ -84,8 +84,10 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     groups         (m,) integer group of each face (default: connected components); they become
                    the mesh's boundary_tags
     group_names    names of the groups (list: group g -> group_names[g]; or dict)
-    boundary       "smooth" (stuffing's boundary) or "exact" (corners, creases and group borders
-                   kept; docs/mesh3d.md#exact-boundaries)
+    boundary       "exact" (corners, creases and group borders kept;
+                   docs/mesh3d.md#exact-boundaries) or "smooth" (stuffing's boundary); None
+                   (default): exact when groups meet along an edge or feature_edges are given,
+                   as the CLI chooses, else smooth; stats["boundary"] says which ran
     feature_angle  exact: crease threshold in degrees (0: off)
     feature_edges  exact: (k, 2) extra feature edges (vertex index pairs)
     smooth         run the optional smoothing pass

@@ -882,10 +882,17 @@ TEST_F(CliMesh, bad_surfaces_and_3d_options) {
   r = run("mesh " + good + " -o " + path("o.vtu") + " --max-deviation 0.3");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("needs --thin-levels"), std::string::npos) << r.err;
-  r = run("mesh " + good + " -o " + path("o.vtu") + " --thin-levels 1 --close-features");
+  r = run("mesh " + good + " -o " + path("o.vtu") + " --thin-levels 1 --close-features" +
+          " --boundary smooth");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--boundary exact"), std::string::npos) << r.err;
   EXPECT_EQ(files_in_dir(), 2u);  // the inputs only: nothing half-written
+  // Without --boundary a surface without groups gets the smooth boundary: the error says why.
+  const std::string torus = std::string(treemesh::testing::source_dir()) + "/meshes/torus.off";
+  r = run("mesh " + torus + " -o " + path("o.vtu") + " --thin-levels 1 --close-features");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("no boundary groups"), std::string::npos) << r.err;
+  EXPECT_EQ(files_in_dir(), 2u);
   // The octahedron has no thin part: the summary says so, the mesh is the same.
   r = run("mesh " + good + " -o " + path("t.vtu") + " --thin-levels 2 --stats " + path("t.json"));
   EXPECT_EQ(r.code, 0) << r.out << r.err;
@@ -928,10 +935,43 @@ TEST_F(CliMesh, exact_boundary_on_the_duct_names_its_groups_and_reports_the_cont
   for (const char* name : {"\"inlet\"", "\"outlet\"", "\"wall\""})
     EXPECT_NE(msh.find(name), std::string::npos) << name;
   // Options that do not apply.
-  EXPECT_EQ(run("mesh " + in + " --feature-edges x.txt -o " + path("e.vtu")).code, 2);
+  EXPECT_EQ(run("mesh " + in + " --boundary smooth --feature-edges x.txt -o " + path("e.vtu")).code,
+            2);
   const std::string poly = write("sq.poly", "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n");
   EXPECT_EQ(run("mesh " + poly + " --boundary exact -o " + path("p.vtu")).code, 2);
   EXPECT_EQ(run("mesh " + in + " --boundary rounded -o " + path("q.vtu")).code, 2);
+}
+
+/// Without --boundary, a surface whose groups meet along edges (the duct's inlet, outlet and
+/// wall) gets the exact boundary, and the summary and the stats say it was the default; one
+/// without groups (torus.off) the smooth one; --boundary smooth still rounds the duct.
+TEST_F(CliMesh, the_exact_boundary_is_the_default_for_surfaces_with_boundary_groups) {
+  const std::string src = treemesh::testing::source_dir();
+  auto r = run("mesh " + src + "/meshes/duct.obj --min-size 0.125 -o " + path("d.vtu") +
+               " --stats " + path("d.json"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("the default for this input: 8 edges between boundary groups"),
+            std::string::npos)
+      << r.out;
+  FlatJson j = json("d.json");
+  ASSERT_TRUE(j.ok()) << j.error();
+  EXPECT_EQ(j.str("boundary"), "exact");
+  EXPECT_TRUE(j.flag("boundary_by_default"));
+  EXPECT_EQ(j.num("group_border_edges"), 8);
+  EXPECT_TRUE(j.flag("exact_boundary.contract_ok"));
+  r = run("mesh " + src + "/meshes/duct.obj --min-size 0.125 --boundary smooth -o " +
+          path("s.vtu") + " --stats " + path("s.json"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  j = json("s.json");
+  EXPECT_EQ(j.str("boundary"), "smooth");
+  EXPECT_FALSE(j.flag("boundary_by_default"));
+  r = run("mesh " + src + "/meshes/torus.off -o " + path("t.vtu") + " --stats " + path("t.json"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  j = json("t.json");
+  EXPECT_EQ(j.str("boundary"), "smooth");
+  EXPECT_TRUE(j.flag("boundary_by_default"));
+  EXPECT_EQ(j.num("group_border_edges"), 0);
+  EXPECT_EQ(r.out.find("the default for this input"), std::string::npos) << r.out;
 }
 
 TEST_F(CliMesh, compare_with_tetgen_side_by_side) {

@@ -203,9 +203,8 @@ TEST_F(SurfaceGroups, msh_surface_with_physical_names_in_both_versions) {
   EXPECT_THROW(read_surface(write("bad.msh", bad)), ParseError);
 }
 
-TEST(OrientConsistently, random_flips_of_a_closed_surface_are_undone_per_component) {
-  // Two cubes (apart), each triangle flipped at random: afterwards each component agrees with
-  // its first triangle, so the surface passes the orientation check.
+/// Two unit cubes 3 apart (triangles 0-11 the first, 12-23 the second), outward, untagged.
+TriangleSurface two_cubes() {
   TriangleSurface s;
   for (int c = 0; c < 2; ++c) {
     const auto off = static_cast<std::uint32_t>(s.vertices.size());
@@ -216,6 +215,13 @@ TEST(OrientConsistently, random_flips_of_a_closed_surface_are_undone_per_compone
       s.triangles.push_back({off + q[0], off + q[2], off + q[3]});
     }
   }
+  return s;
+}
+
+TEST(OrientConsistently, random_flips_of_a_closed_surface_are_undone_per_component) {
+  // Two cubes (apart), each triangle flipped at random: afterwards each component agrees with
+  // its first triangle, so the surface passes the orientation check.
+  TriangleSurface s = two_cubes();
   const TriangleSurface original = s;
   std::mt19937 rng(7);
   for (int trial = 0; trial < 20; ++trial) {
@@ -233,6 +239,23 @@ TEST(OrientConsistently, random_flips_of_a_closed_surface_are_undone_per_compone
       EXPECT_EQ(s.triangles[t], want) << trial << " " << t;
     }
   }
+}
+
+TEST(GroupBorderEdges, counts_the_edges_whose_triangles_carry_different_tags) {
+  // Two cubes apart, tags per component: no border. One cube with a tag per side: its 12 edges.
+  // The two sides x = 0 and x = 1 tagged 1, the rest 0: the 8 edges around those two sides.
+  TriangleSurface s = two_cubes();
+  s.triangle_tag = mesh::components(s);
+  EXPECT_EQ(mesh::group_border_edges(s), 0u);
+  for (std::size_t t = 0; t < 12; ++t) s.triangle_tag[t] = static_cast<int>(t / 2);  // cube 1
+  for (std::size_t t = 12; t < 24; ++t) s.triangle_tag[t] = 10;
+  EXPECT_EQ(mesh::group_border_edges(s), 12u);
+  for (std::size_t t = 0; t < 12; ++t) s.triangle_tag[t] = t < 4 ? 1 : 0;
+  EXPECT_EQ(mesh::group_border_edges(s), 8u);
+  s.triangle_tag.assign(24, 3);
+  EXPECT_EQ(mesh::group_border_edges(s), 0u);
+  s.triangle_tag.clear();  // no tags at all
+  EXPECT_EQ(mesh::group_border_edges(s), 0u);
 }
 
 }  // namespace

@@ -49,6 +49,13 @@ class TREEMESH_API SurfaceEdges {
 /// Complexity: O(T log T).
 TREEMESH_API std::vector<int> components(const TriangleSurface& s);
 
+/// The number of undirected edges whose triangles carry different tags (`triangle_tag`): the
+/// borders between boundary groups, which the exact-boundary mode keeps as feature curves. 0
+/// when the file had no groups (the tags are then the connected components, which share no
+/// edge) or one group. The CLI and the Python package choose the exact boundary by default
+/// when it is not 0. O(T) when every triangle has the same tag, else O(T log T).
+TREEMESH_API std::size_t group_border_edges(const TriangleSurface& s);
+
 /// Orients every triangle the way of its component's first triangle (by index): across every
 /// edge with exactly two triangles, the two traverse it in opposite directions afterwards where
 /// the component is orientable. Flips triangles by swapping their last two corners; returns how
