@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "support/solids.h"
+#include "treemesh/core/parallel.h"
 #include "treemesh/surface/group_index.h"
 
 namespace treemesh::mesh {
@@ -80,6 +81,27 @@ TEST(GroupIndex, closest_closest_near_and_within_agree_with_brute_force) {
   EXPECT_EQ(g.closest(5, p, &d2), p);
   EXPECT_EQ(d2, 1e300);
   EXPECT_FALSE(g.within(5, p, 1e9));
+}
+
+TEST(GroupIndex, after_build_trees_queries_from_several_threads_give_the_serial_points) {
+  const TriangleSurface s = grouped_cylinder();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  std::vector<Vec<3>> p(4000);
+  for (auto& x : p) x = {u(rng), u(rng), u(rng) + 0.5};
+  const auto tag = [](std::size_t k) { return k % 3 == 0 ? 3 : (k % 3 == 1 ? 7 : 11); };
+  const GroupIndex serial(s);
+  std::vector<Vec<3>> want(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) want[k] = serial.closest(tag(k), p[k]);
+  const GroupIndex g(s);
+  g.build_trees();
+  std::vector<Vec<3>> got(p.size());
+  parallel::with_threads(2, [&] {
+    parallel::for_chunks(p.size(), 64, [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) got[k] = g.closest(tag(k), p[k]);
+    });
+  });
+  EXPECT_EQ(got, want);
 }
 
 }  // namespace

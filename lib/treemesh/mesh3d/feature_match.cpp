@@ -7,13 +7,13 @@
 #include <cstdint>
 #include <map>
 #include <queue>
-#include <set>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
 
 #include "treemesh/check/quality.h"
 #include "treemesh/core/error.h"
+#include "treemesh/core/parallel.h"
 #include "treemesh/geometry/tet_boundary.h"
 #include "treemesh/mesh3d/polyline.h"
 #include "treemesh/surface/group_index.h"
@@ -29,6 +29,14 @@ Face sorted_face(Face f) {
   std::sort(f.begin(), f.end());
   return f;
 }
+struct FaceHash {
+  std::size_t operator()(const Face& f) const {
+    std::uint64_t h = f[0];
+    h = h * 0x9E3779B97F4A7C15ull ^ f[1];
+    h = h * 0x9E3779B97F4A7C15ull ^ f[2];
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
 enum Role : std::uint8_t { kFree = 0, kCorner = 1, kCurve = 2 };
 
 double dist2(const Vec<3>& a, const Vec<3>& b) {
@@ -61,6 +69,7 @@ class Matcher {
         floor_(params.angle_floor),
         band_min_(params.band_min_target),
         band_max_(params.band_max_target),
+        cos_floor_(-std::cos(params.angle_floor * 3.14159265358979323846 / 180)),
         st_(st),
         groups_(std::make_shared<GroupIndex>(s)) {
     build_incidence();
@@ -172,6 +181,7 @@ class Matcher {
   const SurfaceIndex& index_;
   const SurfaceFeatures& f_;
   double h_, r_, floor_, band_min_, band_max_;
+  double cos_floor_;  // -cos(floor_): the face normals' cosine at a dihedral angle of floor_
   FeatureMatchStats& st_;
   std::shared_ptr<const GroupIndex> groups_;  // shared with FeatureConstraints
   std::vector<Vec<3>> start_;                   // positions before matching
@@ -194,10 +204,10 @@ class Matcher {
   // Peeling: tets removed, the current boundary faces (sorted triples) and edge counts, edges
   // the peels added to the boundary graph, and the group of faces exposed in the patch phase.
   std::vector<char> removed_;
-  std::set<Face> bfaces_;
+  std::unordered_set<Face, FaceHash> bfaces_;  // the current boundary faces, sorted triples
   std::unordered_map<std::uint64_t, int> bedges_;
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> extra_nb_;
-  std::map<Face, int> face_group_;
+  std::unordered_map<Face, int, FaceHash> face_group_;
   int exposing_group_ = -1;  // patch phase: the group a peel's new faces get (-1: curves)
 };
 
@@ -223,6 +233,9 @@ void Matcher::build_incidence() {
 void Matcher::build_boundary() {
   const std::size_t nv = m_.vertices.size();
   removed_.assign(m_.cells.size(), 0);
+  bfaces_.reserve(m_.boundary.size());
+  face_group_.reserve(m_.boundary.size());
+  bedges_.reserve(2 * m_.boundary.size());
   for (const auto& b : m_.boundary) {
     bfaces_.insert(sorted_face(b));
     for (int k = 0; k < 3; ++k) ++bedges_[edge_key(b[k], b[(k + 1) % 3])];
@@ -278,6 +291,35 @@ double min_dihedral(const Vec<3>& a, const Vec<3>& b, const Vec<3>& c, const Vec
   return dihedral_extremes(a, b, c, d).first;
 }
 
+/// Is tet x positively oriented with every dihedral angle above the floor whose cosine of the
+/// face normals' angle is cos_limit (-cos(floor))? Only when it clearly is: every normal cosine
+/// at least 1e-9 above the limit (min_dihedral's answer is then >= the floor too); false does
+/// not mean below.
+bool clearly_above(const Vec<3> (&x)[4], double cos_limit) {
+  if (!(volume6(x[0], x[1], x[2], x[3]) > 0)) return false;
+  const auto sub = [](const Vec<3>& a, const Vec<3>& b) {
+    return Vec<3>{a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  };
+  const auto cross = [](const Vec<3>& a, const Vec<3>& b) {
+    return Vec<3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  const auto dot = [](const Vec<3>& a, const Vec<3>& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
+  const Vec<3> n[4] = {
+      cross(sub(x[2], x[1]), sub(x[3], x[1])), cross(sub(x[3], x[0]), sub(x[2], x[0])),
+      cross(sub(x[1], x[0]), sub(x[3], x[0])), cross(sub(x[2], x[0]), sub(x[1], x[0]))};
+  double len[4];
+  for (int i = 0; i < 4; ++i) {
+    len[i] = std::sqrt(dot(n[i], n[i]));
+    if (!(len[i] > 0)) return false;
+  }
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j)
+      if (!(dot(n[i], n[j]) / (len[i] * len[j]) >= cos_limit + 1e-9)) return false;
+  return true;
+}
+
 bool Matcher::valid_at(std::uint32_t v, const Vec<3>& p,
                        std::vector<std::uint32_t>* failing) const {
   // Every tet around v stays positively oriented, and none drops below the floor unless it was
@@ -289,6 +331,7 @@ bool Matcher::valid_at(std::uint32_t v, const Vec<3>& p,
     const auto& c = m_.cells[inc_[k]];
     Vec<3> x[4];
     for (int i = 0; i < 4; ++i) x[i] = c[i] == v ? p : m_.vertices[c[i]];
+    if (clearly_above(x, cos_floor_)) continue;  // positive, every angle well above the floor
     const double after = min_dihedral(x[0], x[1], x[2], x[3]);
     if (after >= kFloor) continue;
     const auto& y = m_.vertices;
@@ -411,14 +454,14 @@ bool Matcher::move(std::uint32_t v, const Vec<3>& p) {
     return false;
   }
   std::vector<std::uint32_t> bad;
-  if (!valid_at(v, p, &bad) &&
-      std::all_of(bad.begin(), bad.end(), [&](std::uint32_t t) { return peelable(t); })) {
+  const bool valid = valid_at(v, p, &bad);
+  if (!valid && std::all_of(bad.begin(), bad.end(), [&](std::uint32_t t) { return peelable(t); })) {
     // Tets that the move flattens against the boundary: peel them (peelable is checked again
     // for each, as every peel changes the boundary).
     for (auto t : bad)
       if (peelable(t)) peel(t);
   }
-  for (int round = 0; !valid_at(v, p); ++round) {
+  for (int round = 0; !valid && !valid_at(v, p); ++round) {  // (valid_at has no side effects)
     if (round == 4) {
       ++st_.refused_moves;
       return false;
@@ -813,6 +856,7 @@ void Matcher::match_curves() {
 void Matcher::match_patches() {
   if (st_.peeled_tets > 0) {  // the boundary as the curve phase's peels left it
     m_.boundary.assign(bfaces_.begin(), bfaces_.end());
+    std::sort(m_.boundary.begin(), m_.boundary.end());  // the faces in ascending order
     m_.boundary_marker.assign(m_.boundary.size(), 0);
   }
   // Boundary triangles across each boundary edge; flood fill across unmatched edges.
@@ -826,6 +870,12 @@ void Matcher::match_patches() {
   std::vector<std::uint32_t> patch(nb, kNone);
   std::vector<int> group;  // per patch
   std::vector<std::uint32_t> stack;
+  // A surface with one group (or untagged): every vote goes to it, no nearest query needed.
+  const auto tag_of = [&](std::size_t tri) {
+    return tri < s_.triangle_tag.size() ? s_.triangle_tag[tri] : 0;
+  };
+  bool one_tag = true;
+  for (std::size_t t = 1; t < s_.triangles.size() && one_tag; ++t) one_tag = tag_of(t) == tag_of(0);
   for (std::uint32_t seed = 0; seed < nb; ++seed) {
     if (patch[seed] != kNone) continue;
     const auto id = static_cast<std::uint32_t>(group.size());
@@ -835,11 +885,14 @@ void Matcher::match_patches() {
     while (!stack.empty()) {
       const std::uint32_t t = stack.back();
       stack.pop_back();
-      Vec<3> g{0, 0, 0};
-      for (auto v : m_.boundary[t])
-        for (int a = 0; a < 3; ++a) g[a] += m_.vertices[v][a] / 3;
-      const std::size_t tri = index_.nearest_triangle(g);
-      ++votes[tri < s_.triangle_tag.size() ? s_.triangle_tag[tri] : 0];
+      if (one_tag) {
+        ++votes[tag_of(0)];
+      } else {
+        Vec<3> g{0, 0, 0};
+        for (auto v : m_.boundary[t])
+          for (int a = 0; a < 3; ++a) g[a] += m_.vertices[v][a] / 3;
+        ++votes[tag_of(index_.nearest_triangle(g))];
+      }
       for (int k = 0; k < 3; ++k) {
         const std::uint64_t e = edge_key(m_.boundary[t][k], m_.boundary[t][(k + 1) % 3]);
         if (curve_edges_.count(e)) continue;
@@ -870,6 +923,18 @@ void Matcher::match_patches() {
       else if (vgroup[v] != gp)
         mixed[v] = 1;
     }
+  // Their closest points first, in parallel: a boundary vertex moves only by its own move
+  // below (relaxing and dragging move interior vertices), so each is where the loop finds it.
+  std::vector<std::uint32_t> todo;
+  for (std::uint32_t v = 0; v < m_.vertices.size(); ++v)
+    if (on_boundary_[v] && role_[v] == kFree && !mixed[v]) todo.push_back(v);
+  std::vector<Vec<3>> target(todo.size());
+  groups_->build_trees();
+  parallel::for_chunks(todo.size(), 1024, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+      target[i] = groups_->closest(vgroup[todo[i]], m_.vertices[todo[i]]);
+  });
+  std::size_t next = 0;
   for (std::uint32_t v = 0; v < m_.vertices.size(); ++v) {
     if (!on_boundary_[v] || role_[v] != kFree) continue;
     if (mixed[v]) {
@@ -878,7 +943,7 @@ void Matcher::match_patches() {
       problem("boundary vertex between two groups on no matched curve", m_.vertices[v]);
       continue;
     }
-    const Vec<3> q = groups_->closest(vgroup[v], m_.vertices[v]);
+    const Vec<3> q = target[next++];
     group_of_[v] = vgroup[v];
     has_group_[v] = 1;
     exposing_group_ = vgroup[v];
@@ -1080,6 +1145,7 @@ void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
   const std::vector<char> band = constraints ? matcher.band() : std::vector<char>();
   const std::vector<std::uint32_t> to = matcher.finish();
   if (constraints) matcher.constraints(*constraints, to, band);
+
   if (!to.empty()) {
     std::vector<std::uint32_t> kept;
     for (auto v : st.moved)

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "treemesh/core/error.h"
+#include "treemesh/core/parallel.h"
 #include "treemesh/geometry/tet_boundary.h"
 
 namespace treemesh::mesh {
@@ -397,11 +398,25 @@ void Smoother::run(TetSmoothStats& st) {
   thi_.resize(nc);
   st.min_dihedral_before = kInf;
   st.max_dihedral_before = -kInf;
-  for (std::size_t t = 0; t < nc; ++t) {
-    const auto& c = m_.cells[t];
-    if (!tet_extremes({m_.vertices[c[0]], m_.vertices[c[1]], m_.vertices[c[2]], m_.vertices[c[3]]},
-                      tlo_[t], thi_[t]))
+  // Every tet's extremes, in parallel chunks (each value as on one thread; min and max do not
+  // depend on the order); the first tet that is not positive is reported.
+  constexpr std::size_t kGrain = 16384;
+  std::vector<std::size_t> first_bad(parallel::chunk_count(nc, kGrain), nc);
+  parallel::for_chunks(nc, kGrain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t t = b; t < e; ++t) {
+      const auto& c = m_.cells[t];
+      if (!tet_extremes(
+              {m_.vertices[c[0]], m_.vertices[c[1]], m_.vertices[c[2]], m_.vertices[c[3]]}, tlo_[t],
+              thi_[t])) {
+        first_bad[b / kGrain] = t;
+        return;
+      }
+    }
+  });
+  for (auto t : first_bad)
+    if (t < nc)
       throw InputError("smooth_tets: tet " + std::to_string(t) + " is not positively oriented");
+  for (std::size_t t = 0; t < nc; ++t) {
     st.min_dihedral_before = std::min(st.min_dihedral_before, tlo_[t]);
     st.max_dihedral_before = std::max(st.max_dihedral_before, thi_[t]);
   }
@@ -421,10 +436,18 @@ void Smoother::run(TetSmoothStats& st) {
   for (const auto& f : m_.boundary)
     for (auto v : f)
       if (v < nv) kind_[v] = Kind::kFixed;
-  {  // the faces of one tet, by compute_tet_boundary on m itself; m's lists are put back
+  {  // the faces of one tet, by compute_tet_boundary on m itself; m's lists are put back. Faces
+     // of fixed vertices only are not needed (in a band, most of the mesh): left out, the
+     // others come in the same order.
+    std::vector<char> only_fixed;
+    if (!params_.fixed.empty()) {
+      only_fixed.assign(nv, 0);
+      for (auto v : params_.fixed)
+        if (v < nv) only_fixed[v] = 1;
+    }
     auto listed = std::move(m_.boundary);
     auto markers = std::move(m_.boundary_marker);
-    compute_tet_boundary(m_);
+    compute_tet_boundary(m_, only_fixed.empty() ? nullptr : &only_fixed);
     bfaces_ = std::move(m_.boundary);
     m_.boundary = std::move(listed);
     m_.boundary_marker = std::move(markers);

@@ -43,7 +43,13 @@ GroupIndex::~GroupIndex() = default;
 
 bool GroupIndex::has(int tag) const { return std::binary_search(tags_.begin(), tags_.end(), tag); }
 
+void GroupIndex::build_trees() const {
+  for (int tag : tags_) tree(tag);
+}
+
 const GroupIndex::Tree* GroupIndex::tree(int tag) const {
+  // A built tree is found without changing the map (concurrent queries after build_trees()).
+  if (const auto it = trees_.find(tag); it != trees_.end()) return it->second.get();
   auto& slot = trees_[tag];
   if (!slot && !has(tag)) {  // no such group: nothing to be near
     trees_.erase(tag);

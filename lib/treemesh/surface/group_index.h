@@ -27,6 +27,9 @@ class TREEMESH_API GroupIndex {
 
   /// Does the surface have triangles with this tag?
   bool has(int tag) const;
+  /// Builds the tree of every tag now (otherwise each is built on first use). After it, the
+  /// const queries below may run on several threads at once.
+  void build_trees() const;
   /// The closest point to p on the triangles of `tag`, and its squared distance.
   /// Without triangles of `tag`: p itself, at squared distance 1e300.
   Vec<3> closest(int tag, const Vec<3>& p, double* squared_distance = nullptr,
