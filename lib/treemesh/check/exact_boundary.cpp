@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "treemesh/core/format.h"
+#include "treemesh/core/parallel.h"
 #include "treemesh/surface/group_index.h"
 
 namespace treemesh::mesh {
@@ -147,11 +148,19 @@ void check_vertices(Checking& k, const SurfaceIndex& index) {
   const TriangleSurface& s = k.s;
   const double tol = k.tol;
   auto& r = k.r;
-  for (auto v : k.bv) {
-    const auto& c = s.triangles[index.nearest_triangle(m.vertices[v])];
-    const double d = std::sqrt(dist2(
-        closest_on_triangle(m.vertices[v], s.vertices[c[0]], s.vertices[c[1]], s.vertices[c[2]]),
-        m.vertices[v]));
+  // The distances in parallel (the index's queries are const), the verdicts in vertex order.
+  std::vector<double> dist(k.bv.size());
+  parallel::for_chunks(k.bv.size(), 1024, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const Vec<3>& x = m.vertices[k.bv[i]];
+      const auto& c = s.triangles[index.nearest_triangle(x)];
+      dist[i] = std::sqrt(
+          dist2(closest_on_triangle(x, s.vertices[c[0]], s.vertices[c[1]], s.vertices[c[2]]), x));
+    }
+  });
+  for (std::size_t i = 0; i < k.bv.size(); ++i) {
+    const auto v = k.bv[i];
+    const double d = dist[i];
     r.max_surface_distance = std::max(r.max_surface_distance, d);
     if (d > tol) {
       ++r.vertices_off_surface;
@@ -169,17 +178,32 @@ void check_groups(Checking& k) {
   auto& r = k.r;
   const GroupIndex groups(s);
   // A vertex is in about six boundary triangles, mostly of one group: each (vertex, group)
-  // answer is looked up once.
-  std::unordered_map<std::uint64_t, bool> on_group;
+  // pair is answered once, the pairs in parallel (after build_trees the queries are const).
+  const auto key_of = [](std::uint32_t v, int g) {
+    return (std::uint64_t{v} << 32) | static_cast<std::uint32_t>(g);
+  };
+  std::vector<std::uint64_t> keys;
+  keys.reserve(3 * m.boundary.size());
+  for (std::size_t t = 0; t < m.boundary.size(); ++t)
+    if (groups.has(m.boundary_marker[t]))
+      for (auto v : m.boundary[t]) keys.push_back(key_of(v, m.boundary_marker[t]));
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<char> on_group(keys.size(), 0);
+  groups.build_trees();
+  parallel::for_chunks(keys.size(), 1024, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const auto v = static_cast<std::uint32_t>(keys[i] >> 32);
+      const auto g = static_cast<int>(static_cast<std::uint32_t>(keys[i]));
+      on_group[i] = groups.within(g, m.vertices[v], tol);
+    }
+  });
   for (std::size_t t = 0; t < m.boundary.size(); ++t) {
     const int g = m.boundary_marker[t];
     bool in = groups.has(g);
     for (auto v : m.boundary[t]) {
       if (!in) break;
-      const std::uint64_t key = (std::uint64_t{v} << 32) | static_cast<std::uint32_t>(g);
-      const auto [it, fresh] = on_group.try_emplace(key, false);
-      if (fresh) it->second = groups.within(g, m.vertices[v], tol);
-      in = it->second;
+      in = on_group[std::lower_bound(keys.begin(), keys.end(), key_of(v, g)) - keys.begin()];
     }
     if (!in) {
       ++r.triangles_off_group;
