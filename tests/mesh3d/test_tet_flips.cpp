@@ -235,6 +235,23 @@ TEST(TetFlips, on_a_roughened_stuffed_mesh_keep_everything_but_mend_tets) {
   EXPECT_LE(st2.bad_after, st.bad_after + st.bad_after / 10);
   EXPECT_EQ(all.boundary.size(), before.boundary.size());
   expect_sound_flips(before, all);
+  // Passes after the first visit only the tets near the last pass's flips: the same flips as
+  // passes over every bad tet, with and without an active set.
+  ASSERT_GT(st2.passes, 2);
+  for (bool with_active : {false, true}) {
+    TetFlipParams p;
+    if (with_active) {
+      p.active.assign(before.vertices.size(), 0);
+      for (std::uint32_t v = 0; v < p.active.size(); v += 2) p.active[v] = 1;
+    }
+    TetMesh focused = before, full = before;
+    flip_tets(focused, p);
+    p.focus_passes = false;
+    flip_tets(full, p);
+    EXPECT_EQ(focused.cells, full.cells) << with_active;
+    EXPECT_EQ(focused.cell_region, full.cell_region) << with_active;
+    EXPECT_EQ(focused.boundary, full.boundary) << with_active;
+  }
 }
 
 TEST(TetFlips, only_active_vertices_flip_and_parameters_are_checked) {

@@ -384,9 +384,13 @@ void try_edges(const Flipper& f, const Tables& t, const std::vector<char>& busy,
     }
 }
 
-/// One pass; returns the number of flips.
+/// One pass; returns the number of flips. With `focus` (the vertices of the tets the previous
+/// pass made) only the bad tets with a focus vertex are visited, and the tables cover the tets
+/// around them: a bad tet away from every change has the neighbourhood it had when a pass last
+/// found no flip for it with no neighbour busy, so it would find none again (every tet a flip
+/// kills has its vertices among the made tets'). The flips are the same as a full pass's.
 std::size_t flip_pass(const Flipper& f, TetFlipStats& st, std::vector<char>& touched_vertex,
-                      bool first) {
+                      bool first, const std::vector<char>* focus, std::vector<char>* made_vertex) {
   TetMesh& m = f.m;
   const auto n = static_cast<std::uint32_t>(m.cells.size());
   std::vector<char> tet_active(n, 1);
@@ -395,10 +399,24 @@ std::size_t flip_pass(const Flipper& f, TetFlipStats& st, std::vector<char>& tou
       const Tet& x = m.cells[c];
       tet_active[c] = f.active(x[0]) || f.active(x[1]) || f.active(x[2]) || f.active(x[3]);
     }
+  std::vector<char> candidate;  // with focus: active tets with a focus vertex
+  if (focus) {
+    const auto has = [](const std::vector<char>& flag, const Tet& x) {
+      return flag[x[0]] || flag[x[1]] || flag[x[2]] || flag[x[3]];
+    };
+    candidate.assign(n, 0);
+    std::vector<char> around(m.vertices.size(), 0);  // the candidates' vertices
+    for (std::uint32_t c = 0; c < n; ++c)
+      if (tet_active[c] && has(*focus, m.cells[c])) {
+        candidate[c] = 1;
+        for (auto v : m.cells[c]) around[v] = 1;
+      }
+    for (std::uint32_t c = 0; c < n; ++c) tet_active[c] = tet_active[c] && has(around, m.cells[c]);
+  }
   const Tables t = build_tables(f, tet_active);
   std::vector<std::pair<double, std::uint32_t>> bad;
   for (std::uint32_t c = 0; c < n; ++c)
-    if (tet_active[c] && t.q[c] < 1) bad.push_back({t.q[c], c});
+    if (tet_active[c] && t.q[c] < 1 && (!focus || candidate[c])) bad.push_back({t.q[c], c});
   std::sort(bad.begin(), bad.end());
   if (first) st.bad_before = bad.size();
   st.bad_after = bad.size();
@@ -421,7 +439,7 @@ std::size_t flip_pass(const Flipper& f, TetFlipStats& st, std::vector<char>& tou
     for (const Tet& x : best.made) {
       made.push_back(x);
       made_region.push_back(region);
-      for (auto v : x) touched_vertex[v] = 1;
+      for (auto v : x) touched_vertex[v] = 1, (*made_vertex)[v] = 1;
     }
     ++(best.face ? st.flips23 : st.edge_removals);
     ++flips;
@@ -462,9 +480,13 @@ void flip_tets(TetMesh& m, const TetFlipParams& params, TetFlipStats* stats) {
   TetFlipStats st;
   const Flipper f{m, params};
   std::vector<char> touched(m.vertices.size(), 0);
+  std::vector<char> focus, made(m.vertices.size(), 0);  // the last pass's made tets' vertices
   for (int pass = 0; pass < params.passes; ++pass) {
     ++st.passes;
-    if (flip_pass(f, st, touched, pass == 0) == 0) break;
+    const bool all = pass == 0 || !params.focus_passes;
+    if (flip_pass(f, st, touched, pass == 0, all ? nullptr : &focus, &made) == 0) break;
+    focus.swap(made);
+    made.assign(m.vertices.size(), 0);
   }
   st.bad_after = count_bad_tets(m, params);
   for (std::uint32_t v = 0; v < touched.size(); ++v)

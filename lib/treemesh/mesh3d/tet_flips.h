@@ -52,6 +52,10 @@ struct TetFlipParams {
   /// Optional (#V flags): a boundary edge between two pinned vertices (a feature curve's)
   /// is never removed.
   std::vector<char> pinned;
+  /// Passes after the first visit only the bad tets with a vertex of a tet the previous pass
+  /// made (the others would find no flip again); false visits every bad tet, for the tests:
+  /// the flips are the same.
+  bool focus_passes = true;
 };
 
 struct TetFlipStats {
