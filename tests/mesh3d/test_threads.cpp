@@ -79,6 +79,16 @@ TEST(Threads, ExactBoundaryDuctIsTheSameForEveryThreadCount) {
   expect_same_for_every_count(s, p, 50000);
 }
 
+TEST(Threads, ExactBoundaryBracketIsTheSameForEveryThreadCount) {
+  // One group, curved creases: the matcher's parallel closest points, the band's smoothing
+  // and flips, on the bundled part.
+  TriangleSurface s = io::read_surface(bundled("bracket.off"));
+  check_closed_surface(s);
+  Mesh3dParams p;
+  p.boundary = BoundaryMode::exact;
+  expect_same_for_every_count(s, p, 50000);
+}
+
 TEST(Threads, SmoothedTorusIsTheSameForEveryThreadCount) {
   TriangleSurface s = io::read_surface(bundled("torus.off"));
   check_closed_surface(s);
