@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <numbers>
@@ -215,6 +216,35 @@ TEST(ExactBoundary, parameters_out_of_range) {
   p.matching.band_max_target = 150;
   p.features.feature_angle = 180;
   EXPECT_THROW(mesh_surface(s, p), ParameterError);
+}
+
+/// --smooth with the exact boundary: after the band's own optimisation, the smoothing pass over
+/// the whole mesh with corners and curve vertices pinned: the contract still holds and the
+/// dihedral range only narrows (it was wider than the exact mode's alone before stop 24:
+/// fandisk [17.35, 169.19] against [18.97, 146.80]). Measured: bracket [18.50, 142.99] ->
+/// [22.41, 137.12], duct at 0.125 [17.94, 149.10] -> [24.77, 133.92].
+TEST(ExactBoundary, the_smoothing_pass_narrows_the_range_and_keeps_the_contract) {
+  struct Case {
+    const char* name;
+    double min_size;
+  };
+  for (const Case c : {Case{"bracket.off", 0}, Case{"duct.obj", 0.125}}) {
+    SCOPED_TRACE(c.name);
+    const ExactRun plain = mesh_exact(bundled(c.name), c.min_size);
+    Mesh3dParams p;
+    p.smooth = true;
+    const ExactRun smooth = mesh_exact(bundled(c.name), c.min_size, p);
+    expect_sound(smooth);
+    EXPECT_EQ(smooth.contract.ok, plain.contract.ok) << smooth.contract.first_problem;
+    EXPECT_EQ(smooth.st.matching.corners_matched, plain.st.matching.corners_matched);
+    EXPECT_EQ(smooth.st.matching.curves_matched, plain.st.matching.curves_matched);
+    const QualityReport a = quality_report(plain.m), b = quality_report(smooth.m);
+    EXPECT_GE(b.min_angle, a.min_angle - 1e-9);
+    EXPECT_LE(b.max_angle, a.max_angle + 1e-9);
+    EXPECT_GT(b.min_angle - a.min_angle + a.max_angle - b.max_angle, 0.5);  // it did something
+    std::printf("%s: [%.2f, %.2f] -> [%.2f, %.2f]\n", c.name, a.min_angle, a.max_angle, b.min_angle,
+                b.max_angle);
+  }
 }
 
 /// Corpus CAD models (skipped without ../shared): the optimisation's targets 18 / 150 degrees

@@ -241,21 +241,16 @@ void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& i
   }
 }
 
-/// Exact mode's optimisation: smoothing with corners fixed, curve vertices along their curves
-/// and face vertices on their groups, and flips; only in the feature band (the rest keeps the
-/// proven range), or everywhere with `smooth`. The vertices it may move join the band.
-void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
-                    const FeatureConstraints& fc, const Mesh3dParams& params, Mesh3dStats& st) {
-  TetSmoothParams sp = params.smoothing;
-  if (!sp.progress) sp.progress = params.progress;
-  sp.move_boundary = true;
-  if (!params.smooth) {
-    // The band aims at 18 degrees (band_smoothing's visits and passes).
-    sp = band_smoothing(params);
-    // The second round's max phase must not trade the band's smallest angles below 18.
-    sp.max_phase_floor = std::max(sp.max_phase_floor, params.matching.band_min_target);
-  }
-  sp.fixed = params.smooth ? fc.pinned() : fc.fixed();
+/// Exact mode's optimisation of the feature band: smoothing with corners fixed, curve vertices
+/// along their curves and face vertices on their groups, and flips; only in the band (the rest
+/// keeps the proven range). The vertices it may move join the band.
+void optimise_band(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
+                   const FeatureConstraints& fc, const Mesh3dParams& params, Mesh3dStats& st) {
+  // The band aims at 18 degrees (band_smoothing's visits and passes); the second round's max
+  // phase must not trade the band's smallest angles below 18.
+  TetSmoothParams sp = band_smoothing(params);
+  sp.max_phase_floor = std::max(sp.max_phase_floor, params.matching.band_min_target);
+  sp.fixed = fc.fixed();
   sp.boundary_projection = [&fc](std::uint32_t v, const Vec<3>& x, Vec<3>* n) {
     return fc.project(v, x, n);
   };
@@ -264,7 +259,7 @@ void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
   if (params.matching.flips)
     flips = [&] {  // the band (vertices moved or movable); curve edges stay
       TetFlipParams fp;
-      fp.active.assign(m.vertices.size(), params.smooth ? 1 : 0);
+      fp.active.assign(m.vertices.size(), 0);
       for (auto v : band) fp.active[v] = 1;
       for (auto v : fc.movable()) fp.active[v] = 1;
       fp.pinned.assign(m.vertices.size(), 0);
@@ -281,16 +276,63 @@ void optimise_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
   std::vector<std::uint32_t> first_fixed;
   std::set_union(sp.fixed.begin(), sp.fixed.end(), fc.sliding().begin(), fc.sliding().end(),
                  std::back_inserter(first_fixed));
-  smooth_and_flip(m, s, index, sp, 2, flips, st, &band, params.smooth ? nullptr : &first_fixed);
-  if (params.smooth) {
-    band.resize(m.vertices.size());
-    for (std::uint32_t v = 0; v < band.size(); ++v) band[v] = v;
+  smooth_and_flip(m, s, index, sp, 2, flips, st, &band, &first_fixed);
+  std::vector<std::uint32_t> all;
+  std::set_union(band.begin(), band.end(), fc.movable().begin(), fc.movable().end(),
+                 std::back_inserter(all));
+  band = std::move(all);
+}
+
+/// Exact mode with `smooth`: after the band's optimisation, the smoothing pass and its flips
+/// over the whole mesh, corners and curve vertices pinned, face vertices on their groups. The
+/// pass never lowers the smallest angle nor raises the largest (keep_max_dihedral), so the
+/// band's range only narrows; every vertex joins the band (no tet keeps the proven range by
+/// construction). The statistics add to the band's.
+void smooth_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
+                  const FeatureConstraints& fc, const Mesh3dParams& params, Mesh3dStats& st) {
+  TetSmoothParams sp = params.smoothing;
+  if (!sp.progress) sp.progress = params.progress;
+  sp.move_boundary = true;
+  sp.keep_max_dihedral = true;
+  sp.fixed = fc.pinned();
+  sp.boundary_projection = [&fc](std::uint32_t v, const Vec<3>& x, Vec<3>* n) {
+    return fc.project(v, x, n);
+  };
+  std::function<TetFlipParams()> flips;
+  if (params.smooth_flips)
+    flips = [&] {
+      TetFlipParams fp = params.flipping;
+      fp.pinned.assign(m.vertices.size(), 0);
+      for (auto v : fc.pinned()) fp.pinned[v] = 1;
+      return fp;
+    };
+  const bool band_ran = st.smooth.visited > 0 || st.flips.passes > 0;
+  Mesh3dStats pass;
+  smooth_and_flip(m, s, index, sp, params.smooth_rounds, flips, pass, nullptr);
+  if (band_ran) {
+    const double before = st.smooth.min_dihedral_before, max_before = st.smooth.max_dihedral_before;
+    st.smooth.moved += pass.smooth.moved;
+    st.smooth.moves += pass.smooth.moves;
+    st.smooth.max_moves += pass.smooth.max_moves;
+    st.smooth.visited += pass.smooth.visited;
+    st.smooth.boundary_moved += pass.smooth.boundary_moved;
+    st.smooth.seconds += pass.smooth.seconds;
+    st.smooth.min_dihedral_after = pass.smooth.min_dihedral_after;
+    st.smooth.max_dihedral_after = pass.smooth.max_dihedral_after;
+    st.smooth.min_dihedral_before = before;
+    st.smooth.max_dihedral_before = max_before;
+    st.flips.flips23 += pass.flips.flips23;
+    st.flips.edge_removals += pass.flips.edge_removals;
+    st.flips.boundary_edge_removals += pass.flips.boundary_edge_removals;
+    st.flips.passes += pass.flips.passes;
+    st.flips.seconds += pass.flips.seconds;
   } else {
-    std::vector<std::uint32_t> all;
-    std::set_union(band.begin(), band.end(), fc.movable().begin(), fc.movable().end(),
-                   std::back_inserter(all));
-    band = std::move(all);
+    st.smooth = pass.smooth;
+    st.flips = pass.flips;
   }
+  std::vector<std::uint32_t>& band = st.matching.moved;
+  band.resize(m.vertices.size());
+  for (std::uint32_t v = 0; v < band.size(); ++v) band[v] = v;
 }
 
 }  // namespace
@@ -385,7 +427,8 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
     FeatureConstraints fc;
     match_features(m, s, index, f, st.finest_side, params.matching, &st.matching, &fc);
     split_curve_chords(m, fc, st.matching.moved, params.chords, &st.chords);
-    if (params.matching.optimise || params.smooth) optimise_exact(m, s, index, fc, params, st);
+    if (params.matching.optimise) optimise_band(m, s, index, fc, params, st);
+    if (params.smooth) smooth_exact(m, s, index, fc, params, st);
   } else if (params.smooth) {
     TetSmoothParams sp = params.smoothing;
     if (!sp.progress) sp.progress = params.progress;

@@ -102,8 +102,9 @@ struct Mesh3dParams {
   TetFlipParams flipping{.min_target = 24, .max_target = 120};
   /// Boundary: `smooth` (default) keeps stuffing's boundary, which rounds creases and corners
   /// within a cell and tags each boundary triangle by its nearest input triangle; `exact`
-  /// matches corners, feature curves and boundary groups (feature_match.h), then (with
-  /// `smooth`) smooths the interior only: boundary vertices stay where matching put them.
+  /// matches corners, feature curves and boundary groups (feature_match.h) and optimises the
+  /// feature band; with `smooth` the smoothing pass then runs over the whole mesh with corners
+  /// and curve vertices pinned and face vertices on their groups (the range only narrows).
   BoundaryMode boundary = BoundaryMode::smooth;
   FeatureParams features;        ///< exact: what counts as a feature (surface_features.h)
   FeatureMatchParams matching;   ///< exact
