@@ -54,7 +54,7 @@ struct Mesh3dRun {
   bool in_range = false;    // the template tets within the preset's proven range
   fem::CurvedBoundaryStats curved;
   bool exact = false;                  // --boundary exact, or chosen by default (below)
-  std::size_t group_borders = 0;       // edges between the input's boundary groups
+  std::size_t group_borders = 0;       // without --boundary: edges between boundary groups
   bool exact_by_default = false;       // no --boundary: exact because the input has groups
   mesh::ExactBoundaryReport contract;  // exact: the contract's validator (unless --no-check)
   AngleRange far, band;  // exact: tets away from every moved vertex, and the feature band
@@ -93,10 +93,11 @@ void check_mesh3d_options(const MeshOptions& o, const io::PointSet* points) {
 /// feature angle finds thousands of noise creases (docs/mesh3d.md, "Exact boundaries").
 void choose_boundary(const MeshOptions& o, const io::PointSet* points, Mesh3dRun& r) {
   const bool surface = !points || !o.domain.empty();
-  if (surface) r.group_borders = mesh::group_border_edges(r.s);
   if (!o.boundary.empty()) {
     r.exact = o.boundary == "exact";
   } else {
+    // (Counted only here: on a big tagged surface it is a sort of the edges.)
+    if (surface) r.group_borders = mesh::group_border_edges(r.s);
     r.exact = surface && (r.group_borders > 0 || !o.feature_edges.empty());
     r.exact_by_default = r.exact;
   }
