@@ -39,16 +39,13 @@ SurfaceEdges::SurfaceEdges(const TriangleSurface& s) {
 }
 
 std::size_t group_border_edges(const TriangleSurface& s) {
-  const auto& tag = s.triangle_tag;
-  const std::size_t nt = std::min(s.triangles.size(), tag.size());
-  if (std::all_of(tag.begin(), tag.begin() + nt, [&](int x) { return x == tag[0]; })) return 0;
+  if (single_group(s)) return 0;
   const SurfaceEdges edges(s);
   std::size_t borders = 0;
   for (std::uint32_t g = 0; g < edges.groups(); ++g) {
     const auto t0 = edges.at(g, 0).tri;
     for (std::size_t k = 1; k < edges.size(g); ++k) {
-      const auto t = edges.at(g, k).tri;
-      if (t < nt && t0 < nt && tag[t] != tag[t0]) {
+      if (tag_of(s, edges.at(g, k).tri) != tag_of(s, t0)) {
         ++borders;
         break;
       }

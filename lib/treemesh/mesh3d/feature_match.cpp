@@ -871,11 +871,7 @@ void Matcher::match_patches() {
   std::vector<int> group;  // per patch
   std::vector<std::uint32_t> stack;
   // A surface with one group (or untagged): every vote goes to it, no nearest query needed.
-  const auto tag_of = [&](std::size_t tri) {
-    return tri < s_.triangle_tag.size() ? s_.triangle_tag[tri] : 0;
-  };
-  bool one_tag = true;
-  for (std::size_t t = 1; t < s_.triangles.size() && one_tag; ++t) one_tag = tag_of(t) == tag_of(0);
+  const bool one_tag = single_group(s_);
   for (std::uint32_t seed = 0; seed < nb; ++seed) {
     if (patch[seed] != kNone) continue;
     const auto id = static_cast<std::uint32_t>(group.size());
@@ -886,12 +882,12 @@ void Matcher::match_patches() {
       const std::uint32_t t = stack.back();
       stack.pop_back();
       if (one_tag) {
-        ++votes[tag_of(0)];
+        ++votes[tag_of(s_, 0)];
       } else {
         Vec<3> g{0, 0, 0};
         for (auto v : m_.boundary[t])
           for (int a = 0; a < 3; ++a) g[a] += m_.vertices[v][a] / 3;
-        ++votes[tag_of(index_.nearest_triangle(g))];
+        ++votes[tag_of(s_, index_.nearest_triangle(g))];
       }
       for (int k = 0; k < 3; ++k) {
         const std::uint64_t e = edge_key(m_.boundary[t][k], m_.boundary[t][(k + 1) % 3]);

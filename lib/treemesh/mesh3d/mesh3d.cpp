@@ -176,6 +176,30 @@ TetMesh mesh_once(const TriangleSurface& surface, const SurfaceIndex& index, con
   return m;
 }
 
+/// A later smoothing run's statistics added to an earlier one's: the counts and seconds add
+/// up (a vertex moved in both counts twice), the range before stays the earlier run's, the
+/// range after is the later one's.
+void add_smoothing(TetSmoothStats& into, const TetSmoothStats& later) {
+  into.moved += later.moved;
+  into.moves += later.moves;
+  into.max_moves += later.max_moves;
+  into.visited += later.visited;
+  into.boundary_moved += later.boundary_moved;
+  into.min_dihedral_after = later.min_dihedral_after;
+  into.max_dihedral_after = later.max_dihedral_after;
+  into.seconds += later.seconds;
+}
+
+/// A later flip run's counts and seconds added to an earlier one's (the bad-tet counts are the
+/// caller's: they depend on which set they are counted over).
+void add_flips(TetFlipStats& into, const TetFlipStats& later) {
+  into.flips23 += later.flips23;
+  into.edge_removals += later.edge_removals;
+  into.boundary_edge_removals += later.boundary_edge_removals;
+  into.passes += later.passes;
+  into.seconds += later.seconds;
+}
+
 /// Rounds of smoothing, each followed by flips (tet_flips.h) with the parameters flip_params()
 /// gives after it (no flip_params: one round of smoothing only). Flips mend tets whose pinned
 /// vertices smoothing cannot move and give the next round new room; the later rounds flip only
@@ -200,18 +224,10 @@ void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& i
     } else {
       smooth_tets(m, &s, &index, sp, &ss);
     }
-    if (round == 0) {
+    if (round == 0)
       st.smooth = ss;
-    } else {
-      st.smooth.moved += ss.moved;  // a vertex moved in both rounds counts twice
-      st.smooth.moves += ss.moves;
-      st.smooth.max_moves += ss.max_moves;
-      st.smooth.visited += ss.visited;
-      st.smooth.boundary_moved += ss.boundary_moved;
-      st.smooth.min_dihedral_after = ss.min_dihedral_after;
-      st.smooth.max_dihedral_after = ss.max_dihedral_after;
-      st.smooth.seconds += ss.seconds;
-    }
+    else
+      add_smoothing(st.smooth, ss);
     if (!flip_params) break;
     TetFlipStats fs;
     TetFlipParams fp = flip_params();
@@ -226,11 +242,7 @@ void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& i
     flip_tets(m, fp, &fs);
     focus = fs.touched;
     if (round == 0) st.flips.bad_before = fs.bad_before;
-    st.flips.flips23 += fs.flips23;
-    st.flips.edge_removals += fs.edge_removals;
-    st.flips.boundary_edge_removals += fs.boundary_edge_removals;
-    st.flips.passes += fs.passes;
-    st.flips.seconds += fs.seconds;
+    add_flips(st.flips, fs);
     // Counted over the whole first-round set: a later round's `active` is only its focus.
     st.flips.bad_after = round == 0 ? fs.bad_after : count_bad_tets(m, flip_params());
     if (!touched || fs.touched.empty()) continue;
@@ -310,22 +322,8 @@ void smooth_exact(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& inde
   Mesh3dStats pass;
   smooth_and_flip(m, s, index, sp, params.smooth_rounds, flips, pass, nullptr);
   if (band_ran) {
-    const double before = st.smooth.min_dihedral_before, max_before = st.smooth.max_dihedral_before;
-    st.smooth.moved += pass.smooth.moved;
-    st.smooth.moves += pass.smooth.moves;
-    st.smooth.max_moves += pass.smooth.max_moves;
-    st.smooth.visited += pass.smooth.visited;
-    st.smooth.boundary_moved += pass.smooth.boundary_moved;
-    st.smooth.seconds += pass.smooth.seconds;
-    st.smooth.min_dihedral_after = pass.smooth.min_dihedral_after;
-    st.smooth.max_dihedral_after = pass.smooth.max_dihedral_after;
-    st.smooth.min_dihedral_before = before;
-    st.smooth.max_dihedral_before = max_before;
-    st.flips.flips23 += pass.flips.flips23;
-    st.flips.edge_removals += pass.flips.edge_removals;
-    st.flips.boundary_edge_removals += pass.flips.boundary_edge_removals;
-    st.flips.passes += pass.flips.passes;
-    st.flips.seconds += pass.flips.seconds;
+    add_smoothing(st.smooth, pass.smooth);
+    add_flips(st.flips, pass.flips);
   } else {
     st.smooth = pass.smooth;
     st.flips = pass.flips;
@@ -460,14 +458,9 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
 
 void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index) {
   m.boundary_marker.resize(m.boundary.size());
-  auto tag_of = [&](std::size_t tri) {
-    return tri < s.triangle_tag.size() ? s.triangle_tag[tri] : 0;
-  };
   // One tag on every triangle: every face has it, no query needed.
-  bool one_tag = true;
-  for (std::size_t t = 1; t < s.triangles.size() && one_tag; ++t) one_tag = tag_of(t) == tag_of(0);
-  if (one_tag) {
-    std::fill(m.boundary_marker.begin(), m.boundary_marker.end(), tag_of(0));
+  if (single_group(s)) {
+    std::fill(m.boundary_marker.begin(), m.boundary_marker.end(), tag_of(s, 0));
   } else {
     // Each face on its own: in parallel. (Starting each search from the previous face's
     // triangle was slower than CGAL's own k-d tree hint: duct.obj at 2.3M tets 0.66-0.93 s
@@ -477,7 +470,7 @@ void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& inde
         Vec<3> g{0, 0, 0};
         for (auto v : m.boundary[k])
           for (int a = 0; a < 3; ++a) g[a] += m.vertices[v][a] / 3;
-        m.boundary_marker[k] = tag_of(index.nearest_triangle(g));
+        m.boundary_marker[k] = tag_of(s, index.nearest_triangle(g));
       }
     });
   }
