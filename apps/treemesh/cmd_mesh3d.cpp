@@ -359,6 +359,7 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("curve_detours", fm.curve_detours)
       .add("chords_over", ms.chords.chords_over)
       .add("chord_splits", ms.chords.splits)
+      .add("chord_snaps", ms.chords.snaps)
       .add("chord_splits_refused", ms.chords.refused)
       .add("straddling_vertices", fm.straddling_vertices)
       .add("max_move", fm.max_move)
@@ -371,6 +372,7 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("flips_23", ms.flips.flips23)
       .add("edge_removals", ms.flips.edge_removals)
       .add("boundary_edge_removals", ms.flips.boundary_edge_removals)
+      .add("bent_boundary_edge_removals", ms.flips.bent_boundary_edge_removals)
       .add("flip_bad_before", ms.flips.bad_before)
       .add("flip_bad_after", ms.flips.bad_after)
       .add("flip_seconds", ms.flips.seconds)
@@ -548,14 +550,15 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
     if (ms.chords.chords_over > 0)
       std::printf(
           "  %-8s %8s    curve chords off the curve by more than %g of the median edge: "
-          "%zu, split %zu (%zu splits refused)\n",
+          "%zu, split %zu (%zu by a face vertex moved onto the curve), %zu refused\n",
           "", "", ms.chords.tolerance_used, ms.chords.chords_over, ms.chords.splits,
-          ms.chords.refused);
+          ms.chords.snaps, ms.chords.refused);
     if (ms.flips.passes > 0)
-      std::printf("  %-8s %8s    flips: %zu 2-3, %zu edge removals (%zu on flat faces); band tets outside 18-150 deg: %zu -> %zu\n",
-                  "", "", ms.flips.flips23, ms.flips.edge_removals, ms.flips.boundary_edge_removals,
-                  ms.flips.bad_before,
-                  ms.flips.bad_after);
+      std::printf(
+          "  %-8s %8s    flips: %zu 2-3, %zu edge removals (%zu on boundary faces, %zu of them "
+          "bent); band tets outside 18-150 deg: %zu -> %zu\n",
+          "", "", ms.flips.flips23, ms.flips.edge_removals, ms.flips.boundary_edge_removals,
+          ms.flips.bent_boundary_edge_removals, ms.flips.bad_before, ms.flips.bad_after);
     for (std::size_t i = 0; i < fm.problems.size() && i < 5; ++i)
       std::printf("  %-8s %8s    %s at %s\n", "", "", fm.problems[i].what.c_str(),
                   to_string<3>(fm.problems[i].where).c_str());

@@ -169,7 +169,8 @@ TEST(ExactBoundary, chords_on_curved_rims_are_split_at_the_input_vertices) {
   EXPECT_GT(r.st.chords.splits, 0u);
   // The inserted vertices (appended after matching; the optimisation adds none) are input rim
   // vertices, exactly where they were put (split vertices are fixed).
-  for (std::size_t v = r.m.vertices.size() - r.st.chords.splits; v < r.m.vertices.size(); ++v) {
+  const std::size_t inserted = r.st.chords.splits - r.st.chords.snaps;
+  for (std::size_t v = r.m.vertices.size() - inserted; v < r.m.vertices.size(); ++v) {
     const auto& x = r.m.vertices[v];
     const bool on_rim = std::find(s.vertices.begin(), s.vertices.end(), x) != s.vertices.end() &&
                         (x[2] == 0 || x[2] == 2);
@@ -260,13 +261,16 @@ TEST(ExactBoundary, corpus_cad_models_reach_the_angle_targets_where_they_did) {
     double min_floor, max_cap;
     bool every_feature;  // every corner and curve matched: the whole contract holds
   };
-  // Measured: fandisk [18.97, 146.80] with all 25 corners and 35 curves matched (the issue's
-  // target), anchor [18.10, 170.47] (above 150 in a few tets; 2 of 32 curves short, where
-  // features are closer than two cells; its maximum was 168.33 before the curve chords were
-  // split, curve_chords.h, which took its samples off the chords from 854 to 178).
-  for (const Case c : {Case{"fandisk.off", 18, 150, true}, Case{"anchor.off", 18, 171, false}}) {
+  // Measured: fandisk [18.97, 144.61] with all 25 corners and 35 curves matched (the issue's
+  // target), anchor [19.16, 141.58] (2 of 32 curves short, where features are closer than two
+  // cells). Anchor was [18.10, 170.47] before chords were split by a face vertex moved onto the
+  // curve (curve_chords.h, snap: a vertex just inside a chord made a boundary triangle with a
+  // 170-degree angle), and its chords' splits at new vertices refused there.
+  for (const Case c : {Case{"fandisk.off", 18, 150, true}, Case{"anchor.off", 18, 150, false}}) {
     const ExactRun r = mesh_exact(io::read_surface((dir / c.name).string()));
     expect_sound(r);
+    EXPECT_EQ(r.contract.triangles_off_group, 0u) << c.name << ": " << r.contract.first_problem;
+    if (std::string(c.name) == "anchor.off") EXPECT_GT(r.st.chords.snaps, 0u);
     const QualityReport q = quality_report(r.m);
     EXPECT_GE(q.min_angle, c.min_floor) << c.name;
     EXPECT_LE(q.max_angle, c.max_cap) << c.name;

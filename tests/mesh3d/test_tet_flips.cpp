@@ -192,6 +192,57 @@ TEST(TetFlips, a_long_diagonal_in_a_flat_face_is_flipped_and_the_face_keeps_its_
   EXPECT_EQ(kept.boundary, before.boundary);
 }
 
+TEST(TetFlips, a_long_diagonal_across_a_slight_bend_flips_only_within_boundary_bend) {
+  // The pyramid above with c and d raised by 0.02: the bottom's two triangles turn by 7.6
+  // degrees at ab (a convex crease), so the flip removes the sliver (a, b, c, d) from the domain.
+  const TetMesh before =
+      from_cells({{0, 0, 0}, {2, 0, 0}, {1, -0.3, 0.02}, {1, 0.3, 0.02}, {1, 0, 0.5}},
+                 {{0, 1, 2, 4}, {0, 1, 3, 4}});
+  TetMesh flat = before;
+  set_boundary(flat);
+  TetFlipStats st;
+  TetMesh m = flat;
+  flip_tets(m, {}, &st);  // coplanar only: nothing
+  EXPECT_EQ(st.boundary_edge_removals, 0u);
+  EXPECT_EQ(m.cells, flat.cells);
+  TetFlipParams p;
+  p.boundary_bend = 5;  // below the bend: nothing either
+  flip_tets(m, p, &st);
+  EXPECT_EQ(st.boundary_edge_removals, 0u);
+  p.boundary_bend = 10;
+  flip_tets(m, p, &st);
+  EXPECT_EQ(st.boundary_edge_removals, 1u);
+  EXPECT_EQ(st.bent_boundary_edge_removals, 1u);
+  ASSERT_EQ(m.cells.size(), 2u);
+  EXPECT_GT(worst_quality(m), worst_quality(flat));
+  const auto v = is_conforming(m);
+  EXPECT_TRUE(v.ok) << v.message;
+  // The domain lost the sliver: volume before - |abcd|, every tet positive.
+  double v0 = 0, v1 = 0;
+  for (const auto& c : flat.cells) v0 += volume(flat, c);
+  for (const auto& c : m.cells) {
+    EXPECT_GT(volume(m, c), 0);
+    v1 += volume(m, c);
+  }
+  const TetMesh sliver = from_cells(before.vertices, {{0, 1, 2, 3}});
+  EXPECT_NEAR(v1, v0 - volume(sliver, sliver.cells[0]), 1e-12);
+  // The new bottom: two triangles on cd with the bottom's marker, the boundary the cells' own.
+  TetMesh expected = m;
+  set_boundary(expected);
+  std::multiset<int> got(m.boundary_marker.begin(), m.boundary_marker.end()),
+      want(flat.boundary_marker.begin(), flat.boundary_marker.end());
+  EXPECT_EQ(got, want);
+  std::set<std::array<std::uint32_t, 3>> g, w;
+  for (auto f : m.boundary) std::sort(f.begin(), f.end()), g.insert(f);
+  for (auto f : expected.boundary) std::sort(f.begin(), f.end()), w.insert(f);
+  EXPECT_EQ(g, w);
+  EXPECT_EQ(g.count({0, 1, 2}) + g.count({0, 1, 3}), 0u) << "the old diagonal ab is gone";
+  EXPECT_EQ(g.count({0, 2, 3}) + g.count({1, 2, 3}), 2u) << "the new diagonal cd";
+  TetFlipParams bad;
+  bad.boundary_bend = 90;
+  EXPECT_THROW(flip_tets(m, bad), ParameterError);
+}
+
 TEST(TetFlips, on_a_roughened_stuffed_mesh_keep_everything_but_mend_tets) {
   const auto s =
       io::read_surface(std::string(treemesh::testing::source_dir()) + "/meshes/torus.off");

@@ -98,9 +98,164 @@ class ChordSplitter {
       Vec<3> at;
       int curve = -1;
       if (!split_point(a, b, at, curve, index == 0)) continue;
-      if (split(a, b, at, curve, touched)) ++splits;
+      if (snap(a, b, at, curve, touched) || split(a, b, at, curve, touched)) ++splits;
     }
+    if (std::find(dead_.begin(), dead_.end(), 1) != dead_.end()) {
+      std::size_t k = 0;
+      for (std::size_t t = 0; t < m_.cells.size(); ++t) {
+        if (t < dead_.size() && dead_[t]) continue;
+        m_.cells[k] = m_.cells[t];
+        if (!m_.cell_region.empty()) m_.cell_region[k] = m_.cell_region[t];
+        ++k;
+      }
+      m_.cells.resize(k);
+      if (!m_.cell_region.empty()) m_.cell_region.resize(k);
+    }
+    dead_.clear();
     return splits;
+  }
+
+  /// The tets around edge ab (this round's table).
+  std::vector<std::uint32_t> ring_of(std::uint32_t a, std::uint32_t b) const {
+    std::vector<std::uint32_t> ring;
+    for (std::uint32_t k = start_[a]; k < start_[a + 1]; ++k) {
+      const auto& c = m_.cells[items_[k]];
+      if (std::find(c.begin(), c.end(), b) != c.end()) ring.push_back(items_[k]);
+    }
+    return ring;
+  }
+
+  /// The windows of sliding a and b, cut so that they stop short of `at`; false when one
+  /// cannot be cut (the split is refused).
+  bool cut_windows(std::uint32_t a, std::uint32_t b, const Vec<3>& at, int curve,
+                   std::vector<std::pair<std::uint32_t, std::vector<Vec<3>>>>& windows) {
+    const Polyline& line = polyline(curve);
+    const double sp = line.arc_of(at);
+    for (auto v : {a, b}) {
+      const auto* w = fc_.window(v);
+      if (!w) continue;
+      double lo, hi;
+      if (!span(line, *w, lo, hi)) return false;
+      const double s = line.arc_of(m_.vertices[v]);
+      if (sp > s)
+        hi = std::min(hi, s + 0.4 * (sp - s));
+      else
+        lo = std::max(lo, s - 0.4 * (s - sp));
+      if (!(lo < s && s < hi)) return false;
+      windows.emplace_back(v, line.piece(lo, hi));
+    }
+    return true;
+  }
+
+  /// The boundary triangles on edge ab.
+  std::vector<std::size_t> faces_on(std::uint32_t a, std::uint32_t b) const {
+    std::vector<std::size_t> faces;
+    for (std::size_t f = 0; f < m_.boundary.size(); ++f) {
+      const auto& g = m_.boundary[f];
+      if (std::find(g.begin(), g.end(), a) != g.end() &&
+          std::find(g.begin(), g.end(), b) != g.end())
+        faces.push_back(f);
+    }
+    return faces;
+  }
+
+  std::uint32_t apex(std::size_t face, std::uint32_t a, std::uint32_t b) const {
+    const auto& g = m_.boundary[face];
+    return g[0] != a && g[0] != b ? g[0] : g[1] != a && g[1] != b ? g[1] : g[2];
+  }
+
+  /// Splits chord ab at `at` with an existing vertex instead of a new one: the apex x of one of
+  /// its two boundary triangles, a face vertex nearer to `at` than half the way to a and b
+  /// (there a new vertex would make slivers with it, and x left off the curve makes a boundary
+  /// triangle with an angle near 180 degrees under the chord). x moves to `at` and joins the
+  /// curve (fixed); the tet (a, b, x, .) goes, every other tet around ab becomes two as in
+  /// split, the boundary triangle (a, b, x) goes and the other one on ab becomes two. Kept on
+  /// the same terms as split, over the ring and x's tets.
+  bool snap(std::uint32_t a, std::uint32_t b, const Vec<3>& at, int curve,
+            std::vector<char>& touched) {
+    const std::vector<std::uint32_t> ring = ring_of(a, b);
+    if (ring.empty()) return false;
+    const std::vector<std::size_t> faces = faces_on(a, b);
+    if (faces.size() != 2) return false;
+    const double reach = 0.25 * std::min(dist2(m_.vertices[a], at), dist2(m_.vertices[b], at));
+    for (int side = 0; side < 2; ++side) {
+      const std::uint32_t x = apex(faces[side], a, b);
+      if (touched[x] || !fc_.is_face_vertex(x) || !(dist2(m_.vertices[x], at) < reach)) continue;
+      if (snap_with(a, b, x, at, curve, ring, faces[side], faces[1 - side], touched)) {
+        ++st_.snaps;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  bool snap_with(std::uint32_t a, std::uint32_t b, std::uint32_t x, const Vec<3>& at, int curve,
+                 const std::vector<std::uint32_t>& ring, std::size_t gone_face,
+                 std::size_t other_face, std::vector<char>& touched) {
+    // The tets that change: the ring (split or removed) and x's other tets (x moves).
+    std::vector<std::uint32_t> star;
+    for (std::uint32_t k = start_[x]; k < start_[x + 1]; ++k)
+      if (std::find(ring.begin(), ring.end(), items_[k]) == ring.end()) star.push_back(items_[k]);
+    double old_lo = 180, old_hi = 0;
+    std::vector<std::uint32_t> changed = ring;
+    changed.insert(changed.end(), star.begin(), star.end());
+    for (auto t : changed) {
+      double lo, hi;
+      if (!extremes(corners(m_.cells[t]), lo, hi)) return false;
+      old_lo = std::min(old_lo, lo), old_hi = std::max(old_hi, hi);
+    }
+    const double floor = std::min(p_.min_target, old_lo), cap = std::max(p_.max_target, old_hi);
+    const auto ok = [&](const std::array<std::uint32_t, 4>& c) {
+      std::array<Vec<3>, 4> q = corners(c);
+      for (int k = 0; k < 4; ++k)
+        if (c[k] == x) q[k] = at;
+      double lo, hi;
+      return extremes(q, lo, hi) && lo >= floor && hi <= cap;
+    };
+    std::size_t with_x = 0;
+    for (auto t : ring) {
+      const auto& c = m_.cells[t];
+      if (std::find(c.begin(), c.end(), x) != c.end()) {
+        ++with_x;
+        continue;
+      }
+      for (auto gone : {a, b}) {
+        auto d = c;
+        std::replace(d.begin(), d.end(), gone, x);
+        if (!ok(d)) return refuse();
+      }
+    }
+    if (with_x != 1) return false;  // x is the apex of a boundary triangle on ab: one tet
+    for (auto t : star)
+      if (!ok(m_.cells[t])) return refuse();
+    std::vector<std::pair<std::uint32_t, std::vector<Vec<3>>>> windows;
+    if (!cut_windows(a, b, at, curve, windows)) return refuse();
+    // Made: x on the curve, the ring's tets split or gone, the boundary triangles.
+    m_.vertices[x] = at;
+    if (dead_.size() < m_.cells.size()) dead_.resize(m_.cells.size(), 0);
+    for (auto t : star)
+      for (auto v : m_.cells[t]) touched[v] = 1;
+    for (auto t : ring) {
+      const auto c = m_.cells[t];  // a copy: split_tet appends to m_.cells
+      for (auto v : c) touched[v] = 1;
+      if (std::find(c.begin(), c.end(), x) != c.end())
+        dead_[t] = 1;
+      else
+        split_tet(t, a, b, x);
+    }
+    // The triangle (a, b, x) is gone; its slot takes the second half of the other one.
+    m_.boundary[gone_face] = split_face(other_face, a, b, x);
+    if (!m_.boundary_marker.empty()) m_.boundary_marker[gone_face] = m_.boundary_marker[other_face];
+    fc_.pin_to_curve(x, curve);
+    for (auto& [v, w] : windows) fc_.set_window(v, std::move(w));
+    const auto it = std::lower_bound(moved_.begin(), moved_.end(), x);
+    if (it == moved_.end() || *it != x) moved_.insert(it, x);
+    return true;
+  }
+
+  bool refuse() {
+    ++st_.refused;
+    return false;
   }
 
   /// Where chord (a, b) of a curve is to be split: the curve's own vertex farthest from it,
@@ -151,11 +306,7 @@ class ChordSplitter {
 
   bool split(std::uint32_t a, std::uint32_t b, const Vec<3>& at, int curve,
              std::vector<char>& touched) {
-    std::vector<std::uint32_t> ring;
-    for (std::uint32_t k = start_[a]; k < start_[a + 1]; ++k) {
-      const auto& c = m_.cells[items_[k]];
-      if (std::find(c.begin(), c.end(), b) != c.end()) ring.push_back(items_[k]);
-    }
+    const std::vector<std::uint32_t> ring = ring_of(a, b);
     if (ring.empty()) return false;
     double old_lo = 180, old_hi = 0;
     for (auto t : ring) {
@@ -176,53 +327,17 @@ class ChordSplitter {
           return false;
         }
       }
-    // The windows of sliding a and b, cut so that they stop short of the new vertex.
-    const Polyline& line = polyline(curve);
-    const double sp = line.arc_of(at);
     std::vector<std::pair<std::uint32_t, std::vector<Vec<3>>>> windows;
-    for (auto v : {a, b}) {
-      const auto* w = fc_.window(v);
-      if (!w) continue;
-      double lo, hi;
-      if (!span(line, *w, lo, hi)) {
-        ++st_.refused;
-        return false;
-      }
-      const double s = line.arc_of(m_.vertices[v]);
-      if (sp > s)
-        hi = std::min(hi, s + 0.4 * (sp - s));
-      else
-        lo = std::max(lo, s - 0.4 * (s - sp));
-      if (!(lo < s && s < hi)) {
-        ++st_.refused;
-        return false;
-      }
-      windows.emplace_back(v, line.piece(lo, hi));
-    }
+    if (!cut_windows(a, b, at, curve, windows)) return refuse();
     const auto p = static_cast<std::uint32_t>(m_.vertices.size());
     m_.vertices.push_back(at);
     for (auto t : ring) {
-      auto c = m_.cells[t];
-      for (auto v : c) touched[v] = 1;
-      auto second = c;
-      std::replace(c.begin(), c.end(), a, p);            // (p, b, ...)
-      std::replace(second.begin(), second.end(), b, p);  // (a, p, ...)
-      m_.cells[t] = c;
-      m_.cells.push_back(second);
-      if (!m_.cell_region.empty()) m_.cell_region.push_back(m_.cell_region[t]);
+      for (auto v : m_.cells[t]) touched[v] = 1;
+      split_tet(t, a, b, p);
     }
     touched.push_back(1);
-    const std::size_t nb = m_.boundary.size();
-    for (std::size_t f = 0; f < nb; ++f) {
-      auto g = m_.boundary[f];
-      if (std::find(g.begin(), g.end(), a) == g.end() ||
-          std::find(g.begin(), g.end(), b) == g.end())
-        continue;
-      auto second = g;
-      std::replace(g.begin(), g.end(), a, p);
-      std::replace(second.begin(), second.end(), b, p);
-      m_.boundary[f] = g;
-      m_.boundary.push_back(second);
+    for (auto f : faces_on(a, b)) {
+      m_.boundary.push_back(split_face(f, a, b, p));
       if (!m_.boundary_marker.empty()) m_.boundary_marker.push_back(m_.boundary_marker[f]);
     }
     fc_.add_fixed_curve_vertex(p, curve);
@@ -230,6 +345,28 @@ class ChordSplitter {
     moved_.push_back(p);
     ++st_.splits;
     return true;
+  }
+
+  /// Tet t around edge ab becomes two at p: t with a -> p, and a new one with b -> p (so both
+  /// keep its orientation and region).
+  void split_tet(std::uint32_t t, std::uint32_t a, std::uint32_t b, std::uint32_t p) {
+    auto c = m_.cells[t], second = c;
+    std::replace(c.begin(), c.end(), a, p);
+    std::replace(second.begin(), second.end(), b, p);
+    m_.cells[t] = c;
+    m_.cells.push_back(second);
+    if (!dead_.empty()) dead_.push_back(0);
+    if (!m_.cell_region.empty()) m_.cell_region.push_back(m_.cell_region[t]);
+  }
+
+  /// Boundary triangle f on edge ab becomes f with a -> p; returns the other half (b -> p).
+  std::array<std::uint32_t, 3> split_face(std::size_t f, std::uint32_t a, std::uint32_t b,
+                                          std::uint32_t p) {
+    auto g = m_.boundary[f], second = g;
+    std::replace(g.begin(), g.end(), a, p);
+    std::replace(second.begin(), second.end(), b, p);
+    m_.boundary[f] = g;
+    return second;
   }
 
   std::array<Vec<3>, 4> corners(const std::array<std::uint32_t, 4>& c) const {
@@ -243,6 +380,7 @@ class ChordSplitter {
   CurveChordStats& st_;
   double tol_ = 0, on_ = 0;
   std::vector<std::uint32_t> start_, items_;
+  std::vector<char> dead_;  ///< per tet: removed by a snap (this round; compacted at its end)
   std::vector<std::optional<Polyline>> lines_;  // per curve, built on first use
 };
 

@@ -37,7 +37,8 @@ struct CurveChordParams {
 
 struct CurveChordStats {
   std::size_t chords_over = 0;  ///< chords over the tolerance at the start
-  std::size_t splits = 0;       ///< chords split (vertices inserted)
+  std::size_t splits = 0;       ///< chords split (vertices inserted or snapped)
+  std::size_t snaps = 0;        ///< of the splits, by a nearby face vertex moved onto the curve
   std::size_t refused = 0;      ///< splits not made: a new tet would be worse than allowed
   double tolerance_used = 0;    ///< the tolerance as a fraction (params.tolerance)
   double seconds = 0;

@@ -995,6 +995,33 @@ void FeatureConstraints::add_fixed_curve_vertex(std::uint32_t v, int c) {
   pinned_.push_back(v);
 }
 
+void FeatureConstraints::pin_to_curve(std::uint32_t v, int c) {
+  if (v >= where_.size() || where_[v] >= 0 || c < 0 ||
+      static_cast<std::size_t>(c) >= curves_.size())
+    throw ParameterError("pin_to_curve: vertex " + std::to_string(v) +
+                         " is not a face or interior vertex, or curve " + std::to_string(c) +
+                         " does not exist");
+  where_[v] = c;
+  const auto insert = [v](std::vector<std::uint32_t>& list) {
+    const auto it = std::lower_bound(list.begin(), list.end(), v);
+    if (it == list.end() || *it != v) list.insert(it, v);
+  };
+  const auto erase = [v](std::vector<std::uint32_t>& list) {
+    const auto it = std::lower_bound(list.begin(), list.end(), v);
+    if (it != list.end() && *it == v) list.erase(it);
+  };
+  erase(movable_);
+  erase(sliding_);
+  windows_.erase(v);
+  insert(fixed_);
+  insert(pinned_);
+}
+
+bool FeatureConstraints::is_face_vertex(std::uint32_t v) const {
+  return v < where_.size() && where_[v] < 0 && where_[v] != kNowhere &&
+         std::binary_search(movable_.begin(), movable_.end(), v);
+}
+
 Vec<3> FeatureConstraints::project(std::uint32_t v, const Vec<3>& x, Vec<3>* normal) const {
   if (where_[v] == kNowhere) {  // no constraint: it stays (it is fixed anyway)
     if (normal) *normal = {0, 0, 0};
@@ -1131,6 +1158,9 @@ void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
         "degrees (got " +
         std::to_string(params.band_min_target) + ", " + std::to_string(params.band_max_target) +
         ")");
+  if (!(params.bend_flip_angle >= 0 && params.bend_flip_angle < 90))
+    throw ParameterError("bend_flip_angle must be in [0, 90) degrees (got " +
+                         std::to_string(params.bend_flip_angle) + ")");
   const auto t0 = std::chrono::steady_clock::now();
   FeatureMatchStats st;
   Matcher matcher(m, s, index, f, h, params, st);

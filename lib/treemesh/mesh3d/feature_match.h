@@ -65,9 +65,16 @@ struct FeatureMatchParams {
   /// With optimise: tets outside this range join the band (stuffing's own, away from the
   /// features, included), so the optimisation aims at the 18 / 150 degrees everywhere.
   double band_min_target = 18, band_max_target = 150;
-  /// With optimise: then 2-3 / 3-2 flips in the band (tet_flips.h) toward 18 / 150 degrees;
-  /// boundary triangles and vertices do not change, the band's worst quality only rises.
+  /// With optimise: then 2-3 / 3-2 flips and edge removals in the band (tet_flips.h) toward
+  /// 18 / 150 degrees; vertices do not change, boundary triangles only within one group, the
+  /// band's worst quality only rises.
   bool flips = true;
+  /// With flips: their boundary edge removals may also bend across a curved face of one group
+  /// by up to this many degrees (tet_flips.h boundary_bend; the domain changes by a boundary
+  /// sliver each, its four vertices on the group). 0: flat faces only. In [0, 90). Measured
+  /// (docs/mesh3d.md): casting [14.43, 166.05] -> [15.99, 158.37], fandisk's largest angle
+  /// 146.80 -> 144.61, the Hausdorff distances unchanged.
+  double bend_flip_angle = 15;
 };
 
 /// Something the exact mode could not do, and where.
@@ -132,6 +139,13 @@ class TREEMESH_API FeatureConstraints {
   /// Adds vertex v (the largest id so far) as a fixed, pinned vertex on curve c: a vertex
   /// inserted on a curve (curve_chords.h).
   void add_fixed_curve_vertex(std::uint32_t v, int c);
+  /// Makes the existing face vertex v a fixed, pinned vertex on curve c (curve_chords.h's
+  /// snap: the caller has put it on the curve). @throws ParameterError for a corner or curve
+  /// vertex.
+  void pin_to_curve(std::uint32_t v, int c);
+  /// Whether v is a boundary vertex on a group that may move (not a corner, not on a curve,
+  /// not pinned).
+  bool is_face_vertex(std::uint32_t v) const;
   /// For TetSmoothParams::boundary_projection. Not for concurrent calls: it keeps each face
   /// vertex's last triangle as the next search's hint.
   Vec<3> project(std::uint32_t v, const Vec<3>& x, Vec<3>* normal) const;

@@ -196,6 +196,7 @@ void add_flips(TetFlipStats& into, const TetFlipStats& later) {
   into.flips23 += later.flips23;
   into.edge_removals += later.edge_removals;
   into.boundary_edge_removals += later.boundary_edge_removals;
+  into.bent_boundary_edge_removals += later.bent_boundary_edge_removals;
   into.passes += later.passes;
   into.seconds += later.seconds;
 }
@@ -276,6 +277,7 @@ void optimise_band(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& ind
       for (auto v : fc.movable()) fp.active[v] = 1;
       fp.pinned.assign(m.vertices.size(), 0);
       for (auto v : fc.pinned()) fp.pinned[v] = 1;
+      fp.boundary_bend = params.matching.bend_flip_angle;
       return fp;
     };
   // Curve vertices slide in the second round only: the first, with them fixed, reaches the

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "treemesh/check/quality.h"
 #include "treemesh/core/error.h"
@@ -65,6 +66,7 @@ struct Flip {
   /// A boundary edge removal: the two boundary triangles (indices) and what replaces them.
   std::array<std::uint32_t, 2> old_boundary{kNone, kNone};
   std::array<std::array<std::uint32_t, 3>, 2> new_boundary{};
+  bool bent = false;  ///< the two boundary triangles were not coplanar (boundary_bend)
 };
 
 struct Tables {
@@ -324,13 +326,16 @@ void try_boundary_edge(const Flipper& f, const Tables& t, std::uint32_t a, std::
   };
   const Vec<3> nc = normal(c), nd = normal(d);
   // (a, b, c) and (a, b, d) as seen from the same side: their normals are opposite.
-  if (!(1 + (nc[0] * nd[0] + nc[1] * nd[1] + nc[2] * nd[2]) <= 1e-12)) return;
+  const double tol = std::max(1e-12, 1 - std::cos(f.p.boundary_bend * std::numbers::pi / 180));
+  const double turn = 1 + (nc[0] * nd[0] + nc[1] * nd[1] + nc[2] * nd[2]);
+  if (!(turn <= tol)) return;
   for (int sigma : {1, -1}) {
     Flip fl;
     fl.quality = best.quality;
     remove_edge(f, a, b, chain, sigma, old_q, tets, fl);
     if (fl.made.empty()) continue;
     fl.old_boundary = faces;
+    fl.bent = turn > 1e-12;
     // Outward: the face of its new tet with the fourth vertex on its negative side.
     for (int e = 0; e < 2; ++e) {
       const std::uint32_t apex = e == 0 ? a : b;
@@ -435,6 +440,7 @@ std::size_t flip_pass(const Flipper& f, TetFlipStats& st, std::vector<char>& tou
     if (best.old_boundary[0] != kNone) {
       for (int e = 0; e < 2; ++e) m.boundary[best.old_boundary[e]] = best.new_boundary[e];
       ++st.boundary_edge_removals;
+      if (best.bent) ++st.bent_boundary_edge_removals;
     }
     for (const Tet& x : best.made) {
       made.push_back(x);
@@ -472,6 +478,8 @@ void flip_tets(TetMesh& m, const TetFlipParams& params, TetFlipStats* stats) {
         params.max_target < 180))
     throw ParameterError("flip targets must satisfy 0 < min < 60 < max < 180 degrees");
   if (params.passes < 0) throw ParameterError("flip passes must be >= 0");
+  if (!(params.boundary_bend >= 0 && params.boundary_bend < 90))
+    throw ParameterError("flip boundary_bend must be in [0, 90) degrees");
   if (!params.active.empty() && params.active.size() != m.vertices.size())
     throw ParameterError("flip_tets: `active` must have one flag per vertex");
   if (!params.pinned.empty() && params.pinned.size() != m.vertices.size())

@@ -13,14 +13,16 @@
 ///        (k = 3 is the 3-2 flip, k = 4 the 4-4 flip).
 ///
 ///   boundary edge removal (with boundary_flips): the same for a boundary edge ab whose two
-///        boundary triangles are coplanar (unit normals equal to 1e-12) and of one marker, and
+///        boundary triangles are coplanar (unit normals equal to 1e-12; or within boundary_bend
+///        degrees, where the domain changes by the sliver (a, b, p0, pk)) and of one marker, and
 ///        not both of whose ends are pinned: the open ring p0 .. pk of its k tets is
 ///        triangulated as the polygon closed by p0 pk, which becomes the new boundary edge; the
 ///        two new boundary triangles keep the marker and the plane (a 2-2 flip on the face).
 ///
-/// A flip replaces tets by tets of the same union, so the domain, the vertices and the markers
-/// never change, and boundary triangles only by the coplanar boundary edge removal; all else are
-/// interior faces and edges, and only between tets of one region.
+/// A flip replaces tets by tets of the same union (but for a bent boundary edge removal's
+/// sliver), so the vertices and the markers never change, and boundary triangles only by the
+/// boundary edge removal; all else are interior faces and edges, and only between tets of one
+/// region.
 /// A flip is kept only when the worst quality of the new tets is strictly above the worst of
 /// the old (quality q = min(min dihedral / min_target, (180 - max dihedral) / (180 - max_target)),
 /// so q >= 1 means both targets met): the mesh's worst quality among the tets it touches never
@@ -46,9 +48,14 @@ struct TetFlipParams {
   double min_floor = 0, max_cap = 180;
   /// Optional (#V flags): only faces and edges with a vertex flagged here flip. Empty: all.
   std::vector<char> active;
-  /// Remove boundary edges inside flat faces too (see above). (Allowing 5 degrees of bend on
-  /// curved faces was tried: fandisk's band got worse, 12.14 against 13.01 degrees.)
+  /// Remove boundary edges inside flat faces too (see above; boundary_bend for curved faces).
   bool boundary_flips = true;
+  /// With boundary_flips: the two boundary triangles may bend by up to this many degrees
+  /// (their normals' angle) instead of being coplanar. Such a flip changes the domain by the
+  /// tet (a, b, p0, pk) (a sliver on the boundary: added where the edge is reflex, removed where
+  /// it is convex); its four vertices are boundary vertices of one marker, so the new boundary
+  /// triangles keep it. 0: flat faces only.
+  double boundary_bend = 0;
   /// Optional (#V flags): a boundary edge between two pinned vertices (a feature curve's)
   /// is never removed.
   std::vector<char> pinned;
@@ -60,7 +67,8 @@ struct TetFlipParams {
 
 struct TetFlipStats {
   std::size_t flips23 = 0, edge_removals = 0;
-  std::size_t boundary_edge_removals = 0;  ///< of the edge removals, on a flat face
+  std::size_t boundary_edge_removals = 0;       ///< of the edge removals, on a boundary face
+  std::size_t bent_boundary_edge_removals = 0;  ///< of those, across a bend (boundary_bend)
   int passes = 0;
   std::size_t bad_before = 0, bad_after = 0;  ///< active tets with q < 1
   double seconds = 0;
