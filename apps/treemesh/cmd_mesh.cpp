@@ -350,6 +350,12 @@ std::function<int()> add_mesh_command(CLI::App& app) {
   c->add_flag("--close-features", o->close_features,
               "3D exact, with --thin-levels: also refine where feature curves come closer to "
               "each other than two cells");
+  c->add_option("--retry-levels", o->retry_levels,
+                "3D exact, without --thin-levels: where a corner or curve is missed, mesh again "
+                "with --thin-levels N --close-features and keep the run that misses fewer (0: no "
+                "second run)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 8));
   c->add_option("--preset", o->preset, "3D: stuffing parameters (docs/mesh3d.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"min_dihedral_safe", "max_dihedral_safe", "min_dihedral_unsafe",

@@ -127,6 +127,7 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   params.thin_levels = o.thin_levels;
   params.max_deviation = o.max_deviation;
   params.close_features = o.close_features;
+  params.retry_levels = o.retry_levels;
   params.stuffing.preset = preset_named(o.preset);
   params.progress = progress.callback();
   params.smooth = o.smooth;
@@ -360,6 +361,13 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("chords_over", ms.chords.chords_over)
       .add("chord_splits", ms.chords.splits)
       .add("chord_snaps", ms.chords.snaps)
+      .add("retry", Json()
+                        .add("tried", ms.retry.tried)
+                        .add("kept", ms.retry.kept)
+                        .add("missed_first", ms.retry.missed_first)
+                        .add("missed_refined", ms.retry.missed_refined)
+                        .add("refused", ms.retry.refused)
+                        .add("seconds", ms.retry.seconds))
       .add("chord_splits_refused", ms.chords.refused)
       .add("straddling_vertices", fm.straddling_vertices)
       .add("max_move", fm.max_move)
@@ -413,7 +421,7 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
       .add("depth", ms.depth)
       .add("refinements", ms.refinements)
       .add("thin", Json()
-                       .add("levels", o.thin_levels)
+                       .add("levels", ms.thin_levels)
                        .add("triangles", ms.thin_triangles)
                        .add("pieces", ms.thin_pieces)
                        .add("thinnest", ms.thin_triangles + ms.thin_pieces ? ms.thinnest : 0.0)
@@ -493,7 +501,7 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
               ms.leaves, ms.depth, ms.finest_side);
   if (points) std::printf(", %zu splits around the points", ms.point_splits);
   std::printf("\n");
-  if (o.thin_levels > 0)
+  if (ms.thin_levels > 0)
     std::printf(
         "  %-8s %8s    %zu triangles (%zu pieces) closer than 2 cells to another "
         "part of the surface (thinnest %g at %s): %zu cells split below the finest (%zu where "
@@ -503,7 +511,7 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
         ms.thin_triangles + ms.thin_pieces ? ms.thinnest : 0.0,
         to_string<3>(ms.thinnest_at).c_str(), ms.thin_splits, ms.deviation_splits, ms.smallest_side,
         ms.thin_s, ms.refined_smooth.seconds);
-  if (o.thin_levels > 0 && ms.close_feature_pieces > 0)
+  if (ms.thin_levels > 0 && ms.close_feature_pieces > 0)
     std::printf(
         "  %-8s %8s    %zu pieces of feature curves closer than 2 cells to another "
         "curve (closest %g at %s), refined like the thin parts\n",
@@ -541,6 +549,21 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
         "exact", fm.seconds, ms.feature_edges, ms.sharpest_convex_crease, fm.corners_matched,
         fm.corners, fm.curves_matched, fm.curves, fm.patches, fm.refused_moves, fm.curve_detours,
         fm.max_move / ms.finest_side);
+    if (ms.retry.tried) {
+      if (!ms.retry.refused.empty())
+        std::printf(
+            "  %-8s %8.3f s  %zu features missed; the run again with --thin-levels %d "
+            "--close-features made no mesh (%s): kept the first\n",
+            "retry", ms.retry.seconds, ms.retry.missed_first, r.params.retry_levels,
+            ms.retry.refused.c_str());
+      else
+        std::printf(
+            "  %-8s %8.3f s  %zu features missed; again with --thin-levels %d "
+            "--close-features: %zu missed, kept the %s run%s\n",
+            "retry", ms.retry.seconds, ms.retry.missed_first, r.params.retry_levels,
+            ms.retry.missed_refined, ms.retry.kept ? "refined" : "first",
+            ms.retry.kept ? " (the summary is its)" : "");
+    }
     if (r.exact_by_default)
       std::printf("  %-8s %8s    the default for this input: %s (--boundary smooth rounds them)\n",
                   "", "",

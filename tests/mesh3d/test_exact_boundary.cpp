@@ -66,6 +66,7 @@ void expect_sound(const ExactRun& r) {
   const double floor = FeatureMatchParams{}.angle_floor;
   std::vector<char> moved(r.m.vertices.size(), 0);
   for (auto x : r.st.matching.moved) moved[x] = 1;
+  for (auto x : r.st.refined_vertices) moved[x] = 1;  // local refinement: no proof there either
   for (std::size_t c = 0; c < r.m.cells.size(); ++c) {
     const CellQuality q = cell_quality(r.m, c);
     ASSERT_EQ(q.orientation, 1) << c;
@@ -266,9 +267,23 @@ TEST(ExactBoundary, corpus_cad_models_reach_the_angle_targets_where_they_did) {
   // cells). Anchor was [18.10, 170.47] before chords were split by a face vertex moved onto the
   // curve (curve_chords.h, snap: a vertex just inside a chord made a boundary triangle with a
   // 170-degree angle), and its chords' splits at new vertices refused there.
-  for (const Case c : {Case{"fandisk.off", 18, 150, true}, Case{"anchor.off", 18, 150, false}}) {
-    const ExactRun r = mesh_exact(io::read_surface((dir / c.name).string()));
+  // With the retry (Mesh3dParams::retry_levels, the default), anchor's first run misses them
+  // and the second, refined near the close curves, matches every one: [18.01, 153.80].
+  struct Run {
+    Case c;
+    int retry_levels;
+  };
+  for (const Run run :
+       {Run{{"fandisk.off", 18, 150, true}, 2}, Run{{"anchor.off", 18, 150, false}, 0},
+        Run{{"anchor.off", 18, 154, true}, 2}}) {
+    const Case& c = run.c;
+    Mesh3dParams p;
+    p.retry_levels = run.retry_levels;
+    const ExactRun r = mesh_exact(io::read_surface((dir / c.name).string()), 0, p);
     expect_sound(r);
+    EXPECT_EQ(r.st.retry.kept, r.st.retry.tried) << c.name;  // anchor's retry: kept
+    EXPECT_EQ(r.st.retry.tried, std::string(c.name) == "anchor.off" && run.retry_levels > 0)
+        << c.name;
     EXPECT_EQ(r.contract.triangles_off_group, 0u) << c.name << ": " << r.contract.first_problem;
     if (std::string(c.name) == "anchor.off") EXPECT_GT(r.st.chords.snaps, 0u);
     const QualityReport q = quality_report(r.m);

@@ -280,6 +280,11 @@ TEST(Mesh3d, bad_parameters) {
   p.min_size = 1e-9;
   EXPECT_THROW(mesh_surface(s, p), ParameterError);
   EXPECT_THROW(mesh_surface(TriangleSurface{}), InputError);
+  for (int levels : {-1, 9}) {
+    Mesh3dParams r;
+    r.retry_levels = levels;
+    EXPECT_THROW(mesh_surface(s, r), ParameterError) << levels;
+  }
 }
 
 }  // namespace

@@ -480,9 +480,62 @@ void tag_boundary(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& inde
     if (!s.tag_names[t].empty()) m.marker_names[static_cast<int>(t)] = s.tag_names[t];
 }
 
+namespace {
+
+std::size_t missed_features(const Mesh3dStats& st) {
+  const FeatureMatchStats& f = st.matching;
+  return (f.corners - f.corners_matched) + (f.curves - f.curves_matched);
+}
+
+/// mesh_surface_here, and the exact mode's second run with local refinement where the first
+/// missed features (Mesh3dParams::retry_levels).
+TetMesh mesh_surface_best(const TriangleSurface& s, const Mesh3dParams& params,
+                          Mesh3dStats* stats_out) {
+  Mesh3dStats st;
+  TetMesh m = mesh_surface_here(s, params, &st);
+  st.thin_levels = params.thin_levels;
+  st.close_features = params.close_features && params.thin_levels > 0;
+  if (params.boundary == BoundaryMode::exact && params.retry_levels > 0 &&
+      params.thin_levels == 0 && missed_features(st) > 0 &&
+      missed_features(st) <= params.retry_max_missed) {
+    Mesh3dParams refined = params;
+    refined.thin_levels = params.retry_levels;
+    refined.close_features = true;
+    RefineRetryStats retry;
+    retry.tried = true;
+    retry.missed_first = missed_features(st);
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      Mesh3dStats st2;
+      TetMesh m2 = mesh_surface_here(s, refined, &st2);
+      retry.missed_refined = missed_features(st2);
+      if (retry.missed_refined < retry.missed_first) {
+        m = std::move(m2);
+        st = std::move(st2);
+        st.thin_levels = refined.thin_levels;
+        st.close_features = true;
+        retry.kept = true;
+      }
+    } catch (const ParameterError& e) {  // the depth limit
+      retry.refused = e.what();
+    } catch (const LimitError& e) {  // --max-tets, --max-memory
+      retry.refused = e.what();
+    }
+    retry.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    st.retry = std::move(retry);
+  }
+  if (stats_out) *stats_out = std::move(st);
+  return m;
+}
+
+}  // namespace
+
 TetMesh mesh_surface(const TriangleSurface& s, const Mesh3dParams& params, Mesh3dStats* stats_out) {
+  if (!(params.retry_levels >= 0 && params.retry_levels <= 8))
+    throw ParameterError("retry_levels must be in [0, 8], not " +
+                         std::to_string(params.retry_levels));
   TetMesh m;
-  with_threads(params.threads, [&] { m = mesh_surface_here(s, params, stats_out); });
+  with_threads(params.threads, [&] { m = mesh_surface_best(s, params, stats_out); });
   return m;
 }
 

@@ -79,6 +79,17 @@ struct Mesh3dParams {
   /// docs/mesh3d.md: every anchor curve matched (32 of 32, Hausdorff 0.18 -> 0.11 cells), but
   /// fandisk loses three curves (two of its curves are 0.1 cells apart).
   bool close_features = false;
+  /// Exact boundary with thin_levels 0: when the matching misses a corner or a curve (at most
+  /// retry_max_missed of them), mesh again with this many levels of local refinement near thin
+  /// parts and close feature curves (thin_levels = retry_levels, close_features) and keep the
+  /// run that misses fewer features (the first on a tie, and where the second is refused: a
+  /// limit, the depth). The statistics are the kept run's, with `retry`. In [0, 8]; 0: no
+  /// retry. Measured in docs/mesh3d.md ("Exact boundaries"): anchor 30 -> 32 of 32 curves (the
+  /// contract held), bunny00, knot2, rotor and step gain features; casting keeps its first run.
+  int retry_levels = 2;
+  /// The retry's bound: more missed features than this and there is none (scans, whose noise
+  /// creases refinement does not mend: armadillo 250 missed, 264 after the retry, 10 s more).
+  std::size_t retry_max_missed = 16;
   /// Depth limit of the octree. Default 20; a min_size needing more is a ParameterError.
   int max_depth = 20;
   /// Where the boundary is still non-manifold after the default size's halvings (or at a given
@@ -121,8 +132,19 @@ struct Mesh3dParams {
   ProgressFn progress;
 };
 
+/// Mesh3dParams::retry_levels: whether the exact mode meshed again with local refinement.
+struct RefineRetryStats {
+  bool tried = false, kept = false;
+  std::size_t missed_first = 0, missed_refined = 0;  ///< corners + curves not matched
+  std::string refused;  ///< why the second run made no mesh (its error), or empty
+  double seconds = 0;   ///< the second run's
+};
+
 struct Mesh3dStats {
   std::size_t leaves = 0, lattice_vertices = 0, lattice_tets = 0;
+  int thin_levels = 0;  ///< the local refinement's levels in the kept run (with the retry's)
+  bool close_features = false;  ///< the kept run refined near close feature curves
+  RefineRetryStats retry;
   MeshEstimate estimate;  ///< made after balancing (mesh_limits.h)
   int depth = 0;
   double finest_side = 0;
