@@ -96,6 +96,7 @@ struct Mesh3dOptions {
   int thin_levels = 0;  // local refinement near thin parts (Mesh3dParams::thin_levels)
   double max_deviation = 0;  // and where the surface bends (Mesh3dParams::max_deviation)
   bool close_features = false;  // and where feature curves come close (exact)
+  int retry_levels = 2;  // exact: again with refinement where features are missed (retry_levels)
   std::string preset = "min_dihedral_safe";
   std::string boundary = "smooth";  // "": exact when the surface has group borders (CLI's rule)
   double feature_angle = 30;
@@ -115,6 +116,7 @@ mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv,
   p.thin_levels = o.thin_levels;
   p.max_deviation = o.max_deviation;
   p.close_features = o.close_features;
+  p.retry_levels = o.retry_levels;
   p.stuffing.preset = preset_named(o.preset);
   p.smooth = o.smooth;
   p.threads = o.threads;
@@ -151,6 +153,11 @@ nb::dict stats3d(const mesh::Mesh3dStats& s, const stuffing::Preset& preset) {
   d["close_feature_pieces"] = s.close_feature_pieces;
   d["smallest_side"] = s.smallest_side;
   d["refined_vertices"] = s.refined_vertices.size();
+  d["feature_corners_matched"] = s.matching.corners_matched;
+  d["feature_curves_matched"] = s.matching.curves_matched;
+  d["thin_levels"] = s.thin_levels;
+  d["retry_tried"] = s.retry.tried;
+  d["retry_kept"] = s.retry.kept;
   return d;
 }
 
@@ -435,6 +442,7 @@ void bind_mesh(nb::module_& m) {
       .def_rw("thin_levels", &Mesh3dOptions::thin_levels)
       .def_rw("max_deviation", &Mesh3dOptions::max_deviation)
       .def_rw("close_features", &Mesh3dOptions::close_features)
+      .def_rw("retry_levels", &Mesh3dOptions::retry_levels)
       .def_rw("preset", &Mesh3dOptions::preset)
       .def_rw("boundary", &Mesh3dOptions::boundary)
       .def_rw("feature_angle", &Mesh3dOptions::feature_angle)

@@ -99,6 +99,27 @@ def test_close_features_refine_where_feature_curves_come_close():
     assert m.is_conforming() == ""
 
 
+def test_a_missed_feature_is_retried_with_local_refinement():
+    # A square rod 1.6 cells across: the first run misses two of its curves (tests/mesh3d,
+    # ExactBoundary.a_rod_too_thin...), the refined second run none.
+    v, f, _ = cube_surface()
+    v = np.asarray(v, dtype=float) * np.array([1.0, 0.2, 0.2])
+    kw = dict(min_size=0.125, boundary="exact")
+
+    def missed(st):
+        return (st["feature_corners"] - st["feature_corners_matched"]
+                + st["feature_curves"] - st["feature_curves_matched"])
+    once = treemesh.mesh_surface(v, f, retry_levels=0, **kw).stats
+    assert not once["retry_tried"] and once["thin_levels"] == 0
+    assert 0 < missed(once) <= 16
+    again = treemesh.mesh_surface(v, f, **kw).stats
+    assert again["retry_tried"] and again["retry_kept"]
+    assert missed(again) == 0 and again["thin_levels"] == 2
+    for bad in (-1, 9, 1.5, True):
+        with pytest.raises(treemesh.ParameterError):
+            treemesh.mesh_surface(v, f, retry_levels=bad, **kw)
+
+
 def test_a_surface_read_from_a_file_meshes_as_the_cli_meshes_it(tmp_path):
     s = treemesh.read(MESHES / "duct.obj")
     assert isinstance(s, treemesh.Surface)

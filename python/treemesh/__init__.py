@@ -44,9 +44,14 @@ def _threads(threads):
 
 
 def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth, check,
-               nv, threads=None, thin_levels=0, max_deviation=0.0, close_features=False):
+               nv, threads=None, thin_levels=0, max_deviation=0.0, close_features=False,
+               retry_levels=2):
     o = _core._Mesh3dOptions()
     o.close_features = bool(close_features)
+    if (isinstance(retry_levels, bool) or int(retry_levels) != retry_levels
+            or not 0 <= retry_levels <= 8):
+        raise _core.ParameterError(f"retry_levels must be an integer in [0, 8], not {retry_levels!r}")
+    o.retry_levels = int(retry_levels)
     o.max_deviation = float(max_deviation)
     if not (o.max_deviation >= 0 and o.max_deviation <= 100):
         raise _core.ParameterError(f"max_deviation must be in [0, 100], not {max_deviation!r}")
@@ -69,7 +74,7 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
                  preset="min_dihedral_safe", groups=None, group_names=None, boundary=None,
                  feature_angle=30.0, feature_edges=None, smooth=False, size_function=None,
                  progress=None, check=True, threads=None, thin_levels=0, max_deviation=0.0,
-                 close_features=False):
+                 close_features=False, retry_levels=2):
     """Tetrahedral mesh of the inside of a closed triangle surface (the CLI's `treemesh mesh
     SURFACE`; docs/mesh3d.md).
 
@@ -105,6 +110,10 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
                    the CLI's --max-deviation; 0: off)
     close_features with thin_levels and boundary="exact": also refine where feature curves come
                    closer to each other than two cells (the CLI's --close-features)
+    retry_levels   exact boundary, thin_levels 0: where 1-16 corners and curves are missed, mesh
+                   again with thin_levels=retry_levels, close_features=True and keep the run that
+                   misses fewer (the CLI's --retry-levels; 0: off); stats "retry_tried",
+                   "retry_kept"
     Raises InputError for a surface that is not closed (the defect and where), ParameterError
     for bad parameters."""
     source = ""
@@ -121,7 +130,8 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     g = _arrays.optional(groups, _arrays.ints, "groups", len(f))
     names = _group_name_list(group_names)
     o = _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth,
-                   check, len(v), threads, thin_levels, max_deviation, close_features)
+                   check, len(v), threads, thin_levels, max_deviation, close_features,
+                   retry_levels)
     return Mesh._from_core(_core.mesh_surface(v, f, g, names, source, o, size_function, progress))
 
 

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "support/boxes.h"
 #include "support/paths.h"
 #include "support/solids.h"
 #include "treemesh/check/conformity.h"
@@ -190,6 +191,38 @@ TEST(ExactBoundary, the_rotated_duct_keeps_its_corners_and_group_names) {
   for (int k : r.m.boundary_marker) EXPECT_TRUE(k >= 0 && k <= 2) << k;
   EXPECT_TRUE(r.contract.ok) << r.contract.first_problem;
   EXPECT_EQ(r.st.matching.curves_matched, 12u);
+}
+
+TEST(ExactBoundary, a_rod_too_thin_for_its_curves_is_meshed_again_with_local_refinement) {
+  // A square rod 1.6 cells across: the first run misses two of its twelve curves (their paths
+  // compete for the same boundary vertices); the retry, refined near the close curves, keeps
+  // every one.
+  const TriangleSurface s = testing::box_surface({0, 0, 0}, {1, 0.2, 0.2});
+  Mesh3dParams once;
+  once.retry_levels = 0;
+  const ExactRun first = mesh_exact(s, 0.125, once);
+  expect_sound(first);
+  EXPECT_FALSE(first.st.retry.tried);
+  const std::size_t missed = (first.st.matching.corners - first.st.matching.corners_matched) +
+                             (first.st.matching.curves - first.st.matching.curves_matched);
+  ASSERT_GT(missed, 0u);
+  const ExactRun r = mesh_exact(s, 0.125);
+  expect_sound(r);
+  EXPECT_TRUE(r.st.retry.tried);
+  EXPECT_TRUE(r.st.retry.kept);
+  EXPECT_EQ(r.st.retry.missed_first, missed);
+  EXPECT_EQ(r.st.retry.missed_refined, 0u);
+  EXPECT_EQ(r.st.thin_levels, 2);
+  EXPECT_TRUE(r.st.close_features);
+  EXPECT_TRUE(r.contract.ok) << r.contract.first_problem;
+  // A retry refused by a limit keeps the first run and says why.
+  Mesh3dParams capped;
+  capped.limits.max_tets = first.m.cells.size() + first.m.cells.size() / 2;
+  const ExactRun c = mesh_exact(s, 0.125, capped);
+  EXPECT_TRUE(c.st.retry.tried);
+  EXPECT_FALSE(c.st.retry.refused.empty()) << r.m.cells.size() << " " << first.m.cells.size();
+  EXPECT_FALSE(c.st.retry.kept);
+  EXPECT_EQ(c.m.cells, first.m.cells);
 }
 
 TEST(ExactBoundary, is_deterministic) {
