@@ -2,7 +2,9 @@
 """Corpus stage of CI: runs the treemesh CLI on the models in ../shared/corpus and checks the
 results. Skips (exit 0, with a message) when the corpus is absent.
 
-  scripts/corpus_check.py [--shared DIR] [--build DIR] [--out DIR] STAGE...
+  scripts/corpus_check.py [--shared DIR] [--build DIR] [--out DIR] [--models A,B] STAGE...
+  --models: only the models (file names, e.g. anchor.off,duct.obj) of the 3D surface stages
+  (mesh3d, exact3d; the sanitizer build's smaller run); the other stages are not filtered.
   stages: tree   every point set in corpus/points2d and points3d through
                  `treemesh tree --balance face`: exit code 0, is_valid and is_balanced true.
           mesh2d every .poly in corpus/poly2d and every point set in corpus/points2d through
@@ -53,6 +55,14 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+# --models: the surface stages' selection (None: every model).
+ONLY = None
+
+
+def selected(paths):
+    return [p for p in paths if ONLY is None or p.name in ONLY]
 
 
 def run(cmd, timeout=600):
@@ -193,7 +203,7 @@ MESH3D_REFUSED = {}
 
 def stage_mesh3d(cli, corpus, out):
     checker = corpus.parent / "tools" / "check_mesh.py"
-    surfaces = sorted(p for p in (corpus / "surfaces").iterdir() if p.is_file())
+    surfaces = selected(sorted(p for p in (corpus / "surfaces").iterdir() if p.is_file()))
     bad = sorted(p for p in (corpus / "bad").iterdir() if p.is_file())
     failures = 0
     for f in surfaces + bad:
@@ -415,7 +425,7 @@ def stage_exact3d(cli, corpus, out):
     checker = corpus.parent / "tools" / "check_mesh.py"
     exact_checker = corpus.parent / "tools" / "check_exact.py"
     models = sorted(p for p in (corpus / "surfaces").iterdir() if p.is_file())
-    models += [ROOT / "meshes" / "duct.obj", ROOT / "meshes" / "bracket.off"]
+    models = selected(models + [ROOT / "meshes" / "duct.obj", ROOT / "meshes" / "bracket.off"])
     failures = 0
     for f in models:
         msh = out / (f.stem + "_exact.msh")
@@ -477,8 +487,11 @@ def main():
     ap.add_argument("--shared", default=str(ROOT.parent / "shared"))
     ap.add_argument("--build", default=str(ROOT / "build"))
     ap.add_argument("--out", default=None)
+    ap.add_argument("--models", default=None)
     ap.add_argument("stages", nargs="+", choices=sorted(STAGES))
     a = ap.parse_args()
+    global ONLY
+    ONLY = None if a.models is None else set(a.models.split(","))
     corpus = Path(a.shared) / "corpus"
     if not corpus.is_dir():
         print(f"corpus stage skipped: {corpus} is absent")
