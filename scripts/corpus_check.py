@@ -408,15 +408,15 @@ def stage_smooth3d(cli, corpus, out):
 
 # Models whose exact-boundary contract holds today (the library's validator and check_exact.py):
 # a regression there fails the stage. The others report their shortfall (docs/mesh3d.md).
-EXACT3D_HELD = {"bracket.off", "cube.off", "duct.obj", "fandisk.off", "joint.off", "pipe.off",
-                "sphere.off", "sphere.ply", "sphere.stl", "star.off"}
+EXACT3D_HELD = {"anchor.off", "bracket.off", "bunny00.off", "cube.off", "duct.obj", "fandisk.off",
+                "joint.off", "pipe.off", "sphere.off", "sphere.ply", "sphere.stl", "star.off"}
 # ... and where ../shared/tools/check_exact.py agrees today (on curved creases it wants chords
 # within 5% of the median edge; ours split the chords that leave the curve by more than 4%
 # before the band's optimisation, whose sliding can still take them over: docs/mesh3d.md).
-EXACT3D_CHECK_HELD = {"duct.obj", "pipe.off", "sphere.off", "sphere.ply", "sphere.stl",
-                      "star.off"}
+EXACT3D_CHECK_HELD = {"bunny00.off", "duct.obj", "pipe.off", "sphere.off", "sphere.ply",
+                      "sphere.stl", "star.off"}
 # Where it does not hold yet: the curves matched today, as floors (a regression fails the stage).
-EXACT3D_MIN_CURVES = {"fandisk.off": 35, "anchor.off": 30, "casting.off": 92, "rotor.off": 7}
+EXACT3D_MIN_CURVES = {"fandisk.off": 35, "anchor.off": 32, "casting.off": 92, "rotor.off": 8}
 # check_exact.py runs for minutes on models with thousands of feature edges (scans at 30 degrees).
 EXACT3D_CHECK_MAX_EDGES = 1000
 
