@@ -301,14 +301,15 @@ TEST(ExactBoundary, corpus_cad_models_reach_the_angle_targets_where_they_did) {
   // curve (curve_chords.h, snap: a vertex just inside a chord made a boundary triangle with a
   // 170-degree angle), and its chords' splits at new vertices refused there.
   // With the retry (Mesh3dParams::retry_levels, the default), anchor's first run misses them
-  // and the second, refined near the close curves, matches every one: [18.01, 153.80].
+  // and the second, refined near the close curves, matches every one: [18.65, 150.81] (its
+  // band takes four rounds of smoothing and flips; [18.01, 153.80] with two).
   struct Run {
     Case c;
     int retry_levels;
   };
   for (const Run run :
        {Run{{"fandisk.off", 18, 150, true}, 2}, Run{{"anchor.off", 18, 150, false}, 0},
-        Run{{"anchor.off", 18, 154, true}, 2}}) {
+        Run{{"anchor.off", 18, 151, true}, 2}}) {
     const Case& c = run.c;
     Mesh3dParams p;
     p.retry_levels = run.retry_levels;

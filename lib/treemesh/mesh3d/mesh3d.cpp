@@ -207,13 +207,16 @@ void add_flips(TetFlipStats& into, const TetFlipStats& later) {
 /// around the tets the previous flips made (the rest is as good as they left it). Statistics
 /// accumulate in st.smooth and st.flips; the vertices of tets the flips made are merged into
 /// *touched. With first_round_fixed, the first round keeps those vertices fixed and has no
-/// max-phase floor (TetSmoothParams::max_phase_floor = 0).
+/// max-phase floor (TetSmoothParams::max_phase_floor = 0). With min_rounds < rounds, the rounds
+/// after min_rounds run only while tets of the flips' set stay outside their targets.
 void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
                      const TetSmoothParams& sp, int rounds,
                      const std::function<TetFlipParams()>& flip_params, Mesh3dStats& st,
                      std::vector<std::uint32_t>* touched,
-                     const std::vector<std::uint32_t>* first_round_fixed = nullptr) {
+                     const std::vector<std::uint32_t>* first_round_fixed = nullptr,
+                     int min_rounds = 0) {
   if (!flip_params) rounds = 1;
+  if (min_rounds <= 0) min_rounds = rounds;
   std::vector<std::uint32_t> focus;  // vertices of the tets the last flips made
   for (int round = 0; round < rounds; ++round) {
     TetSmoothStats ss;
@@ -246,11 +249,13 @@ void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& i
     add_flips(st.flips, fs);
     // Counted over the whole first-round set: a later round's `active` is only its focus.
     st.flips.bad_after = round == 0 ? fs.bad_after : count_bad_tets(m, flip_params());
-    if (!touched || fs.touched.empty()) continue;
-    std::vector<std::uint32_t> all;
-    std::set_union(touched->begin(), touched->end(), fs.touched.begin(), fs.touched.end(),
-                   std::back_inserter(all));
-    *touched = std::move(all);
+    if (touched && !fs.touched.empty()) {
+      std::vector<std::uint32_t> all;
+      std::set_union(touched->begin(), touched->end(), fs.touched.begin(), fs.touched.end(),
+                     std::back_inserter(all));
+      *touched = std::move(all);
+    }
+    if (round + 1 >= min_rounds && st.flips.bad_after == 0) break;
   }
 }
 
@@ -287,10 +292,16 @@ void optimise_band(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& ind
   // raises them again); the second's keeps every tet at min(18, where it is): on the corpus
   // CAD models that left 54 band tets outside 18-150 against 289 with neither and 36 with both
   // rounds floored, which cost fandisk its [18.97, 146.80] (docs/mesh3d.md).
+  // Rounds after the second (like it) only while band tets stay outside 18-150 degrees: up to
+  // four took knot2's refined run from [12.60, 176.33] to [18.10, 149.71], anchor's from
+  // [18.01, 153.80] to [18.65, 150.81] and pipe's minimum from 6.90 to 7.77 (six: knot2 145.86,
+  // anchor 150.56, no more); the models the two rounds bring within the targets (fandisk,
+  // joint, the bracket, the duct, the cube) stop there, so they keep their output.
+  constexpr int kBandRounds = 4;
   std::vector<std::uint32_t> first_fixed;
   std::set_union(sp.fixed.begin(), sp.fixed.end(), fc.sliding().begin(), fc.sliding().end(),
                  std::back_inserter(first_fixed));
-  smooth_and_flip(m, s, index, sp, 2, flips, st, &band, &first_fixed);
+  smooth_and_flip(m, s, index, sp, kBandRounds, flips, st, &band, &first_fixed, 2);
   std::vector<std::uint32_t> all;
   std::set_union(band.begin(), band.end(), fc.movable().begin(), fc.movable().end(),
                  std::back_inserter(all));
