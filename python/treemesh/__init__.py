@@ -110,7 +110,8 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
                    the CLI's --max-deviation; 0: off)
     close_features with thin_levels and boundary="exact": also refine where feature curves come
                    closer to each other than two cells (the CLI's --close-features)
-    retry_levels   exact boundary, thin_levels 0: where 1-16 corners and curves are missed, mesh
+    retry_levels   exact boundary, thin_levels 0: where 1-16 corners and curves are missed (in a
+                   first run of at most 1M tets), mesh
                    again with thin_levels=retry_levels, close_features=True and keep the run that
                    misses fewer (the CLI's --retry-levels; 0: off); stats "retry_tried",
                    "retry_kept"

@@ -215,6 +215,13 @@ TEST(ExactBoundary, a_rod_too_thin_for_its_curves_is_meshed_again_with_local_ref
   EXPECT_EQ(r.st.thin_levels, 2);
   EXPECT_TRUE(r.st.close_features);
   EXPECT_TRUE(r.contract.ok) << r.contract.first_problem;
+  // No retry above its bounds: the first run's tets, the missed features.
+  Mesh3dParams big = {};
+  big.retry_max_tets = first.m.cells.size() - 1;
+  EXPECT_FALSE(mesh_exact(s, 0.125, big).st.retry.tried);
+  Mesh3dParams many = {};
+  many.retry_max_missed = missed - 1;
+  EXPECT_FALSE(mesh_exact(s, 0.125, many).st.retry.tried);
   // A retry refused by a limit keeps the first run and says why.
   Mesh3dParams capped;
   capped.limits.max_tets = first.m.cells.size() + first.m.cells.size() / 2;

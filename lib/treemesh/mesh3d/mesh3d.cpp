@@ -508,7 +508,7 @@ TetMesh mesh_surface_best(const TriangleSurface& s, const Mesh3dParams& params,
   st.close_features = params.close_features && params.thin_levels > 0;
   if (params.boundary == BoundaryMode::exact && params.retry_levels > 0 &&
       params.thin_levels == 0 && missed_features(st) > 0 &&
-      missed_features(st) <= params.retry_max_missed) {
+      missed_features(st) <= params.retry_max_missed && m.cells.size() <= params.retry_max_tets) {
     Mesh3dParams refined = params;
     refined.thin_levels = params.retry_levels;
     refined.close_features = true;

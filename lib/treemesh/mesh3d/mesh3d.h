@@ -80,16 +80,20 @@ struct Mesh3dParams {
   /// fandisk loses three curves (two of its curves are 0.1 cells apart).
   bool close_features = false;
   /// Exact boundary with thin_levels 0: when the matching misses a corner or a curve (at most
-  /// retry_max_missed of them), mesh again with this many levels of local refinement near thin
-  /// parts and close feature curves (thin_levels = retry_levels, close_features) and keep the
-  /// run that misses fewer features (the first on a tie, and where the second is refused: a
-  /// limit, the depth). The statistics are the kept run's, with `retry`. In [0, 8]; 0: no
-  /// retry. Measured in docs/mesh3d.md ("Exact boundaries"): anchor 30 -> 32 of 32 curves (the
-  /// contract held), bunny00, knot2, rotor and step gain features; casting keeps its first run.
+  /// retry_max_missed of them, in a first run of at most retry_max_tets tets), mesh again with this
+  /// many levels of local refinement near thin parts and close feature curves (thin_levels =
+  /// retry_levels, close_features) and keep the run that misses fewer features (the first on a tie,
+  /// and where the second is refused: a limit, the depth). The statistics are the kept run's, with
+  /// `retry`. In [0, 8]; 0: no retry. Measured in docs/mesh3d.md ("Exact boundaries"): anchor 30 ->
+  /// 32 of 32 curves (the contract held), bunny00, knot2 and step gain features; casting keeps its
+  /// first run.
   int retry_levels = 2;
-  /// The retry's bound: more missed features than this and there is none (scans, whose noise
-  /// creases refinement does not mend: armadillo 250 missed, 264 after the retry, 10 s more).
+  /// The retry's bounds: more missed features than this and there is none (scans, whose noise
+  /// creases refinement does not mend: armadillo 250 missed, 264 after the retry, 10 s more)...
   std::size_t retry_max_missed = 16;
+  /// ... nor when the first run made more tets than this: the second run costs about as much
+  /// again (fandisk at 1.6M tets: 2 curves missed, 3 after a retry of 4.9 s on a 5.5 s run).
+  std::size_t retry_max_tets = 1000000;
   /// Depth limit of the octree. Default 20; a min_size needing more is a ParameterError.
   int max_depth = 20;
   /// Where the boundary is still non-manifold after the default size's halvings (or at a given
