@@ -98,7 +98,13 @@ class ChordSplitter {
       Vec<3> at;
       int curve = -1;
       if (!split_point(a, b, at, curve, index == 0)) continue;
-      if (snap(a, b, at, curve, touched) || split(a, b, at, curve, touched)) ++splits;
+      // The chord's tets and boundary triangles, found once for both ways to split it.
+      const std::vector<std::uint32_t> ring = ring_of(a, b);
+      if (ring.empty()) continue;
+      const std::vector<std::size_t> faces = faces_on(a, b);
+      if (snap(a, b, at, curve, ring, faces, touched) ||
+          split(a, b, at, curve, ring, faces, touched))
+        ++splits;
     }
     if (std::find(dead_.begin(), dead_.end(), 1) != dead_.end()) {
       std::size_t k = 0;
@@ -172,10 +178,8 @@ class ChordSplitter {
   /// split, the boundary triangle (a, b, x) goes and the other one on ab becomes two. Kept on
   /// the same terms as split, over the ring and x's tets.
   bool snap(std::uint32_t a, std::uint32_t b, const Vec<3>& at, int curve,
+            const std::vector<std::uint32_t>& ring, const std::vector<std::size_t>& faces,
             std::vector<char>& touched) {
-    const std::vector<std::uint32_t> ring = ring_of(a, b);
-    if (ring.empty()) return false;
-    const std::vector<std::size_t> faces = faces_on(a, b);
     if (faces.size() != 2) return false;
     const double reach = 0.25 * std::min(dist2(m_.vertices[a], at), dist2(m_.vertices[b], at));
     for (int side = 0; side < 2; ++side) {
@@ -305,9 +309,8 @@ class ChordSplitter {
   }
 
   bool split(std::uint32_t a, std::uint32_t b, const Vec<3>& at, int curve,
+             const std::vector<std::uint32_t>& ring, const std::vector<std::size_t>& faces,
              std::vector<char>& touched) {
-    const std::vector<std::uint32_t> ring = ring_of(a, b);
-    if (ring.empty()) return false;
     double old_lo = 180, old_hi = 0;
     for (auto t : ring) {
       double lo, hi;
@@ -336,7 +339,7 @@ class ChordSplitter {
       split_tet(t, a, b, p);
     }
     touched.push_back(1);
-    for (auto f : faces_on(a, b)) {
+    for (auto f : faces) {
       m_.boundary.push_back(split_face(f, a, b, p));
       if (!m_.boundary_marker.empty()) m_.boundary_marker.push_back(m_.boundary_marker[f]);
     }
