@@ -32,7 +32,8 @@ results. Skips (exit 0, with a message) when the corpus is absent.
                  a named problem; the contract (corners, curves, groups: the library's validator
                  and ../shared/tools/check_exact.py, independent, skipped above 1000 feature
                  edges where it takes minutes) is reported per model, and asserted on the models
-                 where it is met today (EXACT3D_HELD, EXACT3D_CHECK_HELD).
+                 where it is met today (EXACT3D_HELD, EXACT3D_CHECK_HELD); every tet within the
+                 preset's proven range (the release keeps it) but on EXACT3D_OUT_OF_RANGE.
           thin3d every closed surface in corpus/surfaces with --thin-levels 2 (local refinement
                  near thin parts): exit 0, is_conforming, the proven range away from the refined
                  band (stats), check_mesh.py with the proven range on the whole mesh (refined band
@@ -408,13 +409,20 @@ def stage_smooth3d(cli, corpus, out):
 
 # Models whose exact-boundary contract holds today (the library's validator and check_exact.py):
 # a regression there fails the stage. The others report their shortfall (docs/mesh3d.md).
+# (pipe held it until stop 26: now 2 of its 4 curves are released to keep the proven range;
+# tests/mesh3d ExactBoundary.features_are_released... checks it with --release-rounds 0.)
 EXACT3D_HELD = {"anchor.off", "bracket.off", "bunny00.off", "cube.off", "duct.obj", "fandisk.off",
-                "joint.off", "pipe.off", "sphere.off", "sphere.ply", "sphere.stl", "star.off"}
+                "joint.off", "sphere.off", "sphere.ply", "sphere.stl", "star.off"}
 # ... and where ../shared/tools/check_exact.py agrees today (on curved creases it wants chords
 # within 5% of the median edge; ours split the chords that leave the curve by more than 4%
 # before the band's optimisation, whose sliding can still take them over: docs/mesh3d.md).
-EXACT3D_CHECK_HELD = {"bunny00.off", "duct.obj", "pipe.off", "sphere.off", "sphere.ply",
-                      "sphere.stl", "star.off"}
+EXACT3D_CHECK_HELD = {"bunny00.off", "duct.obj", "sphere.off", "sphere.ply", "sphere.stl",
+                      "star.off"}
+# With the release (mesh3d/feature_release.h) every tet ends within the preset's proven range,
+# feature band included, except on these scans, where tets with no feature vertex left to
+# release stay outside it (stop 26: armadillo 3 of 1.77M): any other model outside fails.
+EXACT3D_OUT_OF_RANGE = {"armadillo.off", "bunny.off", "fertility.off", "screwdriver.ply",
+                        "decimated-max.obj"}
 # Where it does not hold yet: the curves matched today, as floors (a regression fails the stage).
 EXACT3D_MIN_CURVES = {"fandisk.off": 35, "anchor.off": 32, "casting.off": 92, "rotor.off": 7}
 # check_exact.py runs for minutes on models with thousands of feature edges (scans at 30 degrees).
@@ -462,6 +470,12 @@ def stage_exact3d(cli, corpus, out):
                 verdict = "check_exact.py: no verdict within 180 s"
         if f.name in EXACT3D_HELD and e.get("contract_ok") is not True:
             why.append("the contract no longer holds")
+        q = s.get("quality", {})
+        in_range = (q.get("min_angle", 0) >= s.get("proven_min_dihedral", 90) - 1e-9 and
+                    q.get("max_angle", 180) <= s.get("proven_max_dihedral", 90) + 1e-9)
+        if f.name not in EXACT3D_OUT_OF_RANGE and p.returncode == 0 and not in_range:
+            why.append(f"a tet outside the proven range: [{q.get('min_angle', 0):.2f},"
+                       f" {q.get('max_angle', 0):.2f}]")
         if e.get("curves_matched", 0) < EXACT3D_MIN_CURVES.get(f.name, 0):
             why.append(f"fewer than {EXACT3D_MIN_CURVES[f.name]} curves matched")
         ok = not why
@@ -469,7 +483,9 @@ def stage_exact3d(cli, corpus, out):
               f" corners {e.get('corners_matched', '?')}/{e.get('corners', '?')},"
               f" curves {e.get('curves_matched', '?')}/{e.get('curves', '?')},"
               f" band [{e.get('band_min_dihedral', 0):.2f}, {e.get('band_max_dihedral', 0):.2f}],"
-              f" contract {'held' if e.get('contract_ok') else 'short'}, {secs:.1f} s;"
+              f" contract {'held' if e.get('contract_ok') else 'short'},"
+              f" released {e.get('released', {}).get('corners', 0)} corners"
+              f" {e.get('released', {}).get('curves', 0)} curves, {secs:.1f} s;"
               f" check_exact {verdict}" + ("" if ok else "  <- " + "; ".join(why)))
         if not ok:
             failures += 1

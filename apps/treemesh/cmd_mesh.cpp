@@ -356,6 +356,12 @@ std::function<int()> add_mesh_command(CLI::App& app) {
                 "second run)")
       ->capture_default_str()
       ->check(CLI::Range(0, 8));
+  c->add_option("--release-rounds", o->release_rounds,
+                "3D exact: where a tet stays outside the stuffing preset's proven dihedral range, "
+                "release a corner or curve vertex of it (the feature counts as missed) and "
+                "optimise again, up to N times (0: keep every matched feature)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 8));
   c->add_option("--preset", o->preset, "3D: stuffing parameters (docs/mesh3d.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"min_dihedral_safe", "max_dihedral_safe", "min_dihedral_unsafe",

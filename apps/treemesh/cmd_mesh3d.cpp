@@ -137,6 +137,7 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   if (r.exact) {
     params.boundary = mesh::BoundaryMode::exact;
     params.features.feature_angle = o.feature_angle;
+    params.matching.release_rounds = o.release_rounds;
     if (!o.feature_edges.empty()) params.features.user_edges = io::read_feature_edges(o.feature_edges);
   }
   Stopwatch sw_mesh;
@@ -369,6 +370,12 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
                         .add("refused", ms.retry.refused)
                         .add("seconds", ms.retry.seconds))
       .add("chord_splits_refused", ms.chords.refused)
+      .add("released", Json()
+                           .add("corners", ms.release.corners)
+                           .add("curve_vertices", ms.release.curve_vertices)
+                           .add("curves", ms.release.curves)
+                           .add("kept", ms.release.kept)
+                           .add("rounds", ms.release.rounds))
       .add("straddling_vertices", fm.straddling_vertices)
       .add("max_move", fm.max_move)
       .add("problem_count", fm.problem_count)
@@ -582,6 +589,16 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
           "bent); band tets outside 18-150 deg: %zu -> %zu\n",
           "", "", ms.flips.flips23, ms.flips.edge_removals, ms.flips.boundary_edge_removals,
           ms.flips.bent_boundary_edge_removals, ms.flips.bad_before, ms.flips.bad_after);
+    if (ms.release.rounds > 0)
+      std::printf(
+          "  %-8s %8s    released to keep the proven range (%zu round%s): %zu corner%s, %zu "
+          "vertices of %zu curve%s%s\n",
+          "", "", ms.release.rounds, ms.release.rounds == 1 ? "" : "s", ms.release.corners,
+          ms.release.corners == 1 ? "" : "s", ms.release.curve_vertices, ms.release.curves,
+          ms.release.curves == 1 ? "" : "s",
+          ms.release.kept > 0
+              ? (", " + std::to_string(ms.release.kept) + " kept (no group beside them)").c_str()
+              : "");
     for (std::size_t i = 0; i < fm.problems.size() && i < 5; ++i)
       std::printf("  %-8s %8s    %s at %s\n", "", "", fm.problems[i].what.c_str(),
                   to_string<3>(fm.problems[i].where).c_str());

@@ -25,6 +25,7 @@ struct MeshOptions {
   bool close_features = false;  // 3D exact, with thin_levels: refine where curves come close
   int retry_levels =
       2;  // 3D exact, thin_levels 0: again with this refinement where features are missed
+  int release_rounds = 3;  // 3D exact: features released where tets leave the proven range
   std::string preset = "min_dihedral_safe";  // 3D: stuffing preset
   int order = 1;              // 2: 6-node triangles / 10-node tets (midpoints on straight edges)
   int threads = 0;            // the parallel stages' threads (0: all cores)

@@ -97,6 +97,7 @@ struct Mesh3dOptions {
   double max_deviation = 0;  // and where the surface bends (Mesh3dParams::max_deviation)
   bool close_features = false;  // and where feature curves come close (exact)
   int retry_levels = 2;  // exact: again with refinement where features are missed (retry_levels)
+  int release_rounds = 3;  // exact: features released where tets leave the proven range
   std::string preset = "min_dihedral_safe";
   std::string boundary = "smooth";  // "": exact when the surface has group borders (CLI's rule)
   double feature_angle = 30;
@@ -126,6 +127,7 @@ mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv,
   if (exact) {
     p.boundary = mesh::BoundaryMode::exact;
     p.features.feature_angle = o.feature_angle;
+    p.matching.release_rounds = o.release_rounds;
     if (o.feature_edges)
       p.features.user_edges = indices_from<2>(*o.feature_edges, nv, "feature_edges");
   } else if (o.boundary != "smooth" && !o.boundary.empty()) {
@@ -158,6 +160,8 @@ nb::dict stats3d(const mesh::Mesh3dStats& s, const stuffing::Preset& preset) {
   d["thin_levels"] = s.thin_levels;
   d["retry_tried"] = s.retry.tried;
   d["retry_kept"] = s.retry.kept;
+  d["released_corners"] = s.release.corners;
+  d["released_curves"] = s.release.curves;
   return d;
 }
 
@@ -443,6 +447,7 @@ void bind_mesh(nb::module_& m) {
       .def_rw("max_deviation", &Mesh3dOptions::max_deviation)
       .def_rw("close_features", &Mesh3dOptions::close_features)
       .def_rw("retry_levels", &Mesh3dOptions::retry_levels)
+      .def_rw("release_rounds", &Mesh3dOptions::release_rounds)
       .def_rw("preset", &Mesh3dOptions::preset)
       .def_rw("boundary", &Mesh3dOptions::boundary)
       .def_rw("feature_angle", &Mesh3dOptions::feature_angle)

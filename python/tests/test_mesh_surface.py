@@ -120,6 +120,44 @@ def test_a_missed_feature_is_retried_with_local_refinement():
             treemesh.mesh_surface(v, f, retry_levels=bad, **kw)
 
 
+def pipe_surface(n=40, r0=0.17, r1=0.311, half=0.5):
+    """A pipe along y (like the corpus's pipe.off): inner and outer walls of n sides, two flat
+    annular caps; its four rims are 90-degree feature curves."""
+    a = 2 * np.pi * np.arange(n) / n
+    v = np.array([(r * np.cos(t), y, r * np.sin(t))
+                  for r in (r0, r1) for y in (-half, half) for t in a])
+
+    def i(ri, yi, k):
+        return (ri * 2 + yi) * n + k % n
+    f = []
+    for k in range(n):
+        f += [(i(1, 0, k), i(1, 1, k), i(1, 1, k + 1)), (i(1, 0, k), i(1, 1, k + 1), i(1, 0, k + 1))]
+        f += [(i(0, 0, k), i(0, 1, k + 1), i(0, 1, k)), (i(0, 0, k), i(0, 0, k + 1), i(0, 1, k + 1))]
+        f += [(i(0, 1, k), i(0, 1, k + 1), i(1, 1, k + 1)), (i(0, 1, k), i(1, 1, k + 1), i(1, 1, k))]
+        f += [(i(0, 0, k), i(1, 0, k + 1), i(0, 0, k + 1)), (i(0, 0, k), i(1, 0, k), i(1, 0, k + 1))]
+    return v, np.array(f)
+
+
+def test_features_are_released_where_tets_leave_the_proven_range():
+    # At the rims' input vertices a flat boundary triangle of three curve vertices makes tets
+    # below the proven minimum (9.3171 degrees, min_dihedral_safe); the release frees a curve vertex there
+    # (measured: 2 of 4 curves released, [18.00, 137.25]); release_rounds=0 keeps every curve.
+    v, f = pipe_surface()
+    kept = treemesh.mesh_surface(v, f, boundary="exact", release_rounds=0)
+    assert kept.stats["released_curves"] == 0 and kept.stats["feature_curves_matched"] == 4
+    lo, hi = treemesh.PRESETS["min_dihedral_safe"]
+    assert kept.quality()["min_angle"] < lo
+    r = treemesh.mesh_surface(v, f, boundary="exact")
+    st = r.stats
+    assert st["released_curves"] >= 1 and st["released_corners"] == 0
+    assert st["feature_curves_matched"] == 4 - st["released_curves"]
+    q = r.quality()
+    assert q["min_angle"] >= lo and q["max_angle"] <= hi
+    for bad in (-1, 9, 1.5, True):
+        with pytest.raises(treemesh.ParameterError):
+            treemesh.mesh_surface(v, f, boundary="exact", release_rounds=bad)
+
+
 def test_a_surface_read_from_a_file_meshes_as_the_cli_meshes_it(tmp_path):
     s = treemesh.read(MESHES / "duct.obj")
     assert isinstance(s, treemesh.Surface)

@@ -45,8 +45,13 @@ def _threads(threads):
 
 def _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth, check,
                nv, threads=None, thin_levels=0, max_deviation=0.0, close_features=False,
-               retry_levels=2):
+               retry_levels=2, release_rounds=3):
     o = _core._Mesh3dOptions()
+    if (isinstance(release_rounds, bool) or int(release_rounds) != release_rounds
+            or not 0 <= release_rounds <= 8):
+        raise _core.ParameterError(
+            f"release_rounds must be an integer in [0, 8], not {release_rounds!r}")
+    o.release_rounds = int(release_rounds)
     o.close_features = bool(close_features)
     if (isinstance(retry_levels, bool) or int(retry_levels) != retry_levels
             or not 0 <= retry_levels <= 8):
@@ -74,7 +79,7 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
                  preset="min_dihedral_safe", groups=None, group_names=None, boundary=None,
                  feature_angle=30.0, feature_edges=None, smooth=False, size_function=None,
                  progress=None, check=True, threads=None, thin_levels=0, max_deviation=0.0,
-                 close_features=False, retry_levels=2):
+                 close_features=False, retry_levels=2, release_rounds=3):
     """Tetrahedral mesh of the inside of a closed triangle surface (the CLI's `treemesh mesh
     SURFACE`; docs/mesh3d.md).
 
@@ -115,6 +120,10 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
                    again with thin_levels=retry_levels, close_features=True and keep the run that
                    misses fewer (the CLI's --retry-levels; 0: off); stats "retry_tried",
                    "retry_kept"
+    release_rounds exact boundary: where a tet stays outside the preset's proven dihedral range,
+                   free a corner or curve vertex of it (that feature counts as missed) and
+                   optimise again, up to this many times (the CLI's --release-rounds; 0: keep
+                   every matched feature); stats "released_corners", "released_curves"
     Raises InputError for a surface that is not closed (the defect and where), ParameterError
     for bad parameters."""
     source = ""
@@ -132,7 +141,7 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     names = _group_name_list(group_names)
     o = _options3d(min_size, max_size, preset, boundary, feature_angle, feature_edges, smooth,
                    check, len(v), threads, thin_levels, max_deviation, close_features,
-                   retry_levels)
+                   retry_levels, release_rounds)
     return Mesh._from_core(_core.mesh_surface(v, f, g, names, source, o, size_function, progress))
 
 

@@ -256,6 +256,11 @@ TEST(ExactBoundary, parameters_out_of_range) {
   p.matching.band_max_target = 181;
   EXPECT_THROW(mesh_surface(s, p), ParameterError);
   p.matching.band_max_target = 150;
+  p.matching.release_rounds = 9;
+  EXPECT_THROW(mesh_surface(s, p), ParameterError);
+  p.matching.release_rounds = -1;
+  EXPECT_THROW(mesh_surface(s, p), ParameterError);
+  p.matching.release_rounds = 3;
   p.features.feature_angle = 180;
   EXPECT_THROW(mesh_surface(s, p), ParameterError);
 }
@@ -326,7 +331,9 @@ TEST(ExactBoundary, corpus_cad_models_reach_the_angle_targets_where_they_did) {
     EXPECT_EQ(r.st.retry.tried, std::string(c.name) == "anchor.off" && run.retry_levels > 0)
         << c.name;
     EXPECT_EQ(r.contract.triangles_off_group, 0u) << c.name << ": " << r.contract.first_problem;
-    if (std::string(c.name) == "anchor.off") EXPECT_GT(r.st.chords.snaps, 0u);
+    if (std::string(c.name) == "anchor.off") {
+      EXPECT_GT(r.st.chords.snaps, 0u);
+    }
     const QualityReport q = quality_report(r.m);
     EXPECT_GE(q.min_angle, c.min_floor) << c.name;
     EXPECT_LE(q.max_angle, c.max_cap) << c.name;
@@ -336,6 +343,44 @@ TEST(ExactBoundary, corpus_cad_models_reach_the_angle_targets_where_they_did) {
       EXPECT_EQ(r.st.matching.corners_matched, r.st.matching.corners) << c.name;
     }
   }
+}
+
+/// pipe (corpus; skipped without ../shared): at its rims' input vertices a boundary triangle
+/// of three curve vertices is flat (171 degrees), and the tets under it reach [7.77, 171.03]
+/// with every curve kept. The release (feature_release.h, FeatureMatchParams::release_rounds)
+/// frees a curve vertex of each such tet and optimises around it again: measured [18.02,
+/// 149.99] with 2 of 4 curves kept. Both sides of the trade are asserted: with it every tet is
+/// within the preset's proven range and the released curves are the ones the validator finds
+/// broken; without it every curve is kept and a tet is below that range.
+TEST(ExactBoundary, features_are_released_where_tets_leave_the_proven_range) {
+  const std::filesystem::path file =
+      std::filesystem::path(treemesh::testing::shared_dir()) / "corpus" / "surfaces" / "pipe.off";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no corpus file " << file;
+  const auto& pre = Mesh3dParams{}.stuffing.preset;
+  Mesh3dParams keep;
+  keep.matching.release_rounds = 0;
+  const ExactRun kept = mesh_exact(io::read_surface(file.string()), 0, keep);
+  expect_sound(kept);
+  EXPECT_TRUE(kept.contract.ok) << kept.contract.first_problem;
+  EXPECT_EQ(kept.st.release.rounds, 0u);
+  EXPECT_LT(quality_report(kept.m).min_angle, pre.min_dihedral);
+
+  const ExactRun r = mesh_exact(io::read_surface(file.string()));
+  expect_sound(r);
+  const QualityReport q = quality_report(r.m);
+  EXPECT_GE(q.min_angle, pre.min_dihedral);
+  EXPECT_LE(q.max_angle, pre.max_dihedral);
+  EXPECT_GE(q.min_angle, 18.0);  // measured 18.02: here the target is met
+  EXPECT_GE(r.st.release.rounds, 1u);
+  EXPECT_GE(r.st.release.curves, 1u);
+  EXPECT_EQ(r.st.release.corners, 0u);  // pipe has none
+  EXPECT_EQ(r.st.matching.curves_matched, r.st.matching.curves - r.st.release.curves);
+  EXPECT_EQ(r.contract.curves_broken, r.st.release.curves) << r.contract.first_problem;
+  EXPECT_EQ(r.contract.triangles_off_group, 0u) << r.contract.first_problem;
+  std::size_t named = 0;
+  for (const auto& p : r.st.matching.problems)
+    named += p.what.find("released") != std::string::npos;
+  EXPECT_EQ(named, r.st.release.curves);
 }
 
 }  // namespace

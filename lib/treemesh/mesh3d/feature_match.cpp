@@ -191,6 +191,7 @@ class Matcher {
   std::vector<std::uint8_t> role_;
   std::vector<char> moved_;
   std::vector<int> curve_of_;  // curve vertices: their curve
+  std::vector<char> curve_ok_;  // per curve: matched
   // Curve vertices: the piece of their curve they may slide along in the optimisation, from
   // 40% of the way back to their predecessor on the path to 40% of the way to their successor
   // (so neighbours never cross).
@@ -849,8 +850,11 @@ bool Matcher::match_curve(std::size_t index, const FeatureCurve& c) {
 
 void Matcher::match_curves() {
   st_.curves = f_.curves.size();
-  for (std::size_t i = 0; i < f_.curves.size(); ++i)
-    st_.curves_matched += match_curve(i, f_.curves[i]);
+  curve_ok_.assign(f_.curves.size(), 0);
+  for (std::size_t i = 0; i < f_.curves.size(); ++i) {
+    curve_ok_[i] = match_curve(i, f_.curves[i]);
+    st_.curves_matched += curve_ok_[i];
+  }
 }
 
 void Matcher::match_patches() {
@@ -966,12 +970,18 @@ class FeatureConstraintsBuilder {
       c.curves_.push_back(std::move(k));
     }
     c.where_.assign(nv, FeatureConstraints::kNowhere);
+    c.corner_.assign(nv, 0);
+    c.curve_ok_.assign(f.curves.size(), 0);
     c.fixed_.clear();
     c.movable_.clear();
     c.pinned_.clear();
     c.sliding_.clear();
   }
   static void set_curve(FeatureConstraints& c, std::uint32_t v, int curve) { c.where_[v] = curve; }
+  static void set_corner(FeatureConstraints& c, std::uint32_t v) { c.corner_[v] = 1; }
+  static void set_curve_matched(FeatureConstraints& c, std::size_t curve) {
+    c.curve_ok_[curve] = 1;
+  }
   static void set_window(FeatureConstraints& c, std::uint32_t v, std::vector<Vec<3>> w) {
     c.windows_[v] = std::move(w);
   }
@@ -985,11 +995,26 @@ class FeatureConstraintsBuilder {
   }
 };
 
+namespace {
+
+/// v into / out of an ascending list (no duplicates).
+void insert_sorted(std::vector<std::uint32_t>& list, std::uint32_t v) {
+  const auto it = std::lower_bound(list.begin(), list.end(), v);
+  if (it == list.end() || *it != v) list.insert(it, v);
+}
+void erase_sorted(std::vector<std::uint32_t>& list, std::uint32_t v) {
+  const auto it = std::lower_bound(list.begin(), list.end(), v);
+  if (it != list.end() && *it == v) list.erase(it);
+}
+
+}  // namespace
+
 void FeatureConstraints::add_fixed_curve_vertex(std::uint32_t v, int c) {
   if (v < where_.size() || c < 0 || static_cast<std::size_t>(c) >= curves_.size())
     throw ParameterError("add_fixed_curve_vertex: vertex " + std::to_string(v) +
                          " is not new or curve " + std::to_string(c) + " does not exist");
   where_.resize(v + 1, kNowhere);
+  corner_.resize(v + 1, 0);
   where_[v] = c;
   fixed_.push_back(v);
   pinned_.push_back(v);
@@ -1002,19 +1027,32 @@ void FeatureConstraints::pin_to_curve(std::uint32_t v, int c) {
                          " is not a face or interior vertex, or curve " + std::to_string(c) +
                          " does not exist");
   where_[v] = c;
-  const auto insert = [v](std::vector<std::uint32_t>& list) {
-    const auto it = std::lower_bound(list.begin(), list.end(), v);
-    if (it == list.end() || *it != v) list.insert(it, v);
-  };
-  const auto erase = [v](std::vector<std::uint32_t>& list) {
-    const auto it = std::lower_bound(list.begin(), list.end(), v);
-    if (it != list.end() && *it == v) list.erase(it);
-  };
+  const auto insert = [v](std::vector<std::uint32_t>& list) { insert_sorted(list, v); };
+  const auto erase = [v](std::vector<std::uint32_t>& list) { erase_sorted(list, v); };
   erase(movable_);
   erase(sliding_);
   windows_.erase(v);
   insert(fixed_);
   insert(pinned_);
+}
+
+int FeatureConstraints::release(std::uint32_t v, int group) {
+  if (v >= where_.size() || (!is_corner(v) && where_[v] < 0) || !groups_->has(group))
+    throw ParameterError("release: vertex " + std::to_string(v) +
+                         " is not a corner or curve vertex, or group " + std::to_string(group) +
+                         " does not exist");
+  const int curve = where_[v] >= 0 ? where_[v] : -1;
+  if (curve >= 0) curve_ok_[static_cast<std::size_t>(curve)] = 0;
+  where_[v] = -1 - group;
+  corner_[v] = 0;
+  const auto insert = [v](std::vector<std::uint32_t>& list) { insert_sorted(list, v); };
+  const auto erase = [v](std::vector<std::uint32_t>& list) { erase_sorted(list, v); };
+  erase(fixed_);
+  erase(pinned_);
+  erase(sliding_);
+  windows_.erase(v);
+  insert(movable_);
+  return curve;
 }
 
 bool FeatureConstraints::is_face_vertex(std::uint32_t v) const {
@@ -1089,6 +1127,8 @@ std::vector<char> Matcher::band() const {
 void Matcher::constraints(FeatureConstraints& c, const std::vector<std::uint32_t>& to,
                           const std::vector<char>& band) const {
   FeatureConstraintsBuilder::fill(c, s_, f_, groups_, m_.vertices.size());
+  for (std::size_t i = 0; i < curve_ok_.size(); ++i)
+    if (curve_ok_[i]) FeatureConstraintsBuilder::set_curve_matched(c, i);
   const std::size_t nv = start_.size();
   for (std::uint32_t v = 0; v < nv; ++v) {
     const std::uint32_t w = to.empty() ? v : to[v];
@@ -1106,6 +1146,7 @@ void Matcher::constraints(FeatureConstraints& c, const std::vector<std::uint32_t
     }
     if (role_[v] == kFree && has_group_[v])
       FeatureConstraintsBuilder::set_group(c, w, group_of_[v]);
+    if (role_[v] == kCorner) FeatureConstraintsBuilder::set_corner(c, w);
     FeatureConstraintsBuilder::add(c, w, band[v] && (!pinned || slides), pinned, band[v] && slides);
   }
 }
@@ -1158,6 +1199,9 @@ void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
         "degrees (got " +
         std::to_string(params.band_min_target) + ", " + std::to_string(params.band_max_target) +
         ")");
+  if (params.release_rounds < 0 || params.release_rounds > 8)
+    throw ParameterError("release_rounds must be in [0, 8] (got " +
+                         std::to_string(params.release_rounds) + ")");
   if (!(params.bend_flip_angle >= 0 && params.bend_flip_angle < 90))
     throw ParameterError("bend_flip_angle must be in [0, 90) degrees (got " +
                          std::to_string(params.bend_flip_angle) + ")");

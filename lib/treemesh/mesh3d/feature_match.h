@@ -75,6 +75,11 @@ struct FeatureMatchParams {
   /// (docs/mesh3d.md): casting [14.43, 166.05] -> [15.99, 158.37], fandisk's largest angle
   /// 146.80 -> 144.61, the Hausdorff distances unchanged.
   double bend_flip_angle = 15;
+  /// With optimise: corners and curve vertices of tets still outside the stuffing preset's
+  /// proven dihedral range after it are released (feature_release.h) and the band optimised
+  /// again, up to this many times. 0: never (every matched feature stays, whatever its tets).
+  /// In [0, 8].
+  int release_rounds = 3;
 };
 
 /// Something the exact mode could not do, and where.
@@ -146,6 +151,23 @@ class TREEMESH_API FeatureConstraints {
   /// Whether v is a boundary vertex on a group that may move (not a corner, not on a curve,
   /// not pinned).
   bool is_face_vertex(std::uint32_t v) const;
+  /// Whether v is a corner's vertex (fixed at the corner).
+  bool is_corner(std::uint32_t v) const { return v < corner_.size() && corner_[v] != 0; }
+  /// The group (a triangle tag, group_index.h) a face vertex is on, or -1.
+  int group_of(std::uint32_t v) const {
+    return v < where_.size() && where_[v] < 0 && where_[v] != kNowhere ? -1 - where_[v] : -1;
+  }
+  /// The number of feature curves, and whether the matching matched curve c (every one of its
+  /// points on a chain of boundary edges) and none of its vertices was released since.
+  std::size_t curve_count() const { return curves_.size(); }
+  bool curve_matched(int c) const {
+    return c >= 0 && static_cast<std::size_t>(c) < curve_ok_.size() && curve_ok_[c] != 0;
+  }
+  /// Releases corner or curve vertex v (feature_release.h): it becomes a face vertex on
+  /// `group` (a triangle tag) that may move; its curve no longer counts as matched. Returns
+  /// the curve it was on, or -1 for a corner.
+  /// @throws ParameterError when v is neither or no triangle has tag `group`.
+  int release(std::uint32_t v, int group);
   /// For TetSmoothParams::boundary_projection. Not for concurrent calls: it keeps each face
   /// vertex's last triangle as the next search's hint.
   Vec<3> project(std::uint32_t v, const Vec<3>& x, Vec<3>* normal) const;
@@ -163,6 +185,8 @@ class TREEMESH_API FeatureConstraints {
   /// Curve vertices that may slide: the piece of their curve they stay on.
   std::unordered_map<std::uint32_t, std::vector<Vec<3>>> windows_;
   std::vector<std::uint32_t> fixed_, movable_, pinned_, sliding_;
+  std::vector<char> corner_;               ///< per vertex: a corner's vertex
+  std::vector<char> curve_ok_;             ///< per curve: matched
   mutable std::vector<std::size_t> last_;  ///< per vertex: the triangle project() last chose
 };
 

@@ -308,6 +308,145 @@ void optimise_band(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& ind
   band = std::move(all);
 }
 
+/// The band's optimisation again, only around released vertices (`focus`: them and two rings
+/// of tets around them, a flag per vertex): on the sub-mesh of the tets with a focus vertex,
+/// whose other vertices stay fixed, so its tets outside the focus and its cut faces never
+/// change; its tets, boundary triangles and vertex positions then replace m's. Costs as many
+/// tets as the focus touches, not the mesh (armadillo: 4.2 s for three rounds on the whole band).
+void optimise_focus(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
+                    const FeatureConstraints& fc, const Mesh3dParams& params, Mesh3dStats& st,
+                    const std::vector<char>& focus) {
+  constexpr std::uint32_t kOut = 0xffffffffu;
+  TetMesh sub;
+  std::vector<std::uint32_t> local(m.vertices.size(), kOut), global;
+  const auto add = [&](std::uint32_t v) {
+    if (local[v] == kOut) {
+      local[v] = static_cast<std::uint32_t>(global.size());
+      global.push_back(v);
+      sub.vertices.push_back(m.vertices[v]);
+    }
+    return local[v];
+  };
+  std::vector<char> taken(m.cells.size(), 0);
+  for (std::size_t t = 0; t < m.cells.size(); ++t) {
+    const auto& c = m.cells[t];
+    if (!(focus[c[0]] || focus[c[1]] || focus[c[2]] || focus[c[3]])) continue;
+    taken[t] = 1;
+    sub.cells.push_back({add(c[0]), add(c[1]), add(c[2]), add(c[3])});
+    sub.cell_region.push_back(t < m.cell_region.size() ? m.cell_region[t] : 0);
+  }
+  // The boundary triangles at focus vertices (the others of the sub-mesh are cut faces or
+  // triangles no flip reaches: every flip has a focus vertex).
+  std::vector<char> btaken(m.boundary.size(), 0);
+  for (std::size_t b = 0; b < m.boundary.size(); ++b) {
+    const auto& f = m.boundary[b];
+    if (!(focus[f[0]] || focus[f[1]] || focus[f[2]])) continue;
+    btaken[b] = 1;
+    sub.boundary.push_back({local[f[0]], local[f[1]], local[f[2]]});
+    sub.boundary_marker.push_back(b < m.boundary_marker.size() ? m.boundary_marker[b] : 0);
+  }
+  TetSmoothParams sp = band_smoothing(params);
+  sp.max_phase_floor = std::max(sp.max_phase_floor, params.matching.band_min_target);
+  for (std::uint32_t l = 0; l < global.size(); ++l)
+    if (!focus[global[l]] || std::binary_search(fc.fixed().begin(), fc.fixed().end(), global[l]))
+      sp.fixed.push_back(l);
+  sp.boundary_projection = [&fc, &global](std::uint32_t v, const Vec<3>& x, Vec<3>* n) {
+    return fc.project(global[v], x, n);
+  };
+  std::vector<char> in_band(m.vertices.size(), 0);
+  for (auto v : st.matching.moved) in_band[v] = 1;
+  for (auto v : fc.movable()) in_band[v] = 1;
+  std::function<TetFlipParams()> flips;
+  if (params.matching.flips)
+    flips = [&] {
+      TetFlipParams fp;
+      fp.active.assign(global.size(), 0);
+      fp.pinned.assign(global.size(), 0);
+      for (std::uint32_t l = 0; l < global.size(); ++l) {
+        fp.active[l] = focus[global[l]] && in_band[global[l]];
+        fp.pinned[l] = std::binary_search(fc.pinned().begin(), fc.pinned().end(), global[l]);
+      }
+      fp.boundary_bend = params.matching.bend_flip_angle;
+      return fp;
+    };
+  std::vector<std::uint32_t> touched;
+  smooth_and_flip(sub, s, index, sp, 4, flips, st, &touched, nullptr, 2);
+  // Back into m: the positions, then the tets and boundary triangles in place of the taken.
+  for (std::uint32_t l = 0; l < global.size(); ++l) m.vertices[global[l]] = sub.vertices[l];
+  std::size_t w = 0;
+  for (std::size_t t = 0; t < m.cells.size(); ++t)
+    if (!taken[t]) {
+      m.cells[w] = m.cells[t];
+      if (t < m.cell_region.size()) m.cell_region[w] = m.cell_region[t];
+      ++w;
+    }
+  m.cells.resize(w);
+  m.cell_region.resize(w);
+  for (std::size_t t = 0; t < sub.cells.size(); ++t) {
+    const auto& c = sub.cells[t];
+    m.cells.push_back({global[c[0]], global[c[1]], global[c[2]], global[c[3]]});
+    m.cell_region.push_back(sub.cell_region[t]);
+  }
+  w = 0;
+  for (std::size_t b = 0; b < m.boundary.size(); ++b)
+    if (!btaken[b]) {
+      m.boundary[w] = m.boundary[b];
+      m.boundary_marker[w] = m.boundary_marker[b];
+      ++w;
+    }
+  m.boundary.resize(w);
+  m.boundary_marker.resize(w);
+  for (std::size_t b = 0; b < sub.boundary.size(); ++b) {
+    const auto& f = sub.boundary[b];
+    m.boundary.push_back({global[f[0]], global[f[1]], global[f[2]]});
+    m.boundary_marker.push_back(sub.boundary_marker[b]);
+  }
+  std::vector<std::uint32_t> band = st.matching.moved;
+  for (auto l : touched) band.push_back(global[l]);
+  for (std::uint32_t l = 0; l < global.size(); ++l)
+    if (focus[global[l]]) band.push_back(global[l]);
+  std::sort(band.begin(), band.end());
+  band.erase(std::unique(band.begin(), band.end()), band.end());
+  st.matching.moved = std::move(band);
+}
+
+/// Exact mode's last resort (feature_release.h): while tets stay outside the stuffing preset's
+/// proven range, their corner and curve vertices are released and the band optimised again
+/// around them (at most matching.release_rounds times). The optimisation's statistics
+/// accumulate.
+void release_and_optimise(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
+                          FeatureConstraints& fc, const Mesh3dParams& params, Mesh3dStats& st) {
+  const auto& pre = params.stuffing.preset;
+  for (int round = 0; round < params.matching.release_rounds; ++round) {
+    const auto released =
+        release_features(m, fc, pre.min_dihedral, pre.max_dihedral, st.matching, st.release);
+    if (released.empty()) break;
+    std::vector<char> focus(m.vertices.size(), 0);
+    for (auto v : released) focus[v] = 1;
+    for (int ring = 0; ring < 2; ++ring) {
+      std::vector<char> next = focus;
+      for (const auto& c : m.cells)
+        if (focus[c[0]] || focus[c[1]] || focus[c[2]] || focus[c[3]])
+          for (auto v : c) next[v] = 1;
+      focus = std::move(next);
+    }
+    const TetSmoothStats smooth = st.smooth;  // (smooth_and_flip starts it again)
+    const TetFlipStats flips = st.flips;
+    optimise_focus(m, s, index, fc, params, st, focus);
+    TetSmoothStats all_smooth = smooth;
+    add_smoothing(all_smooth, st.smooth);
+    st.smooth = all_smooth;
+    st.flips.bad_before = flips.bad_before;  // (smooth_and_flip adds the flips' counts)
+    // The band's tets outside the targets now, over the whole band (the count above is the
+    // sub-mesh's).
+    TetFlipParams fp;
+    fp.active.assign(m.vertices.size(), 0);
+    for (auto v : st.matching.moved) fp.active[v] = 1;
+    for (auto v : fc.movable()) fp.active[v] = 1;
+    st.flips.bad_after = count_bad_tets(m, fp);
+  }
+}
+
 /// Exact mode with `smooth`: after the band's optimisation, the smoothing pass and its flips
 /// over the whole mesh, corners and curve vertices pinned, face vertices on their groups. The
 /// pass never lowers the smallest angle nor raises the largest (keep_max_dihedral), so the
@@ -438,7 +577,10 @@ TetMesh mesh_surface_here(const TriangleSurface& s, const Mesh3dParams& params,
     FeatureConstraints fc;
     match_features(m, s, index, f, st.finest_side, params.matching, &st.matching, &fc);
     split_curve_chords(m, fc, st.matching.moved, params.chords, &st.chords);
-    if (params.matching.optimise) optimise_band(m, s, index, fc, params, st);
+    if (params.matching.optimise) {
+      optimise_band(m, s, index, fc, params, st);
+      release_and_optimise(m, s, index, fc, params, st);
+    }
     if (params.smooth) smooth_exact(m, s, index, fc, params, st);
   } else if (params.smooth) {
     TetSmoothParams sp = params.smoothing;

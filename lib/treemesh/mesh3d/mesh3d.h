@@ -26,6 +26,7 @@
 #include "treemesh/mesh3d/band_refine.h"
 #include "treemesh/mesh3d/curve_chords.h"
 #include "treemesh/mesh3d/feature_match.h"
+#include "treemesh/mesh3d/feature_release.h"
 #include "treemesh/mesh3d/manifold_repair.h"
 #include "treemesh/mesh3d/mesh_limits.h"
 #include "treemesh/mesh3d/tet_flips.h"
@@ -182,6 +183,7 @@ struct Mesh3dStats {
   double sharpest_convex_crease = 180;  ///< smallest interior dihedral of a feature edge
   FeatureMatchStats matching;
   CurveChordStats chords;
+  FeatureReleaseStats release;          ///< exact only: features released (feature_release.h)
   TetFlipStats flips;                   ///< exact only: the band's 2-3 / 3-2 flips
   double refine_s = 0, lattice_s = 0, stuffing_s = 0, repair_s = 0, tags_s = 0;
   double thin_s = 0;  ///< thin_levels: finding the thin parts (part of refine_s)
