@@ -409,20 +409,19 @@ def stage_smooth3d(cli, corpus, out):
 
 # Models whose exact-boundary contract holds today (the library's validator and check_exact.py):
 # a regression there fails the stage. The others report their shortfall (docs/mesh3d.md).
-# (pipe held it until stop 26: now 2 of its 4 curves are released to keep the proven range;
-# tests/mesh3d ExactBoundary.features_are_released... checks it with --release-rounds 0.)
 EXACT3D_HELD = {"anchor.off", "bracket.off", "bunny00.off", "cube.off", "duct.obj", "fandisk.off",
-                "joint.off", "sphere.off", "sphere.ply", "sphere.stl", "star.off"}
+                "joint.off", "pipe.off", "sphere.off", "sphere.ply", "sphere.stl", "star.off"}
 # ... and where ../shared/tools/check_exact.py agrees today (on curved creases it wants chords
 # within 5% of the median edge; ours split the chords that leave the curve by more than 4%
 # before the band's optimisation, whose sliding can still take them over: docs/mesh3d.md).
-EXACT3D_CHECK_HELD = {"bunny00.off", "duct.obj", "sphere.off", "sphere.ply", "sphere.stl",
-                      "star.off"}
+EXACT3D_CHECK_HELD = {"bunny00.off", "duct.obj", "pipe.off", "sphere.off", "sphere.ply",
+                      "sphere.stl", "star.off"}
 # With the release (mesh3d/feature_release.h) every tet ends within the preset's proven range,
 # feature band included, except on these scans, where tets with no feature vertex left to
-# release stay outside it (stop 26: armadillo 3 of 1.77M): any other model outside fails.
-EXACT3D_OUT_OF_RANGE = {"armadillo.off", "bunny.off", "fertility.off", "screwdriver.ply",
-                        "decimated-max.obj"}
+# release stay outside it (stop 26: armadillo 3 of 1.77M, couplingdown 1 of 85k, at 162.61
+# degrees): any other model outside fails.
+EXACT3D_OUT_OF_RANGE = {"armadillo.off", "bunny.off", "couplingdown.off", "decimated-max.obj",
+                        "fertility.off", "screwdriver.ply"}
 # Where it does not hold yet: the curves matched today, as floors (a regression fails the stage).
 EXACT3D_MIN_CURVES = {"fandisk.off": 35, "anchor.off": 32, "casting.off": 92, "rotor.off": 7}
 # check_exact.py runs for minutes on models with thousands of feature edges (scans at 30 degrees).

@@ -591,13 +591,13 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
           ms.flips.bent_boundary_edge_removals, ms.flips.bad_before, ms.flips.bad_after);
     if (ms.release.rounds > 0)
       std::printf(
-          "  %-8s %8s    released to keep the proven range (%zu round%s): %zu corner%s, %zu "
-          "vertices of %zu curve%s%s\n",
+          "  %-8s %8s    released to keep the proven range (%zu round%s): %zu corner%s and %zu "
+          "curve vertices; %zu curve%s no longer matched%s\n",
           "", "", ms.release.rounds, ms.release.rounds == 1 ? "" : "s", ms.release.corners,
           ms.release.corners == 1 ? "" : "s", ms.release.curve_vertices, ms.release.curves,
           ms.release.curves == 1 ? "" : "s",
           ms.release.kept > 0
-              ? (", " + std::to_string(ms.release.kept) + " kept (no group beside them)").c_str()
+              ? ("; " + std::to_string(ms.release.kept) + " kept (not on the boundary)").c_str()
               : "");
     for (std::size_t i = 0; i < fm.problems.size() && i < 5; ++i)
       std::printf("  %-8s %8s    %s at %s\n", "", "", fm.problems[i].what.c_str(),

@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 import treemesh
-from conftest import MESHES, cli, cube_surface, tet_volumes
+from conftest import MESHES, ROOT, cli, cube_surface, tet_volumes
 
 
 def test_cube_mesh_is_conforming_positive_and_inside_the_proven_range():
@@ -138,24 +138,45 @@ def pipe_surface(n=40, r0=0.17, r1=0.311, half=0.5):
     return v, np.array(f)
 
 
-def test_features_are_released_where_tets_leave_the_proven_range():
-    # At the rims' input vertices a flat boundary triangle of three curve vertices makes tets
-    # below the proven minimum (9.3171 degrees, min_dihedral_safe); the release frees a curve vertex there
-    # (measured: 2 of 4 curves released, [18.00, 137.25]); release_rounds=0 keeps every curve.
+def test_a_pipe_keeps_its_rim_loops_within_the_proven_range():
+    # The rims are loops; where a loop's anchor sat at a bend between two adjacent path
+    # vertices their boundary triangle was flat and the tets under it reached [7.77, 171.03]
+    # (corpus pipe.off, stop 25); the anchor is now cut as an ear (measured [20.96, 135.44]).
     v, f = pipe_surface()
-    kept = treemesh.mesh_surface(v, f, boundary="exact", release_rounds=0)
-    assert kept.stats["released_curves"] == 0 and kept.stats["feature_curves_matched"] == 4
-    lo, hi = treemesh.PRESETS["min_dihedral_safe"]
-    assert kept.quality()["min_angle"] < lo
     r = treemesh.mesh_surface(v, f, boundary="exact")
     st = r.stats
-    assert st["released_curves"] >= 1 and st["released_corners"] == 0
-    assert st["feature_curves_matched"] == 4 - st["released_curves"]
+    assert st["feature_curves"] == 4 and st["feature_curves_matched"] == 4
+    assert st["released_curves"] == 0 and st["released_corners"] == 0
+    lo, hi = treemesh.PRESETS["min_dihedral_safe"]
+    q = r.quality()
+    assert q["min_angle"] >= 18 and q["max_angle"] <= 150
+    assert q["min_angle"] >= lo and q["max_angle"] <= hi
+
+
+def test_features_are_released_where_tets_leave_the_proven_range():
+    # A scan (the corpus's elephant; skipped without ../shared): the release frees a corner or
+    # curve vertex of each tet outside the proven range (measured [8.06, 170.97] -> [11.32,
+    # 158.41]); release_rounds=0 keeps every matched feature.
+    path = ROOT.parent / "shared" / "corpus" / "surfaces" / "elephant.off"
+    if not path.exists():
+        pytest.skip(f"no corpus file {path}")
+    s = treemesh.read(str(path))
+    lo, hi = treemesh.PRESETS["min_dihedral_safe"]
+    kept = treemesh.mesh_surface(s, boundary="exact", release_rounds=0)
+    assert kept.stats["released_corners"] == 0 and kept.stats["released_curves"] == 0
+    assert kept.quality()["min_angle"] < lo
+    r = treemesh.mesh_surface(s, boundary="exact")
+    st = r.stats
+    assert st["released_corners"] + st["released_curves"] >= 1
+    assert (st["feature_curves_matched"] + st["released_curves"]
+            == kept.stats["feature_curves_matched"])
+    assert (st["feature_corners_matched"] + st["released_corners"]
+            == kept.stats["feature_corners_matched"])
     q = r.quality()
     assert q["min_angle"] >= lo and q["max_angle"] <= hi
     for bad in (-1, 9, 1.5, True):
         with pytest.raises(treemesh.ParameterError):
-            treemesh.mesh_surface(v, f, boundary="exact", release_rounds=bad)
+            treemesh.mesh_surface(s, boundary="exact", release_rounds=bad)
 
 
 def test_a_surface_read_from_a_file_meshes_as_the_cli_meshes_it(tmp_path):

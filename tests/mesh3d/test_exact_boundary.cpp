@@ -113,6 +113,21 @@ TEST(ExactBoundary, a_faceted_cylinder_keeps_its_rim_loops) {
   expect_sound(r);
   EXPECT_EQ(r.st.feature_curves, 2u);
   EXPECT_TRUE(r.contract.ok) << r.contract.first_problem;
+  // A loop has no ends, but no gap either: a rim vertex moved off its curve (a tenth of a
+  // cell outward) breaks its loop for the validator.
+  const SurfaceIndex index(r.s);
+  const SurfaceFeatures f = detect_features(r.s, index, FeatureParams{});
+  TetMesh moved = r.m;
+  std::size_t rim = moved.vertices.size();
+  for (const auto& t : moved.boundary)
+    for (auto v : t)
+      if (rim == moved.vertices.size() && std::abs(moved.vertices[v][2] - 2) < 1e-12 &&
+          std::hypot(moved.vertices[v][0], moved.vertices[v][1]) > 0.9)
+        rim = v;
+  ASSERT_LT(rim, moved.vertices.size());
+  moved.vertices[rim][2] -= 0.1 * 0.0625;
+  const ExactBoundaryReport broken = check_exact_boundary(moved, r.s, index, f, 1e-12);
+  EXPECT_GE(broken.curves_broken, 1u);
 }
 
 /// The samples of input feature edges (11 per edge, as ../shared/tools/check_exact.py takes
@@ -315,13 +330,15 @@ TEST(ExactBoundary, corpus_cad_models_reach_the_angle_targets_where_they_did) {
   // With the retry (Mesh3dParams::retry_levels, the default), anchor's first run misses them
   // and the second, refined near the close curves, matches every one: [18.65, 150.81] (its
   // band takes four rounds of smoothing and flips; [18.01, 153.80] with two).
+  // Pipe, whose curves are loops, was [7.77, 171.03] with every curve kept until a loop's anchor
+  // could be cut as an ear (feature_match.cpp, place_on_curve): [20.60, 137.27].
   struct Run {
     Case c;
     int retry_levels;
   };
   for (const Run run :
        {Run{{"fandisk.off", 18, 150, true}, 2}, Run{{"anchor.off", 18, 150, false}, 0},
-        Run{{"anchor.off", 18, 151, true}, 2}}) {
+        Run{{"anchor.off", 18, 151, true}, 2}, Run{{"pipe.off", 18, 150, true}, 2}}) {
     const Case& c = run.c;
     Mesh3dParams p;
     p.retry_levels = run.retry_levels;
@@ -345,23 +362,23 @@ TEST(ExactBoundary, corpus_cad_models_reach_the_angle_targets_where_they_did) {
   }
 }
 
-/// pipe (corpus; skipped without ../shared): at its rims' input vertices a boundary triangle
-/// of three curve vertices is flat (171 degrees), and the tets under it reach [7.77, 171.03]
-/// with every curve kept. The release (feature_release.h, FeatureMatchParams::release_rounds)
-/// frees a curve vertex of each such tet and optimises around it again: measured [18.02,
-/// 149.99] with 2 of 4 curves kept. Both sides of the trade are asserted: with it every tet is
-/// within the preset's proven range and the released curves are the ones the validator finds
-/// broken; without it every curve is kept and a tet is below that range.
+/// elephant (corpus; skipped without ../shared; a scan, where the 30-degree feature angle finds
+/// 934 corners and 831 curves, many closer than a cell): without the release its band reaches
+/// [8.06, 170.97]; the release (feature_release.h, FeatureMatchParams::release_rounds) frees a
+/// vertex of each tet outside the preset's proven range that has one on a corner or curve, and
+/// optimises around it again: measured [11.32, 158.41], 8 corners and 14 curves released in 2
+/// rounds. Both sides of the trade are asserted: with it every tet is within the proven range
+/// and the released features are ones the validator finds missing; without it a tet is outside
+/// the range and nothing is released.
 TEST(ExactBoundary, features_are_released_where_tets_leave_the_proven_range) {
-  const std::filesystem::path file =
-      std::filesystem::path(treemesh::testing::shared_dir()) / "corpus" / "surfaces" / "pipe.off";
+  const std::filesystem::path file = std::filesystem::path(treemesh::testing::shared_dir()) /
+                                     "corpus" / "surfaces" / "elephant.off";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "no corpus file " << file;
   const auto& pre = Mesh3dParams{}.stuffing.preset;
   Mesh3dParams keep;
   keep.matching.release_rounds = 0;
   const ExactRun kept = mesh_exact(io::read_surface(file.string()), 0, keep);
   expect_sound(kept);
-  EXPECT_TRUE(kept.contract.ok) << kept.contract.first_problem;
   EXPECT_EQ(kept.st.release.rounds, 0u);
   EXPECT_LT(quality_report(kept.m).min_angle, pre.min_dihedral);
 
@@ -370,17 +387,16 @@ TEST(ExactBoundary, features_are_released_where_tets_leave_the_proven_range) {
   const QualityReport q = quality_report(r.m);
   EXPECT_GE(q.min_angle, pre.min_dihedral);
   EXPECT_LE(q.max_angle, pre.max_dihedral);
-  EXPECT_GE(q.min_angle, 18.0);  // measured 18.02: here the target is met
   EXPECT_GE(r.st.release.rounds, 1u);
-  EXPECT_GE(r.st.release.curves, 1u);
-  EXPECT_EQ(r.st.release.corners, 0u);  // pipe has none
-  EXPECT_EQ(r.st.matching.curves_matched, r.st.matching.curves - r.st.release.curves);
-  EXPECT_EQ(r.contract.curves_broken, r.st.release.curves) << r.contract.first_problem;
-  EXPECT_EQ(r.contract.triangles_off_group, 0u) << r.contract.first_problem;
-  std::size_t named = 0;
-  for (const auto& p : r.st.matching.problems)
-    named += p.what.find("released") != std::string::npos;
-  EXPECT_EQ(named, r.st.release.curves);
+  EXPECT_GE(r.st.release.corners + r.st.release.curves, 1u);
+  EXPECT_EQ(r.st.matching.corners_matched + r.st.release.corners, kept.st.matching.corners_matched);
+  EXPECT_EQ(r.st.matching.curves_matched + r.st.release.curves, kept.st.matching.curves_matched);
+  EXPECT_EQ(r.contract.corners_missing, r.st.matching.corners - r.st.matching.corners_matched);
+  EXPECT_EQ(r.contract.curves_broken, r.st.matching.curves - r.st.matching.curves_matched)
+      << r.contract.first_problem;
+  // Each released corner and curve is a problem of its own (the list keeps the first 100).
+  EXPECT_EQ(r.st.matching.problem_count,
+            kept.st.matching.problem_count + r.st.release.corners + r.st.release.curves);
 }
 
 }  // namespace

@@ -90,7 +90,8 @@ void check_corners(Checking& k, const SurfaceFeatures& f) {
 }
 
 /// Feature curves: the mesh vertices on a curve, in order along it, are joined by boundary
-/// edges, from its first point to its last (a chain of chords for a curved curve).
+/// edges, from its first point to its last (a chain of chords for a curved curve); a loop's
+/// last one back to its first.
 void check_curves(Checking& k, const SurfaceFeatures& f) {
   const TetMesh& m = k.m;  // not a structured binding: clang 14 cannot capture those
   const TriangleSurface& s = k.s;
@@ -125,10 +126,12 @@ void check_curves(Checking& k, const SurfaceFeatures& f) {
     std::vector<std::uint32_t> chain;
     for (const auto& [t, v] : on)
       if (std::find(chain.begin(), chain.end(), v) == chain.end()) chain.push_back(v);
-    bool ok =
-        chain.size() >= 2 &&
-        dist2(m.vertices[chain.front()], s.vertices[c.vertices.front()]) <= tol * tol &&
-        (c.closed || dist2(m.vertices[chain.back()], s.vertices[c.vertices.back()]) <= tol * tol);
+    // An open curve runs from corner to corner; a loop has no ends (its first input vertex is
+    // where the input's order happens to start it), so its chain only has to close.
+    bool ok = chain.size() >= 2 &&
+              (c.closed ||
+               (dist2(m.vertices[chain.front()], s.vertices[c.vertices.front()]) <= tol * tol &&
+                dist2(m.vertices[chain.back()], s.vertices[c.vertices.back()]) <= tol * tol));
     for (std::size_t i = 0; ok && i + 1 < chain.size(); ++i)
       ok = bedges.count(edge_key(chain[i], chain[i + 1])) > 0;
     if (ok && c.closed) ok = bedges.count(edge_key(chain.back(), chain.front())) > 0;

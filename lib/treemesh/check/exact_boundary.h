@@ -5,8 +5,9 @@
 /// bounding-box diagonal):
 ///   - every corner of `f` is a mesh vertex (within tol);
 ///   - every feature curve of `f` is a chain of mesh boundary edges: the mesh vertices on it
-///     (within tol), in order along it, start at its first point, end at its last (a loop:
-///     close), and each is joined to the next by a boundary edge (a chord where it is curved);
+///     (within tol), in order along it, start at its first point and end at its last (a loop
+///     has no ends: it closes, the last joined to the first), and each is joined to the next
+///     by a boundary edge (a chord where it is curved);
 ///   - every boundary vertex lies on the input surface (within tol);
 ///   - every boundary triangle lies on its marker's group: its three vertices within tol of the
 ///     triangles with that tag (which must exist).

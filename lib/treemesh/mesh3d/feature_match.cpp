@@ -158,6 +158,8 @@ class Matcher {
   void make_room(std::uint32_t v, const Polyline& line);
   /// Drops path[i] while path[i - 1] and path[i + 1] share a boundary edge: otherwise their
   /// boundary triangle would have all three corners on the curve (flat).
+  /// Whether a and b are joined by a boundary edge.
+  bool boundary_adjacent(std::uint32_t a, std::uint32_t b) const;
   void shortcut(std::vector<std::uint32_t>& path) const;
   /// Curve parameters of the path's vertices: nearest points, made increasing along the path
   /// (one not beyond its predecessor goes evenly between its neighbours), from t0 to t1.
@@ -590,16 +592,17 @@ void Matcher::make_room(std::uint32_t v, const Polyline& line) {
   });
 }
 
+bool Matcher::boundary_adjacent(std::uint32_t a, std::uint32_t b) const {
+  bool yes = false;
+  for_boundary_neighbours(a, [&](std::uint32_t w) { yes = yes || w == b; });
+  return yes;
+}
+
 void Matcher::shortcut(std::vector<std::uint32_t>& path) const {
-  const auto adjacent = [&](std::uint32_t a, std::uint32_t b) {
-    bool yes = false;
-    for_boundary_neighbours(a, [&](std::uint32_t w) { yes = yes || w == b; });
-    return yes;
-  };
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t i = 1; i + 1 < path.size(); ++i)
-      if (path.size() > 3 && adjacent(path[i - 1], path[i + 1])) {
+      if (path.size() > 3 && boundary_adjacent(path[i - 1], path[i + 1])) {
         path.erase(path.begin() + static_cast<std::ptrdiff_t>(i));
         changed = true;
         break;
@@ -760,6 +763,22 @@ bool Matcher::place_on_curve(std::vector<std::uint32_t>& path, const Polyline& l
     problem(
         "curve " + std::to_string(index) + ": a vertex cannot move onto it without inverting a tet",
         q);
+  // A loop's anchor is never an inner vertex, so shortcut() cannot cut it as an ear: where its
+  // two path neighbours are adjacent, the triangle of the three is flat (pipe: 171 degrees at
+  // the rims' first input vertex, under it tets of [7.77, 171.03]). The chain then runs along
+  // their edge, and the anchor is a free vertex again (on the curve still; curve_chords.h
+  // snaps it back where the chord leaves the curve, removing the tet under the triangle).
+  const std::size_t n = path.size();
+  if (n > 4 && path.front() == path.back() && role_[path[0]] == kCurve &&
+      boundary_adjacent(path[1], path[n - 2])) {
+    const std::uint32_t anchor = path[0];
+    role_[anchor] = kFree;
+    curve_of_[anchor] = -1;
+    placed_at_.erase(anchor);
+    --st_.curve_vertices;
+    path.front() = path[n - 2];
+    path.pop_back();
+  }
   for (std::size_t i = 0; i + 1 < path.size(); ++i)
     curve_edges_.insert(edge_key(path[i], path[i + 1]));
   return unplaced.empty();
@@ -1053,6 +1072,17 @@ int FeatureConstraints::release(std::uint32_t v, int group) {
   windows_.erase(v);
   insert(movable_);
   return curve;
+}
+
+std::vector<int> FeatureConstraints::unmatch_curves_ending_at(const Vec<3>& p) {
+  std::vector<int> out;
+  for (std::size_t c = 0; c < curves_.size(); ++c)
+    if (curve_ok_[c] && !curves_[c].p.empty() &&
+        (curves_[c].p.front() == p || curves_[c].p.back() == p)) {
+      curve_ok_[c] = 0;
+      out.push_back(static_cast<int>(c));
+    }
+  return out;
 }
 
 bool FeatureConstraints::is_face_vertex(std::uint32_t v) const {

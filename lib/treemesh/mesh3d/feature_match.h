@@ -168,6 +168,9 @@ class TREEMESH_API FeatureConstraints {
   /// the curve it was on, or -1 for a corner.
   /// @throws ParameterError when v is neither or no triangle has tag `group`.
   int release(std::uint32_t v, int group);
+  /// After a corner's release: the matched curves that end at p (the corner's position) no
+  /// longer count as matched. Returns them.
+  std::vector<int> unmatch_curves_ending_at(const Vec<3>& p);
   /// For TetSmoothParams::boundary_projection. Not for concurrent calls: it keeps each face
   /// vertex's last triangle as the next search's hint.
   Vec<3> project(std::uint32_t v, const Vec<3>& x, Vec<3>* normal) const;

@@ -97,6 +97,13 @@ std::vector<std::uint32_t> release_features(const TetMesh& m, FeatureConstraints
       if (stats.corners_matched > 0) --stats.corners_matched;
       add_problem(stats, "corner: released, a tet at it stayed outside the proven dihedral range",
                   m.vertices[v]);
+      // Its curves end nowhere now: they count as missed too.
+      for (int c : fc.unmatch_curves_ending_at(m.vertices[v])) {
+        ++release.curves;
+        if (stats.curves_matched > 0) --stats.curves_matched;
+        std::snprintf(buf, sizeof buf, "curve %d: its end corner was released", c);
+        add_problem(stats, buf, m.vertices[v]);
+      }
       continue;
     }
     ++release.curve_vertices;

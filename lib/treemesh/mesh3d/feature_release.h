@@ -27,7 +27,7 @@ namespace treemesh::mesh {
 struct FeatureReleaseStats {
   std::size_t corners = 0;         ///< corner vertices released
   std::size_t curve_vertices = 0;  ///< curve vertices released
-  std::size_t curves = 0;          ///< matched curves with a vertex released
+  std::size_t curves = 0;          ///< matched curves with a vertex or an end corner released
   std::size_t kept = 0;            ///< chosen vertices with no boundary triangle (not released)
   std::size_t rounds = 0;          ///< release rounds that released something
 };
