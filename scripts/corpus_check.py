@@ -483,6 +483,8 @@ def stage_exact3d(cli, corpus, out):
               f" curves {e.get('curves_matched', '?')}/{e.get('curves', '?')},"
               f" band [{e.get('band_min_dihedral', 0):.2f}, {e.get('band_max_dihedral', 0):.2f}],"
               f" contract {'held' if e.get('contract_ok') else 'short'},"
+              f" target [{e.get('target_min_dihedral', 18):.2f}, {e.get('target_max_dihedral', 150):.0f}]"
+              f" {'held' if e.get('target_held') else 'short'},"
               f" released {e.get('released', {}).get('corners', 0)} corners"
               f" {e.get('released', {}).get('curves', 0)} curves, {secs:.1f} s;"
               f" check_exact {verdict}" + ("" if ok else "  <- " + "; ".join(why)))

@@ -155,6 +155,21 @@ void mesh_domain(const MeshOptions& o, const io::PointSet* points, Progress& pro
   progress.done();
 }
 
+/// Exact mode: the angle target of issue 11 for this input (docs/mesh3d.md): every tet within
+/// 18 / 150 degrees, the floor a third of the sharpest convex crease where that is below 45.
+struct AngleTarget {
+  double min = 18, max = 150;
+  bool by_crease = false;  ///< the floor is a third of the sharpest convex crease
+};
+AngleTarget angle_target(const mesh::Mesh3dStats& ms) {
+  AngleTarget t;
+  if (ms.sharpest_convex_crease < 45) t.min = ms.sharpest_convex_crease / 3, t.by_crease = true;
+  return t;
+}
+bool target_held(const AngleTarget& t, const mesh::QualityReport& q) {
+  return q.min_angle >= t.min - 1e-9 && q.max_angle <= t.max + 1e-9;
+}
+
 /// Exact mode: the vertices the matching moved; the tets around them are the feature band.
 /// With local refinement also the refined band's vertices (Mesh3dStats::refined_vertices).
 std::vector<char> moved_vertices(const mesh::TetMesh& m, const Mesh3dRun& r) {
@@ -384,6 +399,10 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("far_max_dihedral", r.far.max)
       .add("band_min_dihedral", r.band.min_or_zero())
       .add("band_max_dihedral", r.band.max)
+      .add("target_min_dihedral", angle_target(ms).min)
+      .add("target_max_dihedral", angle_target(ms).max)
+      .add("target_by_crease", angle_target(ms).by_crease)
+      .add("target_held", target_held(angle_target(ms), r.q))
       .add("flips_23", ms.flips.flips23)
       .add("edge_removals", ms.flips.edge_removals)
       .add("boundary_edge_removals", ms.flips.boundary_edge_removals)
@@ -643,6 +662,14 @@ void print_check_summary(const MeshOptions& o, const Mesh3dRun& r) {
         "%g, the angle floor, by construction)\n",
         refined ? "feature and refined bands" : "feature band", r.band.cells, r.band.min_or_zero(),
         r.band.max, r.params.matching.angle_floor);
+    const AngleTarget t = angle_target(r.ms);
+    char why[96] = "";
+    if (t.by_crease)
+      std::snprintf(why, sizeof why,
+                    " (the floor a third of the sharpest convex crease, %.1f < 45)",
+                    r.ms.sharpest_convex_crease);
+    std::printf("  target   every tet within [%.2f, %.0f] deg%s: %s\n", t.min, t.max, why,
+                target_held(t, r.q) ? "held" : "NOT held");
     if (!o.no_check)
       std::printf("  contract %s: %zu of %zu corners missing, %zu of %zu curves broken, %zu boundary "
                   "vertices off the surface, %zu triangles off their group%s%s\n",

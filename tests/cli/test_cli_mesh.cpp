@@ -959,6 +959,15 @@ TEST_F(CliMesh, the_exact_boundary_is_the_default_for_surfaces_with_boundary_gro
   EXPECT_TRUE(j.flag("boundary_by_default"));
   EXPECT_EQ(j.num("group_border_edges"), 8);
   EXPECT_TRUE(j.flag("exact_boundary.contract_ok"));
+  // The angle target for this input (its creases are 90 degrees: 18 / 150), held
+  // exactly when the quality says so, and named in the summary.
+  EXPECT_EQ(j.num("exact_boundary.target_min_dihedral"), 18);
+  EXPECT_EQ(j.num("exact_boundary.target_max_dihedral"), 150);
+  EXPECT_FALSE(j.flag("exact_boundary.target_by_crease"));
+  EXPECT_EQ(j.flag("exact_boundary.target_held"),
+            j.num("quality.min_angle") >= 18 && j.num("quality.max_angle") <= 150);
+  EXPECT_NE(r.out.find("target   every tet within [18.00, 150] deg: "), std::string::npos) << r.out;
+  EXPECT_EQ(run("mesh " + src + "/meshes/duct.obj --release-rounds 9 -o " + path("x.vtu")).code, 2);
   r = run("mesh " + src + "/meshes/duct.obj --min-size 0.125 --boundary smooth -o " +
           path("s.vtu") + " --stats " + path("s.json"));
   ASSERT_EQ(r.code, 0) << r.out << r.err;
