@@ -413,6 +413,9 @@ Json exact_json(const MeshOptions& o, const Mesh3dRun& r) {
       .add("smooth_seconds", ms.smooth.seconds)
       .add("smooth_visits", ms.smooth.visited)
       .add("smooth_moves", ms.smooth.moves + ms.smooth.max_moves)
+      .add("band_part_tets", ms.band_part.tets)
+      .add("band_part_rings", ms.band_part.rings)
+      .add("band_part_runs", ms.band_part.runs)
       .add("seconds", fm.seconds);
   if (!o.no_check)
     j.add("contract_ok", r.contract.ok)

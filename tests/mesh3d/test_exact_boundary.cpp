@@ -255,6 +255,35 @@ TEST(ExactBoundary, is_deterministic) {
   EXPECT_EQ(a.m.boundary_marker, b.m.boundary_marker);
 }
 
+/// The band's optimisation runs on a part of the mesh (sub_mesh.h, band_part_rings): the same
+/// mesh, byte for byte, as on the whole mesh, for every number of rings, including 0, where
+/// the flips reach beyond the part and the run starts again on a larger one.
+TEST(ExactBoundary, the_band_optimised_on_a_part_is_the_band_optimised_on_the_whole_mesh) {
+  for (const char* name : {"duct.obj"}) {
+    Mesh3dParams whole;
+    whole.matching.band_part_rings = -1;
+    const ExactRun w = mesh_exact(bundled(name), 0.125, whole);
+    EXPECT_EQ(w.st.band_part.runs, 1);
+    EXPECT_GT(w.st.flips.flips23 + w.st.flips.edge_removals, 0u) << name << ": nothing flipped";
+    // (measured: rings 0 started again once, on 6931 of 13365 tets; rings 2 ran on 10100)
+    int most_runs = 0;
+    for (int rings : {0, 1, 2}) {
+      Mesh3dParams p;
+      p.matching.band_part_rings = rings;
+      const ExactRun r = mesh_exact(bundled(name), 0.125, p);
+      EXPECT_LT(r.st.band_part.tets, w.st.band_part.tets) << name << " rings " << rings;
+      EXPECT_EQ(r.m.vertices, w.m.vertices) << name << " rings " << rings;
+      EXPECT_EQ(r.m.cells, w.m.cells) << name << " rings " << rings;
+      EXPECT_EQ(r.m.boundary, w.m.boundary) << name << " rings " << rings;
+      EXPECT_EQ(r.m.boundary_marker, w.m.boundary_marker) << name << " rings " << rings;
+      EXPECT_EQ(r.st.smooth.moves, w.st.smooth.moves) << name << " rings " << rings;
+      EXPECT_EQ(r.st.flips.bad_after, w.st.flips.bad_after) << name << " rings " << rings;
+      most_runs = std::max(most_runs, r.st.band_part.runs);
+    }
+    EXPECT_GT(most_runs, 1) << name << ": no run started again on a larger part";
+  }
+}
+
 TEST(ExactBoundary, parameters_out_of_range) {
   TriangleSurface s = bundled("bracket.off");
   Mesh3dParams p;
@@ -276,6 +305,11 @@ TEST(ExactBoundary, parameters_out_of_range) {
   p.matching.release_rounds = -1;
   EXPECT_THROW(mesh_surface(s, p), ParameterError);
   p.matching.release_rounds = 3;
+  p.matching.band_part_rings = -2;
+  EXPECT_THROW(mesh_surface(s, p), ParameterError);
+  p.matching.band_part_rings = 65;
+  EXPECT_THROW(mesh_surface(s, p), ParameterError);
+  p.matching.band_part_rings = 2;
   p.features.feature_angle = 180;
   EXPECT_THROW(mesh_surface(s, p), ParameterError);
 }

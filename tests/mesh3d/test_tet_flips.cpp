@@ -17,6 +17,7 @@
 #include "treemesh/core/error.h"
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/mesh3d/mesh3d.h"
+#include "treemesh/mesh3d/sub_mesh.h"
 #include "treemesh/mesh3d/tet_flips.h"
 
 namespace treemesh::mesh {
@@ -303,6 +304,37 @@ TEST(TetFlips, on_a_roughened_stuffed_mesh_keep_everything_but_mend_tets) {
     EXPECT_EQ(focused.cell_region, full.cell_region) << with_active;
     EXPECT_EQ(focused.boundary, full.boundary) << with_active;
   }
+  // On the part of the mesh around the active vertices (sub_mesh.h), put back: the flips on the
+  // whole mesh, tet for tet in the same order (every flip is at an active vertex, all of whose
+  // tets are in the part). Cut out and put back without a change: the mesh as it was.
+  TetFlipParams p;
+  p.active.assign(before.vertices.size(), 0);
+  for (std::uint32_t v = 0; v < p.active.size(); v += 3) p.active[v] = 1;
+  TetMesh whole = before;
+  TetFlipStats sw;
+  flip_tets(whole, p, &sw);
+  ASSERT_GT(sw.flips23 + sw.edge_removals, 0u);
+  TetMesh m2 = before;
+  SubMesh part = cut_out(m2, p.active, 0);
+  EXPECT_LT(part.mesh.cells.size(), before.cells.size());
+  TetMesh same = before;
+  put_back(same, part);
+  EXPECT_EQ(same.cells, before.cells);
+  EXPECT_EQ(same.boundary, before.boundary);
+  TetFlipParams local = p;
+  local.active.assign(part.global.size(), 0);
+  for (std::uint32_t l = 0; l < part.global.size(); ++l) local.active[l] = p.active[part.global[l]];
+  TetFlipStats sp;
+  flip_tets(part.mesh, local, &sp);
+  EXPECT_EQ(sp.flips23, sw.flips23);
+  EXPECT_EQ(sp.edge_removals, sw.edge_removals);
+  put_back(m2, part);
+  EXPECT_EQ(m2.cells, whole.cells);
+  EXPECT_EQ(m2.cell_region, whole.cell_region);
+  EXPECT_EQ(m2.boundary, whole.boundary);
+  EXPECT_EQ(m2.boundary_marker, whole.boundary_marker);
+  EXPECT_THROW(cut_out(before, std::vector<char>(3, 1), 0), ParameterError);
+  EXPECT_THROW(cut_out(before, p.active, -1), ParameterError);
 }
 
 TEST(TetFlips, only_active_vertices_flip_and_parameters_are_checked) {

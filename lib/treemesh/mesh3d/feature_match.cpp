@@ -1232,6 +1232,9 @@ void match_features(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& in
   if (params.release_rounds < 0 || params.release_rounds > 8)
     throw ParameterError("release_rounds must be in [0, 8] (got " +
                          std::to_string(params.release_rounds) + ")");
+  if (params.band_part_rings < -1 || params.band_part_rings > 64)
+    throw ParameterError("band_part_rings must be in [-1, 64] (got " +
+                         std::to_string(params.band_part_rings) + ")");
   if (!(params.bend_flip_angle >= 0 && params.bend_flip_angle < 90))
     throw ParameterError("bend_flip_angle must be in [0, 90) degrees (got " +
                          std::to_string(params.bend_flip_angle) + ")");

@@ -80,6 +80,12 @@ struct FeatureMatchParams {
   /// again, up to this many times. 0: never (every matched feature stays, whatever its tets).
   /// In [0, 8].
   int release_rounds = 3;
+  /// With optimise: the band's optimisation runs on the tets around the vertices it may move
+  /// or flip at, and this many rings of tets more (mesh3d.cpp optimise_band, sub_mesh.h); a run
+  /// whose flips would reach beyond them starts again with more. The result is the same for
+  /// every value; 2 needed no second start on the corpus (fandisk at 1.6M tets: a part of
+  /// 267k tets). -1: the whole mesh. In [-1, 64].
+  int band_part_rings = 2;
 };
 
 /// Something the exact mode could not do, and where.

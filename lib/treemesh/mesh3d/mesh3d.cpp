@@ -9,6 +9,7 @@
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <tuple>
 
 #include "treemesh/core/error.h"
 #include "treemesh/core/format.h"
@@ -19,6 +20,7 @@
 #include "treemesh/mesh3d/band_refine.h"
 #include "treemesh/mesh3d/feature_match.h"
 #include "treemesh/mesh3d/manifold_repair.h"
+#include "treemesh/mesh3d/sub_mesh.h"
 #include "treemesh/mesh3d/tet_flips.h"
 #include "treemesh/mesh3d/tet_regions.h"
 #include "treemesh/surface/close_features.h"
@@ -259,32 +261,108 @@ void smooth_and_flip(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& i
   }
 }
 
+/// The ids of `ids` (ascending, of m) that are vertices of the part, in its numbering
+/// (ascending too: the part numbers vertices in m's order).
+std::vector<std::uint32_t> in_part(const SubMesh& part, const std::vector<std::uint32_t>& ids) {
+  std::vector<std::uint32_t> out;
+  for (auto v : ids)
+    if (part.local[v] != SubMesh::kOut) out.push_back(part.local[v]);
+  return out;
+}
+
+/// What a band optimisation on a part of the mesh needs, in the mesh's numbering.
+struct BandRun {
+  TetSmoothParams smoothing;  ///< without fixed vertices and projection (set per part)
+  std::vector<char> fixed;    ///< vertices that stay
+  const std::vector<std::uint32_t>* first_fixed = nullptr;  ///< also fixed in the first round
+  std::vector<char> active;  ///< where flips may act (and at the vertices of the tets they made)
+  int rounds = 4;
+};
+
+/// Thrown inside a part's run when its flips would act at a vertex whose tets are not all in
+/// the part: the run is then repeated on a larger part.
+struct PartTooSmall {};
+
+/// The band's smoothing and flips (smooth_and_flip) on the part of m around `around` (flags per
+/// vertex) grown by `rings` rings of tets (sub_mesh.h; rings < 0: the whole mesh), the range and
+/// box of the tets left out counted, then put back. Its smoothing moves only vertices of
+/// `around` (every one of their tets is in the part), and its flips act only at vertices whose
+/// tets are all in the part, so the result is the run on the whole mesh, byte for byte: when
+/// they would act further out, the run starts again on a part with twice the rings and one
+/// (st.band_part counts the runs). `band` (m's ids, ascending) gets the vertices of the tets
+/// the flips made.
+void optimise_part(TetMesh& m, const std::vector<char>& around, int rings, const TriangleSurface& s,
+                   const SurfaceIndex& index, const FeatureConstraints& fc,
+                   const Mesh3dParams& params, Mesh3dStats& st, const BandRun& run,
+                   std::vector<std::uint32_t>& band) {
+  const TetSmoothStats smooth0 = st.smooth;
+  const TetFlipStats flips0 = st.flips;
+  const std::vector<char> all(rings < 0 ? m.vertices.size() : 0, 1);
+  for (;; rings = 2 * rings + 1) {
+    SubMesh part = rings < 0 ? cut_out(m, all, 0) : cut_out(m, around, rings);
+    const auto& G = part.global;
+    ++st.band_part.runs;
+    st.band_part.tets = part.cells.size();
+    st.band_part.rings = rings;
+    TetSmoothParams sp = run.smoothing;
+    std::tie(sp.outside_min_dihedral, sp.outside_max_dihedral) =
+        dihedral_range_without(m, part.cells);
+    sp.outside_box = part.outside_box;
+    sp.boundary_projection = [&fc, &G](std::uint32_t v, const Vec<3>& x, Vec<3>* n) {
+      return fc.project(G[v], x, n);
+    };
+    std::vector<char> active(G.size(), 0), complete(G.size(), 0), pinned(G.size(), 0);
+    for (std::uint32_t l = 0; l < G.size(); ++l) {
+      if (run.fixed[G[l]]) sp.fixed.push_back(l);
+      active[l] = run.active[G[l]];
+      complete[l] = part.complete[l];
+    }
+    for (auto v : in_part(part, fc.pinned())) pinned[v] = 1;
+    std::vector<std::uint32_t> first_fixed;
+    if (run.first_fixed) {
+      const auto more = in_part(part, *run.first_fixed);
+      std::set_union(sp.fixed.begin(), sp.fixed.end(), more.begin(), more.end(),
+                     std::back_inserter(first_fixed));
+    }
+    std::vector<std::uint32_t> local_band = in_part(part, band);
+    std::function<TetFlipParams()> flips;
+    if (params.matching.flips)
+      flips = [&] {  // the active vertices (and those of the tets made so far); curve edges stay
+        TetFlipParams fp;
+        fp.active = active;
+        for (auto v : local_band) fp.active[v] = 1;
+        for (std::uint32_t l = 0; l < G.size(); ++l)
+          if (fp.active[l] && !complete[l]) throw PartTooSmall{};
+        fp.pinned = pinned;
+        fp.boundary_bend = params.matching.bend_flip_angle;
+        return fp;
+      };
+    try {
+      smooth_and_flip(part.mesh, s, index, sp, run.rounds, flips, st, &local_band,
+                      run.first_fixed ? &first_fixed : nullptr, 2);
+    } catch (const PartTooSmall&) {
+      st.smooth = smooth0;
+      st.flips = flips0;
+      continue;
+    }
+    put_back(m, part);
+    for (auto l : local_band) band.push_back(G[l]);
+    std::sort(band.begin(), band.end());
+    band.erase(std::unique(band.begin(), band.end()), band.end());
+    return;
+  }
+}
+
 /// Exact mode's optimisation of the feature band: smoothing with corners fixed, curve vertices
 /// along their curves and face vertices on their groups, and flips; only in the band (the rest
 /// keeps the proven range). The vertices it may move join the band.
+/// It runs on the part of the mesh around the band's vertices (optimise_part): the vertices that
+/// may move and those whose faces and edges may flip, and matching.band_part_rings rings of tets
+/// more (each round's flips may act one ring further out, at the vertices of the tets the
+/// previous round made). Fandisk at 1.6M tets, one thread: the band's smoothing and flips
+/// 1.32 s on the whole mesh, 0.75 s on a part of 267k tets.
 void optimise_band(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& index,
                    const FeatureConstraints& fc, const Mesh3dParams& params, Mesh3dStats& st) {
-  // The band aims at 18 degrees (band_smoothing's visits and passes); the second round's max
-  // phase must not trade the band's smallest angles below 18.
-  TetSmoothParams sp = band_smoothing(params);
-  sp.max_phase_floor = std::max(sp.max_phase_floor, params.matching.band_min_target);
-  sp.fixed = fc.fixed();
-  sp.boundary_projection = [&fc](std::uint32_t v, const Vec<3>& x, Vec<3>* n) {
-    return fc.project(v, x, n);
-  };
-  std::vector<std::uint32_t>& band = st.matching.moved;
-  std::function<TetFlipParams()> flips;
-  if (params.matching.flips)
-    flips = [&] {  // the band (vertices moved or movable); curve edges stay
-      TetFlipParams fp;
-      fp.active.assign(m.vertices.size(), 0);
-      for (auto v : band) fp.active[v] = 1;
-      for (auto v : fc.movable()) fp.active[v] = 1;
-      fp.pinned.assign(m.vertices.size(), 0);
-      for (auto v : fc.pinned()) fp.pinned[v] = 1;
-      fp.boundary_bend = params.matching.bend_flip_angle;
-      return fp;
-    };
   // Curve vertices slide in the second round only: the first, with them fixed, reaches the
   // extremes it did before they could (sliding first ended lower on pipe and rotor: 5.57 and
   // 9.51 degrees against 6.21 and 12.22), the second then mends what they pin. The first
@@ -297,11 +375,22 @@ void optimise_band(TetMesh& m, const TriangleSurface& s, const SurfaceIndex& ind
   // [18.01, 153.80] to [18.65, 150.81] and pipe's minimum from 6.90 to 7.77 (six: knot2 145.86,
   // anchor 150.56, no more); the models the two rounds bring within the targets (fandisk,
   // joint, the bracket, the duct, the cube) stop there, so they keep their output.
-  constexpr int kBandRounds = 4;
-  std::vector<std::uint32_t> first_fixed;
-  std::set_union(sp.fixed.begin(), sp.fixed.end(), fc.sliding().begin(), fc.sliding().end(),
-                 std::back_inserter(first_fixed));
-  smooth_and_flip(m, s, index, sp, kBandRounds, flips, st, &band, &first_fixed, 2);
+  std::vector<std::uint32_t>& band = st.matching.moved;
+  BandRun run;
+  run.rounds = 4;
+  run.active.assign(m.vertices.size(), 0);
+  for (auto v : band) run.active[v] = 1;
+  for (auto v : fc.movable()) run.active[v] = 1;
+  run.fixed.assign(m.vertices.size(), 0);
+  for (auto v : fc.fixed()) run.fixed[v] = 1;
+  run.first_fixed = &fc.sliding();
+  // The band aims at 18 degrees (band_smoothing's visits and passes); the second round's max
+  // phase must not trade the band's smallest angles below 18.
+  run.smoothing = band_smoothing(params);
+  run.smoothing.max_phase_floor =
+      std::max(run.smoothing.max_phase_floor, params.matching.band_min_target);
+  optimise_part(m, run.active, params.matching.band_part_rings, s, index, fc, params, st, run,
+                band);
   std::vector<std::uint32_t> all;
   std::set_union(band.begin(), band.end(), fc.movable().begin(), fc.movable().end(),
                  std::back_inserter(all));

@@ -145,6 +145,15 @@ struct RefineRetryStats {
   double seconds = 0;   ///< the second run's
 };
 
+/// The part of the mesh the exact mode's band optimisation ran on (mesh3d.cpp, sub_mesh.h).
+struct BandPartStats {
+  std::size_t tets = 0;  ///< tets of the band's part (its last run)
+  int rings = 0;         ///< rings of tets around the band's vertices in it
+  /// Runs of the band's and the release rounds' optimisation, repeated ones included (a run
+  /// whose flips would act beyond its part starts again on one with more rings).
+  int runs = 0;
+};
+
 struct Mesh3dStats {
   std::size_t leaves = 0, lattice_vertices = 0, lattice_tets = 0;
   int thin_levels = 0;  ///< the local refinement's levels in the kept run (with the retry's)
@@ -185,6 +194,7 @@ struct Mesh3dStats {
   CurveChordStats chords;
   FeatureReleaseStats release;          ///< exact only: features released (feature_release.h)
   TetFlipStats flips;                   ///< exact only: the band's 2-3 / 3-2 flips
+  BandPartStats band_part;              ///< exact only: where the band's optimisation ran
   double refine_s = 0, lattice_s = 0, stuffing_s = 0, repair_s = 0, tags_s = 0;
   double thin_s = 0;  ///< thin_levels: finding the thin parts (part of refine_s)
 };

@@ -420,7 +420,10 @@ void Smoother::run(TetSmoothStats& st) {
     st.min_dihedral_before = std::min(st.min_dihedral_before, tlo_[t]);
     st.max_dihedral_before = std::max(st.max_dihedral_before, thi_[t]);
   }
-  if (nc == 0) st.min_dihedral_before = st.max_dihedral_before = 0;
+  st.min_dihedral_before = std::min(st.min_dihedral_before, params_.outside_min_dihedral);
+  st.max_dihedral_before = std::max(st.max_dihedral_before, params_.outside_max_dihedral);
+  if (st.min_dihedral_before > st.max_dihedral_before)
+    st.min_dihedral_before = st.max_dihedral_before = 0;
   // A margin far above the round-off of the two angle formulas (here acos, atan2 in quality.h).
   if (params_.keep_max_dihedral) {
     cap_ = st.max_dihedral_before - 1e-7;
@@ -492,7 +495,9 @@ void Smoother::run(TetSmoothStats& st) {
     // Lower the largest angles without letting any tet drop below the minimum reached, or
     // below what max_phase_min_angle allows to trade (never below the minimum at the start).
     max_phase_ = true;
-    floor_ = *std::min_element(tlo_.begin(), tlo_.end()) + 1e-7;
+    floor_ = params_.outside_min_dihedral;
+    for (double lo : tlo_) floor_ = std::min(floor_, lo);
+    floor_ += 1e-7;
     if (params_.max_phase_min_angle > 0)
       floor_ =
           std::min(floor_, std::max(params_.max_phase_min_angle, st.min_dihedral_before) + 1e-7);
@@ -500,12 +505,14 @@ void Smoother::run(TetSmoothStats& st) {
     phase(st, moved, st.max_passes_run, st.max_moves);
   }
 
-  st.min_dihedral_after = nc ? kInf : 0;
-  st.max_dihedral_after = nc ? -kInf : 0;
+  st.min_dihedral_after = params_.outside_min_dihedral;
+  st.max_dihedral_after = params_.outside_max_dihedral;
   for (std::size_t t = 0; t < nc; ++t) {
     st.min_dihedral_after = std::min(st.min_dihedral_after, tlo_[t]);
     st.max_dihedral_after = std::max(st.max_dihedral_after, thi_[t]);
   }
+  if (st.min_dihedral_after > st.max_dihedral_after)
+    st.min_dihedral_after = st.max_dihedral_after = 0;
   for (std::uint32_t v = 0; v < nv; ++v)
     if (moved[v] && kind_[v] == Kind::kSurface)
       st.max_surface_distance = std::max(
@@ -514,6 +521,24 @@ void Smoother::run(TetSmoothStats& st) {
 }
 
 }  // namespace
+
+std::pair<double, double> dihedral_range_without(const TetMesh& m,
+                                                 const std::vector<std::uint32_t>& skip) {
+  double lo = kInf, hi = -kInf;
+  std::size_t k = 0;
+  for (std::uint32_t t = 0; t < m.cells.size(); ++t) {
+    if (k < skip.size() && skip[k] == t) {
+      ++k;
+      continue;
+    }
+    const auto& c = m.cells[t];
+    double a, b;
+    if (tet_extremes({m.vertices[c[0]], m.vertices[c[1]], m.vertices[c[2]], m.vertices[c[3]]}, a,
+                     b))
+      lo = std::min(lo, a), hi = std::max(hi, b);
+  }
+  return {lo, hi};
+}
 
 void smooth_tets(TetMesh& m, const TriangleSurface* surface, const SurfaceIndex* index,
                  const TetSmoothParams& params, TetSmoothStats* stats) {
@@ -533,11 +558,11 @@ void smooth_tets(TetMesh& m, const TriangleSurface* surface, const SurfaceIndex*
   std::unique_ptr<SurfaceIndex> own;
   std::unique_ptr<Projector> proj;
   if (params.move_boundary && params.boundary_projection) {
-    Box<3> b{m.vertices.empty() ? Vec<3>{0, 0, 0} : m.vertices[0],
-             m.vertices.empty() ? Vec<3>{0, 0, 0} : m.vertices[0]};
+    Box<3> b = params.outside_box;  // (the vertices left out, when a part is given)
     for (const auto& p : m.vertices)
       for (int a = 0; a < 3; ++a)
         b.lo[a] = std::min(b.lo[a], p[a]), b.hi[a] = std::max(b.hi[a], p[a]);
+    if (!(b.lo[0] <= b.hi[0])) b.lo = b.hi = Vec<3>{0, 0, 0};
     proj = std::make_unique<Projector>(nullptr, nullptr, params.boundary_projection,
                                        std::sqrt(squared_distance<3>(b.lo, b.hi)));
   } else if (surface && params.move_boundary && !surface->triangles.empty()) {

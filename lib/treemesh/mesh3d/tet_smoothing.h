@@ -37,6 +37,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <utility>
 #include <vector>
 
 #include "treemesh/core/export.h"
@@ -91,6 +93,19 @@ struct TetSmoothParams {
   /// passes one that keeps curve vertices on their curves and face vertices on their groups
   /// (feature_match.h: FeatureConstraints).
   std::function<Vec<3>(std::uint32_t v, const Vec<3>& x, Vec<3>* normal)> boundary_projection;
+  /// Dihedral extremes (degrees) of tets that belong with the given ones but are not given: a
+  /// part cut out of a larger mesh (sub_mesh.h), whose other tets the run never changes. They
+  /// count in the ranges before and after (TetSmoothStats) and in the max phase's floor, as if
+  /// they were given. Default: none.
+  double outside_min_dihedral = std::numeric_limits<double>::infinity();
+  double outside_max_dihedral = -std::numeric_limits<double>::infinity();
+  /// With boundary_projection: the bounding box of those tets' vertices (lo > hi: none). The
+  /// box of all vertices sets the scale of "on the surface" (1e-9 of its diagonal).
+  Box<3> outside_box{
+      {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+       std::numeric_limits<double>::infinity()},
+      {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+       -std::numeric_limits<double>::infinity()}};
   ProgressFn progress;  ///< stage "smooth" ("smooth max"): done / total visits of the current pass
 };
 
@@ -116,6 +131,13 @@ struct TetSmoothStats {
 /// Precondition: every tet positively oriented (as every mesher's output).
 /// @throws InputError when a cell names a missing vertex or is not positively oriented;
 /// ParameterError for parameters out of range.
+/// The smallest and largest dihedral angle (degrees) of m's tets other than those listed in
+/// `skip` (ascending tet indices), computed as smooth_tets computes them (so the same to the
+/// last bit): TetSmoothParams::outside_min_dihedral / outside_max_dihedral for a part cut out of
+/// m (sub_mesh.h). {+inf, -inf} when no tet is left; a tet that is not positive is skipped.
+TREEMESH_API std::pair<double, double> dihedral_range_without(
+    const TetMesh& m, const std::vector<std::uint32_t>& skip);
+
 TREEMESH_API void smooth_tets(TetMesh& m, const TriangleSurface* surface, const SurfaceIndex* index,
                               const TetSmoothParams& params = {}, TetSmoothStats* stats = nullptr);
 
