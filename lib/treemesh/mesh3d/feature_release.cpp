@@ -26,12 +26,16 @@ std::vector<std::uint32_t> release_features(const TetMesh& m, FeatureConstraints
                                             double min_dihedral, double max_dihedral,
                                             FeatureMatchStats& stats,
                                             FeatureReleaseStats& release) {
-  // The tets outside the range (in parallel: the extremes are the cost), then their feature
-  // vertices.
+  // The tets with a feature vertex outside the range (in parallel: the extremes are the cost;
+  // a tet without a corner or curve vertex is never a candidate, so its extremes are not
+  // needed: fandisk at 1.6M tets, one thread, 0.18 -> 0.03 s), then their feature vertices.
   std::vector<char> bad(m.cells.size(), 0);
   parallel::for_chunks(m.cells.size(), 4096, [&](std::size_t begin, std::size_t end) {
     for (std::size_t t = begin; t < end; ++t) {
       const auto& c = m.cells[t];
+      bool feature = false;
+      for (auto v : c) feature = feature || fc.curve_of(v) >= 0 || fc.is_corner(v);
+      if (!feature) continue;
       const auto& x = m.vertices;
       const auto [lo, hi] = dihedral_extremes(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
       bad[t] = lo < min_dihedral || hi > max_dihedral;
