@@ -210,7 +210,9 @@ def stage_mesh3d(cli, corpus, out):
     for f in surfaces + bad:
         is_bad = f in bad
         vtu = out / (f.stem + "_3d.vtu")
-        r = mesh_model(cli, f, vtu, out / (f.stem + "_3d.json"))
+        # --boundary smooth: this stage checks stuffing's proven range on every model (the
+        # default is exact on designed parts since stop 27; the exact3d stage checks those).
+        r = mesh_model(cli, f, vtu, out / (f.stem + "_3d.json"), ["--boundary", "smooth"])
         if r is None:
             print(f"  FAIL {f.parent.name}/{f.name}: no result within 300 s")
             failures += 1
@@ -265,7 +267,8 @@ def stage_thin3d(cli, corpus, out):
     failures = 0
     for f in surfaces:
         vtu = out / (f.stem + "_thin.vtu")
-        r = mesh_model(cli, f, vtu, out / (f.stem + "_thin.json"), ["--thin-levels", "2"])
+        r = mesh_model(cli, f, vtu, out / (f.stem + "_thin.json"),
+                       ["--thin-levels", "2", "--boundary", "smooth"])
         if r is None:
             print(f"  FAIL {f.name}: no result within 300 s")
             failures += 1

@@ -22,6 +22,7 @@
 #include "treemesh/io/feature_edge_reader.h"
 #include "treemesh/io/mesh_file.h"
 #include "treemesh/io/surface_reader.h"
+#include "treemesh/mesh3d/boundary_choice.h"
 #include "treemesh/mesh3d/mesh3d.h"
 #include "treemesh/mesh3d/mesh3d_points.h"
 #include "treemesh/peers/tetgen_peer.h"
@@ -55,7 +56,9 @@ struct Mesh3dRun {
   fem::CurvedBoundaryStats curved;
   bool exact = false;                  // --boundary exact, or chosen by default (below)
   std::size_t group_borders = 0;       // without --boundary: edges between boundary groups
-  bool exact_by_default = false;       // no --boundary: exact because the input has groups
+  bool exact_by_default = false;       // no --boundary: exact by the input's default
+  mesh::BoundaryChoice choice;         // no --boundary: the default's measures
+  std::string boundary_reason;         // no --boundary: why the default is what it is
   mesh::ExactBoundaryReport contract;  // exact: the contract's validator (unless --no-check)
   AngleRange far, band;  // exact: tets away from every moved vertex, and the feature band
   std::vector<std::string> outs;
@@ -87,23 +90,28 @@ void check_mesh3d_options(const MeshOptions& o, const io::PointSet* points) {
   check_outputs(o, 3);
 }
 
-/// The boundary mode: --boundary as given; without it exact when the surface has borders
-/// between boundary groups or --feature-edges lists curves (the input asks for them to be
-/// kept), else smooth. A surface's angle creases alone do not choose exact: on scans the
-/// feature angle finds thousands of noise creases (docs/mesh3d.md, "Exact boundaries").
+/// The boundary mode: --boundary as given; without it the library's default for the surface
+/// (boundary_choice.h): exact when it has borders between boundary groups or --feature-edges
+/// lists curves (the input asks for them to be kept), or feature curves spaced like a designed
+/// part's (a corner every 4 cells of crease or fewer); smooth on a scan's noise creases.
 void choose_boundary(const MeshOptions& o, const io::PointSet* points, Mesh3dRun& r) {
   const bool surface = !points || !o.domain.empty();
   if (!o.boundary.empty()) {
     r.exact = o.boundary == "exact";
-  } else {
-    // (Counted only here: on a big tagged surface it is a sort of the edges.)
-    if (surface) r.group_borders = mesh::group_border_edges(r.s);
-    r.exact = surface && (r.group_borders > 0 || !o.feature_edges.empty());
-    r.exact_by_default = r.exact;
+  } else if (surface && !o.feature_edges.empty()) {
+    r.exact = r.exact_by_default = true;
+    r.boundary_reason = "feature edges listed by --feature-edges";
+  } else if (surface) {
+    mesh::FeatureParams fp;
+    fp.feature_angle = o.feature_angle;
+    r.choice = mesh::default_boundary(r.s, fp, mesh::first_finest_side(r.s, o.min_size));
+    r.group_borders = r.choice.group_border_edges;
+    r.exact = r.exact_by_default = r.choice.mode == mesh::BoundaryMode::exact;
+    r.boundary_reason = r.choice.reason;
   }
   if (o.close_features && !r.exact)
-    throw ParameterError("--close-features needs --boundary exact (" + o.input +
-                         " has no boundary groups, so the default boundary is smooth)");
+    throw ParameterError("--close-features needs --boundary exact (the default boundary of " +
+                         o.input + " is smooth: " + r.boundary_reason + ")");
 }
 
 /// The surface: the input, or the domain of the point set (--domain, or the enlarged box).
@@ -493,7 +501,9 @@ Json stats_json(const MeshOptions& o, const io::PointSet* points, const Mesh3dRu
   if (o.smooth) j.add("smoothing", smoothing_json(r));
   j.add("boundary", r.exact ? "exact" : "smooth")
       .add("boundary_by_default", o.boundary.empty())
-      .add("group_border_edges", r.group_borders);
+      .add("group_border_edges", r.group_borders)
+      .add("boundary_reason", r.boundary_reason)
+      .add("feature_corners_per_cell", r.choice.corners_per_cell);
   if (r.exact) j.add("exact_boundary", exact_json(o, r));
   if (points) j.add("point_set", point_set_json(o, *points, r));
   if (o.order == 2) j.add("curved_boundary", curved_json(r));
@@ -595,10 +605,7 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
     }
     if (r.exact_by_default)
       std::printf("  %-8s %8s    the default for this input: %s (--boundary smooth rounds them)\n",
-                  "", "",
-                  r.group_borders > 0
-                      ? (std::to_string(r.group_borders) + " edges between boundary groups").c_str()
-                      : "feature edges listed by --feature-edges");
+                  "", "", r.boundary_reason.c_str());
     if (ms.chords.chords_over > 0)
       std::printf(
           "  %-8s %8s    curve chords off the curve by more than %g of the median edge: "
@@ -625,6 +632,9 @@ void print_mesher_summary(const MeshOptions& o, const io::PointSet* points, cons
       std::printf("  %-8s %8s    %s at %s\n", "", "", fm.problems[i].what.c_str(),
                   to_string<3>(fm.problems[i].where).c_str());
     if (fm.problem_count > 5) std::printf("  %-8s %8s    (%zu more in --stats)\n", "", "", fm.problem_count - 5);
+  } else if (o.boundary.empty() && r.choice.feature_curves > 0) {
+    std::printf("  %-8s %8s    boundary smooth by default: %s (--boundary exact keeps them)\n", "",
+                "", r.boundary_reason.c_str());
   }
   std::printf("  %-8s %8s    %zu vertices, %zu tetrahedra, %zu boundary triangles, %zu region%s\n",
               "mesh", "", r.m.vertices.size(), r.m.cells.size(), r.m.boundary.size(), ms.regions,

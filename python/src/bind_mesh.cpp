@@ -23,6 +23,7 @@
 #include "treemesh/io/quadratic_mesh_writer.h"
 #include "treemesh/io/surface_reader.h"
 #include "treemesh/mesh2d/mesh2d.h"
+#include "treemesh/mesh3d/boundary_choice.h"
 #include "treemesh/mesh3d/mesh3d.h"
 #include "treemesh/mesh3d/mesh3d_points.h"
 #include "treemesh/peers/tetgen_peer.h"
@@ -99,7 +100,7 @@ struct Mesh3dOptions {
   int retry_levels = 2;  // exact: again with refinement where features are missed (retry_levels)
   int release_rounds = 3;  // exact: features released where tets leave the proven range
   std::string preset = "min_dihedral_safe";
-  std::string boundary = "smooth";  // "": exact when the surface has group borders (CLI's rule)
+  std::string boundary = "smooth";  // "": the CLI's default (mesh3d/boundary_choice.h)
   double feature_angle = 30;
   std::optional<IndexMatrix> feature_edges;
   bool smooth = false;
@@ -107,8 +108,9 @@ struct Mesh3dOptions {
   int threads = 0;  // the parallel stages' threads (0: all cores)
 };
 
-/// s: the surface, for the default boundary ("" : exact when s has borders between groups or
-/// feature_edges are given, as the CLI chooses); null for a point set's box.
+/// s: the surface, for the default boundary ("": as the CLI chooses, boundary_choice.h: exact
+/// with group borders, feature_edges or feature curves spaced like a designed part's); null for
+/// a point set's box.
 mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv,
                                  const mesh::TriangleSurface* s = nullptr) {
   mesh::Mesh3dParams p;
@@ -121,9 +123,13 @@ mesh::Mesh3dParams mesh3d_params(const Mesh3dOptions& o, std::size_t nv,
   p.stuffing.preset = preset_named(o.preset);
   p.smooth = o.smooth;
   p.threads = o.threads;
-  const bool exact =
-      o.boundary == "exact" ||
-      (o.boundary.empty() && s && (o.feature_edges || mesh::group_border_edges(*s) > 0));
+  bool exact = o.boundary == "exact" || (o.boundary.empty() && s && o.feature_edges);
+  if (o.boundary.empty() && s && !o.feature_edges) {  // the CLI's default (boundary_choice.h)
+    mesh::FeatureParams fp;
+    fp.feature_angle = o.feature_angle;
+    exact = mesh::default_boundary(*s, fp, mesh::first_finest_side(*s, o.min_size)).mode ==
+            mesh::BoundaryMode::exact;
+  }
   if (exact) {
     p.boundary = mesh::BoundaryMode::exact;
     p.features.feature_angle = o.feature_angle;

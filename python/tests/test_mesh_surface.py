@@ -43,15 +43,19 @@ def test_exact_boundary_keeps_the_cube_and_its_named_groups():
         assert np.allclose(m.points[tri][:, :, axis], value, atol=1e-12)
 
 
-def test_the_boundary_is_exact_by_default_where_groups_meet():
-    # The cube's six groups meet along its edges: exact (the volume is the cube's to round-off);
-    # without groups (one component) smooth, as the CLI chooses.
+def test_the_boundary_is_exact_by_default_where_groups_meet_or_a_part_has_creases():
+    # The cube's six groups meet along its edges: exact (the volume is the cube's to round-off).
+    # Without groups its 12 creases are a designed part's (a corner every 4 cells or fewer,
+    # mesh3d/boundary_choice.h): exact too, as the CLI chooses; with no feature angle, smooth.
     v, f, g = cube_surface()
     m = treemesh.mesh_surface(v, f, groups=g, min_size=0.25)
     assert m.stats["boundary"] == "exact"
     assert abs(tet_volumes(m.points, m.cells).sum() - 1.0) < 1e-9
     plain = treemesh.mesh_surface(v, f, min_size=0.25)
-    assert plain.stats["boundary"] == "smooth"
+    assert plain.stats["boundary"] == "exact"
+    assert abs(tet_volumes(plain.points, plain.cells).sum() - 1.0) < 1e-9
+    rounded = treemesh.mesh_surface(v, f, min_size=0.25, feature_angle=0)
+    assert rounded.stats["boundary"] == "smooth"
 
 
 def test_thin_levels_refine_a_slab_thinner_than_a_cell():

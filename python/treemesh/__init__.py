@@ -96,8 +96,10 @@ def mesh_surface(vertices, faces=None, *, min_size=None, max_size=None,
     group_names    names of the groups (list: group g -> group_names[g]; or dict)
     boundary       "exact" (corners, creases and group borders kept;
                    docs/mesh3d.md#exact-boundaries) or "smooth" (stuffing's boundary); None
-                   (default): exact when groups meet along an edge or feature_edges are given,
-                   as the CLI chooses, else smooth; stats["boundary"] says which ran
+                   (default): as the CLI chooses: exact when groups meet along an edge,
+                   feature_edges are given or the creases have a corner every 4 cells or
+                   fewer (a designed part's), else smooth (a scan's noise creases);
+                   stats["boundary"] says which ran
     feature_angle  exact: crease threshold in degrees (0: off)
     feature_edges  exact: (k, 2) extra feature edges (vertex index pairs)
     smooth         run the optional smoothing pass

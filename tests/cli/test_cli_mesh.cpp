@@ -944,7 +944,8 @@ TEST_F(CliMesh, exact_boundary_on_the_duct_names_its_groups_and_reports_the_cont
 
 /// Without --boundary, a surface whose groups meet along edges (the duct's inlet, outlet and
 /// wall) gets the exact boundary, and the summary and the stats say it was the default; one
-/// without groups (torus.off) the smooth one; --boundary smooth still rounds the duct.
+/// without groups or creases (torus.off) the smooth one, one with a designed part's creases
+/// (bracket.off) the exact one; --boundary smooth still rounds the duct.
 TEST_F(CliMesh, the_exact_boundary_is_the_default_for_surfaces_with_boundary_groups) {
   const std::string src = treemesh::testing::source_dir();
   auto r = run("mesh " + src + "/meshes/duct.obj --min-size 0.125 -o " + path("d.vtu") +
@@ -981,6 +982,20 @@ TEST_F(CliMesh, the_exact_boundary_is_the_default_for_surfaces_with_boundary_gro
   EXPECT_TRUE(j.flag("boundary_by_default"));
   EXPECT_EQ(j.num("group_border_edges"), 0);
   EXPECT_EQ(r.out.find("the default for this input"), std::string::npos) << r.out;
+  EXPECT_EQ(j.str("boundary_reason"), "no feature curves, no boundary groups");
+  // Without groups, creases spaced like a designed part's (the bracket: 14 curves, a corner
+  // every 35.5 cells of them) make the exact boundary the default too (boundary_choice.h).
+  r = run("mesh " + src + "/meshes/bracket.off -o " + path("b.vtu") + " --stats " + path("b.json"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  j = json("b.json");
+  EXPECT_EQ(j.str("boundary"), "exact");
+  EXPECT_TRUE(j.flag("boundary_by_default"));
+  EXPECT_EQ(j.num("group_border_edges"), 0);
+  EXPECT_LT(j.num("feature_corners_per_cell"), 0.25);
+  EXPECT_NE(r.out.find("the default for this input: 14 feature curves, a corner every 35.5 cells"),
+            std::string::npos)
+      << r.out;
+  EXPECT_TRUE(j.flag("exact_boundary.contract_ok"));
 }
 
 TEST_F(CliMesh, compare_with_tetgen_side_by_side) {
