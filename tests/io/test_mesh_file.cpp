@@ -905,7 +905,9 @@ TEST_F(MeshIo, a_vtu_with_short_or_repeated_arrays_is_an_input_error_not_a_crash
       {"huge.vtu: piece 0 has NumberOfCells=\"9000000000000000000\"",
        "more than this file can hold"});
   // Points of two components: VTK's vtkPoints logged its complaint to stderr itself (its
-  // logger, not the reader's error event).
+  // logger, not the reader's error event); now refused before VTK sees them. A number of
+  // components beyond an int made VTK look up a name per component for minutes (the
+  // minimized reproducer of fuzz_mesh_vtu, stop 27, has 91 digits).
   std::string two = vtu("two.vtu", "1", cell_data);
   std::string text;
   {
@@ -914,8 +916,26 @@ TEST_F(MeshIo, a_vtu_with_short_or_repeated_arrays_is_an_input_error_not_a_crash
   }
   text.replace(text.find("NumberOfComponents=\"3\""), 22, "NumberOfComponents=\"2\"");
   write("two.vtu", text);
-  expect_throw_with<InputError>([&] { read_mesh<3>(two); },
-                                {"two.vtu: not a readable VTK XML UnstructuredGrid file"});
+  expect_throw_with<InputError>(
+      [&] { read_mesh<3>(two); },
+      {"two.vtu: Points array has NumberOfComponents=\"2\": a point has 3"});
+  {
+    std::string many = text;
+    const std::string digits(91, '1');
+    many.replace(many.find("NumberOfComponents=\"2\""), 22,
+                 "NumberOfComponents=\"" + digits + "\"");
+    write("many.vtu", many);
+    const std::string said = "many.vtu: Points array has NumberOfComponents=\"" + digits + "\"";
+    expect_throw_with<InputError>([&] { (void)mesh_file_dimension(path("many.vtu")); },
+                                  {said.c_str(), "a point has 3"});
+    std::string cells = vtu("cells.vtu", "1",
+                            "<CellData><DataArray type=\"Int32\" Name=\"region\" "
+                            "NumberOfComponents=\"" +
+                                digits + "\" format=\"ascii\">0</DataArray></CellData>");
+    expect_throw_with<InputError>([&] { read_mesh<3>(cells); },
+                                  {"cells.vtu: CellData array \"region\" has NumberOfComponents",
+                                   "not a count in [1, 1024]"});
+  }
   // A cell type VTK does not know (20): named, where it was taken for a 2D mesh before.
   const std::string two_components = "NumberOfComponents=\"2\"", type10 = "format=\"ascii\">10<";
   text.replace(text.find(two_components), two_components.size(), "NumberOfComponents=\"3\"");

@@ -392,7 +392,9 @@ namespace {
 /// PointData crashes it too. So each piece without PointData gets an empty one (named CellData,
 /// which the message then names rightly), only the cell arrays read_vtu_into uses (region,
 /// marker) and no point arrays are read, and a piece is refused (`defect` says why) when its
-/// CellData repeats a name or when an array has a type VTK does not know (VTK would print).
+/// CellData repeats a name, when an array has a type VTK does not know (VTK would print) or a
+/// NumberOfComponents that is not 3 for the points and in [1, 1024] for the others (VTK would
+/// loop over a huge one).
 class GuardedVtuReader : public vtkXMLUnstructuredGridReader {
  public:
   static GuardedVtuReader* New();
@@ -413,6 +415,24 @@ class GuardedVtuReader : public vtkXMLUnstructuredGridReader {
                                                 "Float32", "Float64", "String", "Bit"};
     for (int i = 0; section && i < section->GetNumberOfNestedElements(); ++i) {
       vtkXMLDataElement* a = section->GetNestedElement(i);
+      // VTK reads NumberOfComponents into an int (an overflow gives INT_MAX) and then looks up
+      // a ComponentName attribute per component: 1e90 components ran for minutes (fuzz_mesh_vtu,
+      // stop 27). A point has 3 components; any other array here at most 1024.
+      if (const char* nc = a->GetAttribute("NumberOfComponents")) {
+        char* end = nullptr;
+        errno = 0;
+        const long long n = std::strtoll(nc, &end, 10);
+        const bool points = std::strcmp(section->GetName(), "Points") == 0;
+        if (end == nc || *end != '\0' || errno == ERANGE || n < 1 || n > 1024 ||
+            (points && n != 3)) {
+          defect = std::string(section->GetName()) + " array " +
+                   (a->GetAttribute("Name") ? std::string("\"") + a->GetAttribute("Name") + "\" "
+                                            : std::string()) +
+                   "has NumberOfComponents=\"" + nc + "\"" +
+                   (points ? ": a point has 3" : ": not a count in [1, 1024]");
+          return false;
+        }
+      }
       const char* type = a->GetAttribute("type");
       if (type && !types.count(type)) {
         defect = std::string(section->GetName()) + " array " +
